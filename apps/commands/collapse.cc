@@ -1,0 +1,31 @@
+#include "apps/command.h"
+#include "coupling/collapse/column.h"
+#include "coupling/common/material.h"
+
+namespace viscol::app
+{
+Command collapse_command()
+{
+  Command c;
+  c.name = "collapse";
+  c.summary = "Column collapse: depth-averaged, 2-D mu(I_c, I_v) continuum, or direct DEM";
+  c.description = "Every model reports runout, final height, repose angle, front x_f(t) and the "
+                  "deposit profile h(x) in the same summary.json form.";
+  c.declare = [](Parameters& prm) {
+    prm.declare("collapse/model", "depth-averaged",
+                Pattern::choice({"depth-averaged", "mu-i-2d", "dem"}), "",
+                "Collapse model: depth-averaged (fast), mu-i-2d (accurate), dem (reference)");
+    prm.declare("collapse/rheology", "", Pattern::text(), "",
+                "rheology.json from viscol calibrate (empty: the paper's Eq. 3.1a/3.2 fit)");
+    Material::declare(prm);
+    ColumnGeometry::declare(prm);
+  };
+  c.run = [](RunContext& ctx) {
+    const std::string model = ctx.prm.get("collapse/model");
+    const char* issue = model == "depth-averaged" ? "issue #6" : model == "mu-i-2d" ? "issue #7" : "issue #8";
+    not_built_yet("the " + model + " collapse", issue);
+  };
+  c.shortcuts = {{"--model", "collapse/model", "", "collapse model"}};
+  return c;
+}
+}  // namespace viscol::app

@@ -1,0 +1,185 @@
+// viscol: command-line entry. viscol <command> [PARAMETER_FILE] [--set section/key=value ...]
+//                                   [--output DIR] [--threads N] [--print-parameters]
+// Exit codes: 0 success, 1 run failed, 2 bad input (one line on stderr), 3 not built yet.
+
+#include "apps/command.h"
+#include "coupling/common/summary.h"
+
+#include <CLI/CLI.hpp>
+#include <omp.h>
+
+#include <iostream>
+#include <sstream>
+
+namespace
+{
+using namespace viscol;
+using namespace viscol::app;
+
+struct Invocation
+{
+  std::string parameter_file, output;
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool print_parameters = false;
+  std::vector<std::string> shortcut_values;
+};
+
+std::string joined_command_line(int argc, char** argv)
+{
+  std::string s;
+  for (int i = 0; i < argc; ++i)
+    s += (i ? " " : "") + std::string(argv[i]);
+  return s;
+}
+
+int run_command(const Command& cmd, Invocation& inv, const std::string& command_line)
+{
+  Parameters prm;
+  cmd.declare(prm);
+  if (!inv.parameter_file.empty())
+    prm.parse_file(inv.parameter_file);
+  for (std::size_t i = 0; i < cmd.shortcuts.size(); ++i)
+    if (!inv.shortcut_values[i].empty())
+      prm.set(cmd.shortcuts[i].path, inv.shortcut_values[i], cmd.shortcuts[i].flag);
+  for (const auto& s : inv.sets)
+    prm.set_assignment(s);
+  prm.check();
+  if (inv.print_parameters)
+  {
+    prm.print(std::cout, "viscol " + cmd.name + " parameters (viscol " + git_revision() +
+                             ")\nEach entry: documentation, unit, allowed values, default.");
+    return 0;
+  }
+  if (inv.threads > 0)
+    omp_set_num_threads(inv.threads);
+  const int threads = omp_get_max_threads();
+  RunOutput out(inv.output.empty() ? "viscol-" + cmd.name : inv.output, command_line);
+  {
+    std::ostringstream used;
+    prm.print(used, "Parameters used by: " + command_line + "\nviscol revision " + git_revision() +
+                        ", " + utc_timestamp());
+    out.write("used_parameters.prm", used.str());
+  }
+  RunContext ctx{prm, out, threads};
+  cmd.run(ctx);
+  return 0;
+}
+}  // namespace
+
+namespace viscol::app
+{
+void not_built_yet(const std::string& what, const std::string& issue)
+{
+  throw NotBuiltYet(what + " is not built yet (" + issue + ")");
+}
+}  // namespace viscol::app
+
+int main(int argc, char** argv)
+{
+  const auto commands = all_commands();
+  CLI::App app{"viscol: DEM shear cells -> visco-collisional rheology mu(I_c, I_v), phi_s(I_c, "
+               "I_v) -> continuum and DEM column collapses, compared."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "viscol " + git_revision());
+  std::vector<Invocation> invocations(commands.size());
+  for (std::size_t c = 0; c < commands.size(); ++c)
+  {
+    const auto& cmd = commands[c];
+    auto& inv = invocations[c];
+    auto* sub = app.add_subcommand(cmd.name, cmd.summary);
+    sub->footer(cmd.description);
+    sub->add_option("parameter_file", inv.parameter_file,
+                    "parameter file (.prm, or .json); defaults are embedded")
+        ->check(CLI::ExistingFile);
+    sub->add_option("--set", inv.sets, "override one parameter: section/key=value (repeatable)")
+        ->allow_extra_args(false);
+    sub->add_option("--output", inv.output, "output folder (default: ./viscol-" + cmd.name + ")");
+    sub->add_option("--threads", inv.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
+        ->check(CLI::Range(1, 1024));
+    sub->add_flag("--print-parameters", inv.print_parameters,
+                  "print every parameter as a parameter file (default, unit, range, doc) and exit");
+    inv.shortcut_values.resize(cmd.shortcuts.size());
+    for (std::size_t i = 0; i < cmd.shortcuts.size(); ++i)
+    {
+      const auto& s = cmd.shortcuts[i];
+      if (s.value.empty())
+        sub->add_option(s.flag, inv.shortcut_values[i], s.help + " (sets " + s.path + ")");
+      else
+        sub->add_flag_callback(s.flag, [&inv, i, s] { inv.shortcut_values[i] = s.value; },
+                               s.help + " (sets " + s.path + "=" + s.value + ")");
+    }
+  }
+
+  const std::string command_line = joined_command_line(argc, argv);
+  if (argc > 1 && argv[1][0] != '-')
+  {
+    bool known = false;
+    std::string names;
+    for (const auto& c : commands)
+    {
+      known = known || c.name == argv[1];
+      names += (names.empty() ? "" : ", ") + c.name;
+    }
+    if (!known)
+    {
+      std::cerr << "viscol: error: unknown command '" << argv[1] << "' (commands: " << names
+                << "; see viscol --help)\n";
+      return 2;
+    }
+  }
+  try
+  {
+    app.parse(argc, argv);
+  }
+  catch (const CLI::CallForHelp& e)
+  {
+    return app.exit(e);
+  }
+  catch (const CLI::CallForAllHelp& e)
+  {
+    return app.exit(e);
+  }
+  catch (const CLI::CallForVersion& e)
+  {
+    return app.exit(e);
+  }
+  catch (const CLI::ParseError& e)
+  {
+    std::string names;
+    for (const auto& c : commands)
+      names += (names.empty() ? "" : ", ") + c.name;
+    std::string msg = e.what();
+    if (app.get_subcommands().empty())
+      msg += " (commands: " + names + "; see viscol --help)";
+    std::cerr << "viscol: error: " << msg << "\n";
+    return 2;
+  }
+
+  for (std::size_t c = 0; c < commands.size(); ++c)
+  {
+    if (!app.got_subcommand(commands[c].name))
+      continue;
+    const std::string prefix = "viscol " + commands[c].name + ": ";
+    try
+    {
+      return run_command(commands[c], invocations[c], command_line);
+    }
+    catch (const InputError& e)
+    {
+      std::cerr << prefix << "error: " << e.what() << "\n";
+      return 2;
+    }
+    catch (const NotBuiltYet& e)
+    {
+      std::cerr << prefix << e.what() << "\n";
+      return 3;
+    }
+    catch (const std::exception& e)
+    {
+      std::cerr << prefix << "failed: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  return 2;
+}

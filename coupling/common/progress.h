@@ -1,0 +1,31 @@
+#pragma once
+// Progress of a long run on a terminal: fraction done, simulated time, rate and ETA, redrawn at
+// most a few times a second. Silent when stdout is not a terminal (logs and CI stay clean).
+
+#include <chrono>
+#include <string>
+
+namespace viscol
+{
+class Progress
+{
+public:
+  /// `label` names the run; `force` draws even when stdout is not a terminal (tests).
+  explicit Progress(std::string label, bool force = false);
+  ~Progress();
+  /// fraction in [0, 1]; sim_time in s (negative: not shown); rate_unit e.g. "steps".
+  void update(double fraction, double sim_time = -1, double count = -1,
+              const char* rate_unit = "steps");
+  void finish();
+  bool enabled() const { return on; }
+  /// Seconds since construction.
+  double elapsed() const;
+
+private:
+  std::string label;
+  bool on;
+  bool finished = false;
+  std::chrono::steady_clock::time_point start, last_draw;
+};
+
+}  // namespace viscol

@@ -1,0 +1,7 @@
+# viscol_dem: particles, contact kernels, neighbour lists, integrator, scenes. No deal.II.
+file(GLOB_RECURSE DEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(viscol_dem STATIC ${DEM_SOURCES})
+target_include_directories(viscol_dem PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(viscol_dem PUBLIC viscol_coupling Eigen3::Eigen OpenMP::OpenMP_CXX
+                      ${HDF5_C_LIBRARIES} MPI::MPI_C ${VTK_LIBRARIES})
+viscol_target_defaults(viscol_dem)
