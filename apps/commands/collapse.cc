@@ -1,5 +1,6 @@
-#include "apps/command.h"
+#include "apps/commands/collapse_models.h"
 #include "coupling/collapse/column.h"
+#include "coupling/collapse/metrics.h"
 #include "coupling/common/material.h"
 
 namespace viscol::app
@@ -19,11 +20,19 @@ Command collapse_command()
                 "rheology.json from viscol calibrate (empty: the paper's Eq. 3.1a/3.2 fit)");
     Material::declare(prm);
     ColumnGeometry::declare(prm);
+    MetricsSettings::declare(prm);
+    declare_collapse_depth_averaged(prm);
+    declare_collapse_mu_i_2d(prm);
+    declare_collapse_dem(prm);
   };
   c.run = [](RunContext& ctx) {
     const std::string model = ctx.prm.get("collapse/model");
-    const char* issue = model == "depth-averaged" ? "issue #6" : model == "mu-i-2d" ? "issue #7" : "issue #8";
-    not_built_yet("the " + model + " collapse", issue);
+    if (model == "depth-averaged")
+      run_collapse_depth_averaged(ctx);
+    else if (model == "mu-i-2d")
+      run_collapse_mu_i_2d(ctx);
+    else
+      run_collapse_dem(ctx);
   };
   c.shortcuts = {{"--model", "collapse/model", "", "collapse model"}};
   return c;
