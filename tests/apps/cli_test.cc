@@ -1,0 +1,198 @@
+// The command-line contract (issue #2): --print-parameters round-trips, bad input gives exit
+// code 2 and one line naming the key or file, failed runs leave no summary.json.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace
+{
+struct Result
+{
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p)
+{
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Cli : public ::testing::Test
+{
+protected:
+  fs::path dir;
+  void SetUp() override
+  {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir = fs::temp_directory_path() / (std::string("viscol_cli_") + info->name());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+
+  Result run(const std::string& args)
+  {
+    const std::string cmd = std::string(VISCOL_BINARY) + " " + args + " >" + (dir / "o").string() +
+                            " 2>" + (dir / "e").string() + " </dev/null";
+    const int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir / "o"), slurp(dir / "e")};
+  }
+  static int lines(const std::string& s)
+  {
+    int n = 0;
+    for (char c : s)
+      n += c == '\n';
+    return n;
+  }
+};
+}  // namespace
+
+TEST_F(Cli, PrintParametersRoundTrips)
+{
+  for (const std::string cmd : {"collapse", "demo", "compare", "shear-cell", "calibrate", "bench"})
+  {
+    const auto first = run(cmd + " --print-parameters");
+    ASSERT_EQ(first.code, 0) << cmd << ": " << first.err;
+    EXPECT_NE(first.out.find("# unit:"), std::string::npos) << cmd;
+    std::ofstream(dir / "p.prm") << first.out;
+    const auto second = run(cmd + " " + (dir / "p.prm").string() + " --print-parameters");
+    ASSERT_EQ(second.code, 0) << cmd << ": " << second.err;
+    EXPECT_EQ(first.out, second.out) << cmd;
+  }
+}
+
+TEST_F(Cli, ChangedValueSurvivesRoundTrip)
+{
+  const auto a = run("collapse --set material/eta_f=0.5 --set column/height=0.08 --print-parameters");
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_NE(a.out.find("set eta_f = 0.5\n"), std::string::npos);
+  std::ofstream(dir / "p.prm") << a.out;
+  const auto b = run("collapse " + (dir / "p.prm").string() + " --print-parameters");
+  EXPECT_EQ(a.out, b.out);
+}
+
+TEST_F(Cli, JsonParameterFile)
+{
+  std::ofstream(dir / "p.json") << R"({"material": {"eta_f": 0.25, "mu_p": 0.4}, "collapse": {"model": "dem"}})";
+  const auto r = run("collapse " + (dir / "p.json").string() + " --print-parameters");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("set eta_f = 0.25\n"), std::string::npos);
+  EXPECT_NE(r.out.find("set model = dem\n"), std::string::npos);
+}
+
+TEST_F(Cli, BadValueIsOneLineAndExitTwo)
+{
+  const auto r = run("collapse --set material/eta_f=abc --output " + (dir / "out").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("material/eta_f"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[0, 1000]"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out")) << "bad input must not create the output folder";
+}
+
+TEST_F(Cli, OutOfRangeAndCrossFieldChecks)
+{
+  auto r = run("collapse --set material/poisson_ratio=0.7");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("out of range"), std::string::npos) << r.err;
+  r = run("collapse --set material/d_min=2e-3 --set material/d_max=1e-3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("material/d_max"), std::string::npos) << r.err;
+  r = run("collapse --set collapse/model=fluid");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("depth-averaged | mu-i-2d | dem"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, UnknownKeyInFileNamesFileLineAndKey)
+{
+  std::ofstream(dir / "p.prm") << "subsection material\n  set eta_f = 0.1\n  set etaf = 0.2\nend\n";
+  const auto r = run("collapse " + (dir / "p.prm").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("p.prm:3"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("material/etaf"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown parameter"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, MalformedFileAndMissingFile)
+{
+  std::ofstream(dir / "p.prm") << "subsection material\n  set eta_f = 0.1\n";
+  auto r = run("collapse " + (dir / "p.prm").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("not closed"), std::string::npos) << r.err;
+  std::ofstream(dir / "p.json") << "{\"material\": {\"eta_f\": }";
+  r = run("collapse " + (dir / "p.json").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  r = run("collapse " + (dir / "missing.prm").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("missing.prm"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, UnknownCommandAndOption)
+{
+  auto r = run("frobnicate");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("frobnicate"), std::string::npos);
+  EXPECT_NE(r.err.find("shear-cell"), std::string::npos);
+  r = run("collapse --frob");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  r = run("collapse --set nonsense");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("section/key=value"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, HelpDescribesCommands)
+{
+  auto r = run("--help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* c : {"shear-cell", "calibrate", "collapse", "compare", "demo", "bench"})
+    EXPECT_NE(r.out.find(c), std::string::npos) << c;
+  r = run("collapse --help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("--print-parameters"), std::string::npos);
+  EXPECT_NE(r.out.find("--model"), std::string::npos);
+}
+
+TEST_F(Cli, SuccessfulRunWritesProvenance)
+{
+  const auto out = dir / "demo";
+  const auto r = run("demo --quick --output " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(out / "summary.json"));
+  ASSERT_TRUE(fs::exists(out / "used_parameters.prm"));
+  ASSERT_TRUE(fs::exists(out / "log.txt"));
+  const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_FALSE(j["viscol"]["revision"].get<std::string>().empty());
+  EXPECT_EQ(j["parameters"]["demo"]["size"], "quick");
+  EXPECT_NE(slurp(out / "used_parameters.prm").find("set size = quick"), std::string::npos);
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST_F(Cli, OneHdf5Library)
+{
+  // deal.II links the OpenMPI HDF5; a second (serial) HDF5 in the same process is a bug.
+  const std::string cmd = "ldd " + std::string(VISCOL_BINARY) + " > " + (dir / "ldd").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string ldd = slurp(dir / "ldd");
+  EXPECT_EQ(ldd.find("libhdf5_serial"), std::string::npos) << ldd;
+  EXPECT_EQ(ldd.find("libhdf5.so"), std::string::npos) << ldd;
+}
