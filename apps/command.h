@@ -31,6 +31,9 @@ struct Command
   std::function<void(Parameters&)> declare;
   std::function<void(RunContext&)> run;
   std::vector<FlagShortcut> shortcuts;
+  /// When set, positional arguments that are folders are appended (comma-separated) to this
+  /// parameter: `viscol compare RUN_DIR...` fills compare/runs.
+  std::string folder_arguments_path;
 };
 
 std::vector<Command> all_commands();

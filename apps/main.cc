@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -18,6 +19,7 @@ using namespace viscol::app;
 
 struct Invocation
 {
+  std::vector<std::string> positional;
   std::string parameter_file, output;
   std::vector<std::string> sets;
   int threads = 0;
@@ -37,6 +39,22 @@ int run_command(const Command& cmd, Invocation& inv, const std::string& command_
 {
   Parameters prm;
   cmd.declare(prm);
+  std::string folders;
+  for (const auto& arg : inv.positional)
+  {
+    if (!cmd.folder_arguments_path.empty() && std::filesystem::is_directory(arg))
+      folders += (folders.empty() ? "" : ",") + arg;
+    else if (!std::filesystem::is_regular_file(arg))
+      throw InputError(arg + ": no such parameter file" +
+                       (cmd.folder_arguments_path.empty() ? "" : " or run folder"));
+    else if (!inv.parameter_file.empty())
+      throw InputError(arg + ": only one parameter file is allowed (already given: " +
+                       inv.parameter_file + ")");
+    else
+      inv.parameter_file = arg;
+  }
+  if (!folders.empty())
+    prm.set(cmd.folder_arguments_path, folders, "command line");
   if (!inv.parameter_file.empty())
     prm.parse_file(inv.parameter_file);
   for (std::size_t i = 0; i < cmd.shortcuts.size(); ++i)
@@ -89,9 +107,10 @@ int main(int argc, char** argv)
     auto& inv = invocations[c];
     auto* sub = app.add_subcommand(cmd.name, cmd.summary);
     sub->footer(cmd.description);
-    sub->add_option("parameter_file", inv.parameter_file,
-                    "parameter file (.prm, or .json); defaults are embedded")
-        ->check(CLI::ExistingFile);
+    sub->add_option("parameter_file", inv.positional,
+                    cmd.folder_arguments_path.empty()
+                        ? "parameter file (.prm, or .json); defaults are embedded"
+                        : "run folders to compare, and optionally one parameter file");
     sub->add_option("--set", inv.sets, "override one parameter: section/key=value (repeatable)")
         ->allow_extra_args(false);
     sub->add_option("--output", inv.output, "output folder (default: ./viscol-" + cmd.name + ")");

@@ -1,4 +1,10 @@
 #include "apps/command.h"
+#include "coupling/collapse/compare.h"
+#include "coupling/common/plots.h"
+#include "coupling/common/summary.h"
+
+#include <iostream>
+#include <sstream>
 
 namespace viscol::app
 {
@@ -7,14 +13,48 @@ Command compare_command()
   Command c;
   c.name = "compare";
   c.summary = "Compare collapse runs (DEM and continuum) side by side";
-  c.description = "Reads summary.json of collapse runs and reports runout, height, repose angle.";
+  c.description = "viscol compare RUN_DIR... : reads each folder's summary.json, writes "
+                  "compare.json, compare.md and plots (profiles, front, cost vs error).";
   c.declare = [](Parameters& prm) {
     prm.declare("compare/runs", "", Pattern::text(), "",
-                "Comma-separated list of collapse output folders to compare");
+                "Comma-separated collapse output folders (positional folders are appended)");
     prm.declare("compare/reference", "dem", Pattern::text(), "",
-                "Reference run: a folder from compare/runs, or a model name (dem)");
+                "Reference run: a folder name from compare/runs, or a model name (first run of "
+                "that model); falls back to the first run");
+    prm.declare("compare/experiment", "true", Pattern::boolean(), "",
+                "Also compare the repose angle with the paper's FAM experiment (24.1 deg)");
+    prm.declare("compare/plots", "true", Pattern::boolean(), "",
+                "Write PNG plots (needs /usr/bin/python3 with matplotlib)");
+    prm.add_check([](const Parameters& p) {
+      if (p.get("compare/runs").empty())
+        throw InputError("compare/runs: give at least one collapse output folder");
+    });
   };
-  c.run = [](RunContext&) { not_built_yet("the comparison", "issue #9"); };
+  c.folder_arguments_path = "compare/runs";
+  c.run = [](RunContext& ctx) {
+    std::vector<CollapseRun> runs;
+    std::istringstream list(ctx.prm.get("compare/runs"));
+    std::string dir;
+    while (std::getline(list, dir, ','))
+      if (!dir.empty())
+        runs.push_back(read_collapse_run(dir));
+    ComparisonSettings settings;
+    settings.reference = ctx.prm.get("compare/reference");
+    settings.compare_with_experiment = ctx.prm.get_bool("compare/experiment");
+    auto comparison = compare_runs(runs, settings);
+    const std::string table = comparison_markdown(comparison);
+    std::cout << table;
+    Json inputs = Json::object();
+    for (const auto& r : runs)
+      inputs[r.label] = r.summary;
+    ctx.out.write("compare_inputs.json", inputs.dump(1) + "\n");
+    if (ctx.prm.get_bool("compare/plots"))
+      comparison["plots"] = run_plot_script("compare_plots.py", {ctx.out.path("compare_inputs.json"),
+                                                                  ctx.out.directory()});
+    ctx.out.write("compare.json", comparison.dump(2) + "\n");
+    ctx.out.write("compare.md", "# Collapse comparison\n\n" + table);
+    write_summary(ctx.out, "compare", ctx.prm, comparison);
+  };
   return c;
 }
 }  // namespace viscol::app

@@ -1,0 +1,46 @@
+#pragma once
+// Comparison of collapse runs (DEM, depth-averaged, 2-D) from their summary.json files: the
+// same metrics side by side, and differences against a reference run (issue #9).
+//
+// Profile difference: both final profiles h(x) are sampled on a common grid over [0, X], X the
+// larger runout plus 10 %; L1 = (1/X) int |h - h_ref| dx / H0 and max = max |h - h_ref| / H0.
+// Front difference: x_f(t) of the run interpolated at the reference's times (within both runs'
+// time spans); RMS and max of the difference, divided by L0.
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace viscol
+{
+struct CollapseRun
+{
+  std::string label;        // folder name or user label
+  std::string model;        // collapse/model of the run
+  nlohmann::ordered_json summary;
+};
+
+/// Reads DIR/summary.json; throws InputError when missing or not a collapse summary.
+CollapseRun read_collapse_run(const std::string& directory);
+
+struct ComparisonSettings
+{
+  std::string reference = "dem";  // a label, or a model name (first run of that model)
+  double experiment_repose_angle_deg = 24.1;  // the paper's FAM experiment (section 4.3)
+  bool compare_with_experiment = true;
+};
+
+/// compare.json content: per run the metrics, relative differences to the reference, profile
+/// and front differences; `reference` names the run used.
+nlohmann::ordered_json compare_runs(const std::vector<CollapseRun>& runs,
+                                    const ComparisonSettings& settings);
+
+/// The comparison as a Markdown table (what `viscol compare` prints and report.md embeds).
+std::string comparison_markdown(const nlohmann::ordered_json& comparison);
+
+/// Linear interpolation of (x, y) at xi; outside the range: y at the nearest end, or `outside`
+/// when given.
+double interpolate(const std::vector<double>& x, const std::vector<double>& y, double xi);
+
+}  // namespace viscol

@@ -1,0 +1,85 @@
+#!/usr/bin/python3
+"""Plots of a collapse comparison (viscol compare).
+
+usage: compare_plots.py COMPARE_INPUTS_JSON OUT_DIR
+Writes deposit_profiles.png, front.png and cost_vs_error.png into OUT_DIR and prints the path of
+each file it wrote, one per line. Input: {label: summary.json of a collapse run}.
+"""
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main():
+    runs = json.load(open(sys.argv[1]))
+    out = sys.argv[2]
+    written = []
+
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    for label, s in runs.items():
+        m = s["results"]["metrics"]
+        p = m["final_profile"]
+        ax.plot([1e3 * x for x in p["x"]], [1e3 * h for h in p["h"]],
+                label=f'{label} ({s["parameters"]["collapse"]["model"]})')
+        col = s["parameters"]["column"]
+    L0, H0 = 1e3 * col["length"], 1e3 * col["height"]
+    ax.plot([0, L0, L0], [H0, H0, 0], "k:", lw=1, label="initial column")
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("h [mm]")
+    ax.set_title("Deposit profiles")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = os.path.join(out, "deposit_profiles.png")
+    fig.savefig(path, dpi=120)
+    written.append(path)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for label, s in runs.items():
+        m = s["results"]["metrics"]
+        ax.plot(m["times"], [1e3 * x for x in m["front"]], label=label)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("front x_f [mm]")
+    ax.set_title("Front position")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = os.path.join(out, "front.png")
+    fig.savefig(path, dpi=120)
+    written.append(path)
+    plt.close(fig)
+
+    labels = list(runs)
+    ref = labels[0]
+    for label, s in runs.items():
+        if s["parameters"]["collapse"]["model"] == "dem":
+            ref = label
+            break
+    ref_runout = runs[ref]["results"]["metrics"]["runout"]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for label, s in runs.items():
+        wall = s["results"].get("wall_time", float("nan"))
+        err = abs(s["results"]["metrics"]["runout"] - ref_runout) / ref_runout
+        ax.scatter([wall], [max(err, 1e-4)], label=label)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("wall time [s]")
+    ax.set_ylabel(f"|runout - runout({ref})| / runout({ref})")
+    ax.set_title("Cost against error")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = os.path.join(out, "cost_vs_error.png")
+    fig.savefig(path, dpi=120)
+    written.append(path)
+    plt.close(fig)
+    for p in written:
+        print(p)
+
+
+if __name__ == "__main__":
+    main()
