@@ -46,6 +46,21 @@ Command compare_command();
 Command demo_command();
 Command bench_command();
 
+/// Runs `cmd` with resolved parameters: creates `output_dir`, writes used_parameters.prm, runs.
+void execute_command(const Command& cmd, const Parameters& prm, const std::string& output_dir,
+                     const std::string& command_line);
+
+/// One stage of a chain (viscol demo): command `name` with its defaults plus `sets`
+/// ("section/key=value"), run into `output_dir`. Never throws: the outcome is reported.
+struct StageResult
+{
+  std::string status;  // "done" | "not built yet" | "failed"
+  std::string message;
+  double wall_time = 0;  // s
+};
+StageResult run_stage(const std::string& name, const std::vector<std::string>& sets,
+                      const std::string& output_dir, const std::string& parent_command_line);
+
 /// For commands whose solver has not landed yet: throws a clear "not built yet" error (exit 3).
 [[noreturn]] void not_built_yet(const std::string& what, const std::string& issue);
 

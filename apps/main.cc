@@ -71,27 +71,10 @@ int run_command(const Command& cmd, Invocation& inv, const std::string& command_
   }
   if (inv.threads > 0)
     omp_set_num_threads(inv.threads);
-  const int threads = omp_get_max_threads();
-  RunOutput out(inv.output.empty() ? "viscol-" + cmd.name : inv.output, command_line);
-  {
-    std::ostringstream used;
-    prm.print(used, "Parameters used by: " + command_line + "\nviscol revision " + git_revision() +
-                        ", " + utc_timestamp());
-    out.write("used_parameters.prm", used.str());
-  }
-  RunContext ctx{prm, out, threads};
-  cmd.run(ctx);
+  execute_command(cmd, prm, inv.output.empty() ? "viscol-" + cmd.name : inv.output, command_line);
   return 0;
 }
 }  // namespace
-
-namespace viscol::app
-{
-void not_built_yet(const std::string& what, const std::string& issue)
-{
-  throw NotBuiltYet(what + " is not built yet (" + issue + ")");
-}
-}  // namespace viscol::app
 
 int main(int argc, char** argv)
 {

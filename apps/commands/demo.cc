@@ -1,10 +1,50 @@
+// viscol demo: the whole chain on the embedded default, each stage a subcommand run into its own
+// folder: calibrate -> rheology.json -> collapses (depth-averaged, mu-i-2d, dem) -> compare,
+// then report.md. A stage that is not built yet, or fails, is reported and the chain goes on.
+
 #include "apps/command.h"
 #include "coupling/common/summary.h"
 
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iomanip>
+#include <map>
+#include <sstream>
 
 namespace viscol::app
 {
+namespace
+{
+struct Stage
+{
+  std::string id, command;
+  std::vector<std::string> sets;
+};
+
+// Sizes of each stage for demo/size (quick | default | full). The accuracy each buys is in the
+// solvers' docs pages and in the report.
+std::vector<std::string> size_sets(const std::string& size, const std::string& stage)
+{
+  static const std::map<std::string, std::map<std::string, std::vector<std::string>>> table = {
+      {"quick", {}},
+      {"default", {}},
+      {"full", {}},
+  };
+  const auto& by_stage = table.at(size);
+  const auto it = by_stage.find(stage);
+  return it == by_stage.end() ? std::vector<std::string>{} : it->second;
+}
+
+std::string read_text(const std::string& path)
+{
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+}  // namespace
+
 Command demo_command()
 {
   Command c;
@@ -15,29 +55,85 @@ Command demo_command()
     prm.declare("demo/size", "default", Pattern::choice({"quick", "default", "full"}), "",
                 "quick: reduced sizes (~2 min); default: ~10 min on 2 cores; full: converged sizes");
   };
-  c.run = [](RunContext& ctx) {
-    // The stages of the chain and whether this build has them (filled in as issues land).
-    const std::vector<std::pair<std::string, std::string>> stages = {
-        {"calibrate", "issue #5"},        {"collapse depth-averaged", "issue #6"},
-        {"collapse mu-i-2d", "issue #7"}, {"collapse dem", "issue #8"},
-        {"compare", "issue #9"}};
-    Json results;
-    results["size"] = ctx.prm.get("demo/size");
-    Json st = Json::array();
-    std::cout << "viscol demo (" << ctx.prm.get("demo/size") << ") into " << ctx.out.directory()
-              << "\n";
-    for (const auto& [name, issue] : stages)
-    {
-      std::cout << "  " << name << ": not built yet (" << issue << ")\n";
-      ctx.out.log(name + ": not built yet (" + issue + ")");
-      st.push_back(Json{{"stage", name}, {"status", "not built yet"}, {"issue", issue}});
-    }
-    results["stages"] = st;
-    write_summary(ctx.out, "demo", ctx.prm, results);
-    std::cout << "summary: " << ctx.out.path("summary.json") << "\n";
-  };
   c.shortcuts = {{"--quick", "demo/size", "quick", "reduced-size chain"},
                  {"--full", "demo/size", "full", "converged sizes"}};
+  c.run = [](RunContext& ctx) {
+    const std::string size = ctx.prm.get("demo/size");
+    const std::string root = ctx.out.directory();
+    std::cout << "viscol demo (" << size << ") into " << root << "\n";
+    Json stages = Json::array();
+    std::vector<std::string> collapse_dirs;
+    std::string rheology;
+
+    const auto run = [&](const Stage& st) {
+      auto sets = size_sets(size, st.id);
+      sets.insert(sets.end(), st.sets.begin(), st.sets.end());
+      const std::string dir = root + "/" + st.id;
+      std::cout << "[" << st.id << "] viscol " << st.command << " ..." << std::flush;
+      const auto r = run_stage(st.command, sets, dir, ctx.out.command_line());
+      std::cout << " " << r.status << " (" << std::fixed << std::setprecision(1) << r.wall_time
+                << " s)" << (r.message.empty() ? "" : ": " + r.message) << "\n";
+      ctx.out.log(st.id + ": " + r.status + " " + r.message);
+      stages.push_back(Json{{"stage", st.id},
+                            {"command", st.command},
+                            {"status", r.status},
+                            {"message", r.message},
+                            {"wall_time", r.wall_time},
+                            {"folder", dir}});
+      return r.status == "done";
+    };
+
+    if (run({"calibrate", "calibrate", {}}) && std::filesystem::exists(root + "/calibrate/rheology.json"))
+      rheology = root + "/calibrate/rheology.json";
+    for (const std::string model : {"depth-averaged", "mu-i-2d", "dem"})
+    {
+      Stage st{"collapse-" + model, "collapse", {"collapse/model=" + model}};
+      if (!rheology.empty() && model != "dem")
+        st.sets.push_back("collapse/rheology=" + rheology);
+      if (run(st))
+        collapse_dirs.push_back(root + "/" + st.id);
+    }
+    std::string compare_md;
+    if (!collapse_dirs.empty())
+    {
+      std::string list;
+      for (const auto& d : collapse_dirs)
+        list += (list.empty() ? "" : ",") + d;
+      if (run({"compare", "compare", {"compare/runs=" + list}}))
+        compare_md = read_text(root + "/compare/compare.md");
+    }
+
+    // report.md: what ran, what did not, the comparison and its plots.
+    std::ostringstream md;
+    md << "# viscol demo report\n\nviscol " << git_revision() << ", " << utc_timestamp()
+       << ", size `" << size << "`.\n\n## Stages\n\n| stage | status | wall time [s] | note |\n"
+       << "|---|---|---|---|\n";
+    for (const auto& s : stages)
+      md << "| " << s["stage"].get<std::string>() << " | " << s["status"].get<std::string>()
+         << " | " << std::fixed << std::setprecision(1) << s["wall_time"].get<double>() << " | "
+         << s["message"].get<std::string>() << " |\n";
+    md << "\nRheology used by the continuum collapses: "
+       << (rheology.empty() ? "the paper's Eq. 3.1a/3.2 fit (no calibration in this run)"
+                            : "`" + rheology + "`")
+       << ".\n";
+    if (!compare_md.empty())
+    {
+      md << "\n## Collapse comparison\n\n" << compare_md.substr(compare_md.find('|'));
+      for (const char* png : {"deposit_profiles.png", "front.png", "cost_vs_error.png"})
+        if (std::filesystem::exists(root + "/compare/" + png))
+          md << "\n![" << png << "](compare/" << png << ")\n";
+    }
+    else
+      md << "\nNo collapse finished, so there is nothing to compare yet.\n";
+    ctx.out.write("report.md", md.str());
+
+    Json results;
+    results["size"] = size;
+    results["stages"] = stages;
+    results["rheology"] = rheology;
+    write_summary(ctx.out, "demo", ctx.prm, results);
+    std::cout << "report: " << ctx.out.path("report.md") << "\n";
+  };
   return c;
 }
 }  // namespace viscol::app
