@@ -62,13 +62,13 @@ int run_command(const Command& cmd, Invocation& inv, const std::string& command_
       prm.set(cmd.shortcuts[i].path, inv.shortcut_values[i], cmd.shortcuts[i].flag);
   for (const auto& s : inv.sets)
     prm.set_assignment(s);
-  prm.check();
-  if (inv.print_parameters)
+  if (inv.print_parameters)  // values are checked one by one; cross-field checks wait for a run
   {
     prm.print(std::cout, "viscol " + cmd.name + " parameters (viscol " + git_revision() +
                              ")\nEach entry: documentation, unit, allowed values, default.");
     return 0;
   }
+  prm.check();
   if (inv.threads > 0)
     omp_set_num_threads(inv.threads);
   execute_command(cmd, prm, inv.output.empty() ? "viscol-" + cmd.name : inv.output, command_line);
