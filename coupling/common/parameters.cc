@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <map>
@@ -63,6 +64,24 @@ std::unique_ptr<dealii::Patterns::PatternBase> to_dealii(const Pattern& p)
       break;
   }
   return std::make_unique<Anything>();
+}
+
+// User text as it may appear in a one-line message: control characters escaped, long text cut.
+std::string printable(const std::string& s)
+{
+  std::string out;
+  for (unsigned char c : s.substr(0, 80))
+  {
+    if (c < 0x20 || c == 0x7f)
+    {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    }
+    else
+      out += static_cast<char>(c);
+  }
+  return s.size() > 80 ? out + "..." : out;
 }
 
 // strtod-based strict number check: the whole string must be one finite number.
@@ -149,7 +168,7 @@ struct Parameters::Impl
   {
     const auto it = entries.find(path);
     if (it == entries.end())
-      throw InputError(path + ": unknown parameter" + suggestion(path));
+      throw InputError(printable(path) + ": unknown parameter" + suggestion(path));
     return it->second;
   }
 
@@ -233,7 +252,7 @@ void Parameters::set(const std::string& path, const std::string& raw, const std:
   const std::string value = trim(raw);
   const std::string where = origin.empty() ? "" : " (" + origin + ")";
   const auto fail = [&](const std::string& why) {
-    throw InputError(path + " = '" + value + "'" + where + ": " + why + "; allowed: " +
+    throw InputError(path + " = '" + printable(value) + "'" + where + ": " + why + "; allowed: " +
                      e.pattern.describe() + (e.unit.empty() ? "" : " [" + e.unit + "]"));
   };
   double v = 0;
@@ -269,7 +288,7 @@ void Parameters::set_assignment(const std::string& assignment)
 {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError("--set '" + assignment + "': expected section/key=value");
+    throw InputError("--set '" + printable(assignment) + "': expected section/key=value");
   set(trim(assignment.substr(0, eq)), assignment.substr(eq + 1), "--set");
 }
 
@@ -329,14 +348,17 @@ void Parameters::parse_prm(const std::string& text, const std::string& origin)
         path += s + "/";
       path += trim(line.substr(3, eq - 3));
       if (!impl->entries.count(path))
-        throw InputError(where + ": " + path + ": unknown parameter" + impl->suggestion(path));
+        throw InputError(where + ": " + printable(path) + ": unknown parameter" +
+                         impl->suggestion(path));
       set(path, line.substr(eq + 1), where);
     }
     else
-      throw InputError(where + ": expected 'subsection', 'set' or 'end', found '" + word + "'");
+      throw InputError(where + ": expected 'subsection', 'set' or 'end', found '" +
+                       printable(word) + "'");
   }
   if (!sections.empty())
-    throw InputError(origin + ": subsection '" + sections.back() + "' is not closed with 'end'");
+    throw InputError(origin + ": subsection '" + printable(sections.back()) +
+                     "' is not closed with 'end'");
 }
 
 void Parameters::parse_json(const std::string& text, const std::string& origin)
@@ -346,15 +368,15 @@ void Parameters::parse_json(const std::string& text, const std::string& origin)
   {
     j = nlohmann::json::parse(text);
   }
-  catch (const nlohmann::json::parse_error& e)
+  catch (const nlohmann::json::exception& e)
   {
     std::string what = e.what();
-    throw InputError(origin + ": not valid JSON (" + what.substr(what.find(']') + 2) + ")");
+    throw InputError(origin + ": not valid JSON (" + printable(what.substr(what.find(']') + 2)) + ")");
   }
   std::function<void(const nlohmann::json&, const std::string&)> walk =
       [&](const nlohmann::json& node, const std::string& prefix) {
         if (!node.is_object())
-          throw InputError(origin + ": " + (prefix.empty() ? "top level" : prefix) +
+          throw InputError(origin + ": " + (prefix.empty() ? "top level" : printable(prefix)) +
                            ": expected an object of sections");
         for (const auto& [key, value] : node.items())
         {
@@ -364,14 +386,16 @@ void Parameters::parse_json(const std::string& text, const std::string& origin)
           if (value.is_object())
             walk(value, path);
           else if (!impl->entries.count(path))
-            throw InputError(origin + ": " + path + ": unknown parameter" + impl->suggestion(path));
+            throw InputError(origin + ": " + printable(path) + ": unknown parameter" +
+                             impl->suggestion(path));
           else if (value.is_string())
             set(path, value.get<std::string>(), origin);
           else if (value.is_boolean() || value.is_number())
             set(path, value.is_number_float() ? format_number(value.get<double>()) : value.dump(),
                 origin);
           else
-            throw InputError(origin + ": " + path + ": expected a number, string or boolean");
+            throw InputError(origin + ": " + printable(path) +
+                             ": expected a number, string or boolean");
         }
       };
   walk(j, "");
