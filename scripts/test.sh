@@ -1,11 +1,27 @@
 #!/usr/bin/env bash
-# Installs the dependencies (if missing), builds viscol and runs the whole test suite.
+# Installs the dependencies (if missing), builds viscol and runs the whole test suite, then the
+# input-reader tests (parameter files, JSON, --set fuzzing) again under AddressSanitizer + UBSan.
+# SANITIZE=0 skips the sanitizer stage.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 start=$(date +%s)
 bash "$root/scripts/build.sh"
 echo "test.sh: built in $(( $(date +%s) - start )) s"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-cd "${BUILD_DIR:-$root/build}"
-ctest --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 900
+(cd "${BUILD_DIR:-$root/build}" && ctest --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 900)
+echo "test.sh: release tests done after $(( $(date +%s) - start )) s"
+
+if [ "${SANITIZE:-1}" != "0" ]; then
+  asan="$root/build-asan"
+  targets=(test_coupling test_coupling_collapse)
+  cmake -S "$root" -B "$asan" -DCMAKE_BUILD_TYPE=Sanitize -DVISCOL_TESTS_BUILD_BINARY=OFF \
+    >"$asan.cmake.log" 2>&1 || { cat "$asan.cmake.log" >&2; exit 1; }
+  cmake --build "$asan" -j "${JOBS:-$(nproc)}" --target "${targets[@]}" >"$asan.make.log" 2>&1 ||
+    { tail -n 60 "$asan.make.log" >&2; exit 1; }
+  for t in "${targets[@]}"; do
+    ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+      "$asan/tests/$t" --gtest_brief=1
+  done
+  echo "test.sh: sanitizer tests (${targets[*]}) passed"
+fi
 echo "test.sh: install, build and tests took $(( $(date +%s) - start )) s"

@@ -1,6 +1,7 @@
 # GoogleTest suites mirror the source tree: every folder tests/<room>[/<part>] with .cc files
 # becomes one executable test_<room>[_<part>], linked against the libraries its room needs.
 include(GoogleTest)
+option(VISCOL_TESTS_BUILD_BINARY "Every test target also builds the viscol executable" ON)
 function(viscol_test_dir dir)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cc)
   if(NOT sources)
@@ -13,7 +14,9 @@ function(viscol_test_dir dir)
   target_compile_definitions(${target} PRIVATE
     VISCOL_BINARY="$<TARGET_FILE:viscol>" VISCOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   viscol_target_defaults(${target})
-  add_dependencies(${target} viscol)
+  if(VISCOL_TESTS_BUILD_BINARY)
+    add_dependencies(${target} viscol)  # tests may run the executable (VISCOL_BINARY)
+  endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endfunction()
