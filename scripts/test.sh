@@ -8,7 +8,9 @@ start=$(date +%s)
 bash "$root/scripts/build.sh"
 echo "test.sh: built in $(( $(date +%s) - start )) s"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-(cd "${BUILD_DIR:-$root/build}" && ctest --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 900)
+build="${BUILD_DIR:-$root/build}"
+(cd "$build" && ctest --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 900) | tee "$build/ctest.log"
+summary=$(grep -E "tests passed, [0-9]+ tests failed out of" "$build/ctest.log" | tail -n 1)
 echo "test.sh: release tests done after $(( $(date +%s) - start )) s"
 
 if [ "${SANITIZE:-1}" != "0" ]; then
@@ -25,3 +27,5 @@ if [ "${SANITIZE:-1}" != "0" ]; then
   echo "test.sh: sanitizer tests (${targets[*]}) passed"
 fi
 echo "test.sh: install, build and tests took $(( $(date +%s) - start )) s"
+# ctest's closing line, last (the sanitizer stage above prints its own lines after it).
+echo "$summary"
