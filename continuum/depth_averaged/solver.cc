@@ -1,0 +1,334 @@
+#include "continuum/depth_averaged/solver.h"
+
+#include "coupling/common/parameters.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace viscol::depth_averaged
+{
+namespace
+{
+/// Largest Courant number of a forward-Euler MUSCL-HLL stage that keeps depths non-negative
+/// (each half cell is a Godunov average of the local Riemann problems).
+constexpr double positivity_cfl = 0.5;
+/// Round-off allowance on that limit and on negative depths (relative).
+constexpr double roundoff = 1e-12;
+}  // namespace
+
+void ShallowProblem::validate() const
+{
+  if (mesh_file.empty() && !(x_max > x_min))
+    throw InputError("column/channel_length: the channel must have positive length");
+  if (mesh_file.empty() && n_cells < 2)
+    throw InputError("depth_averaged/n_cells: need at least 2 cells");
+  if (!(gravity > 0))
+    throw InputError("depth_averaged/gravity: must be positive");
+  if (!(std::abs(slope_rad) < 0.5 * M_PI))
+    throw InputError("column/slope: must lie strictly between -90 and 90 degrees");
+  if (!(earth_pressure > 0))
+    throw InputError("depth_averaged/earth_pressure: must be positive");
+  if (!initial_depth)
+    throw InputError("depth_averaged: no initial depth given");
+  if (friction.mode != Friction::none && friction.mode != Friction::coulomb &&
+      !(friction.d > 0 && friction.rho_p > 0 && friction.eta_f >= 0))
+    throw InputError("material: rate-dependent friction needs d > 0, rho_p > 0, eta_f >= 0");
+  if (friction.static_mu() < 0)
+    throw InputError("collapse/rheology: the static friction coefficient mu(0, 0) is negative");
+}
+
+void SchemeSettings::validate() const
+{
+  if (!(cfl > 0 && cfl <= positivity_cfl))
+    throw InputError("depth_averaged/cfl: must lie in (0, 0.5], the positivity limit of a "
+                     "MUSCL-HLL stage");
+  if (!(max_dt > 0))
+    throw InputError("depth_averaged/max_time_step: must be positive");
+  if (!(dry_depth > 0))
+    throw InputError("depth_averaged/dry_depth: must be positive");
+  if (adaptive && (max_refinement < 0 || adapt_interval < 1))
+    throw InputError("depth_averaged/max_refinement: must be >= 0 (adapt_interval >= 1)");
+}
+
+Solver::Solver(const ShallowProblem& problem, const SchemeSettings& scheme)
+    : prm((problem.validate(), scheme.validate(), problem)),
+      sch(scheme),
+      mesh(problem.x_min, problem.x_max, problem.n_cells, problem.mesh_file)
+{
+  G = prm.gravity * std::cos(prm.slope_rad);
+  g_sin = prm.gravity * std::sin(prm.slope_rad);
+  kG = prm.earth_pressure * G;
+  auto initialise = [this] {
+    depth.resize(mesh.n_cells());
+    discharge.assign(mesh.n_cells(), 0.0);
+    for (int k = 0; k < mesh.n_cells(); ++k)
+    {
+      const double a = mesh.centres()[k] - 0.5 * mesh.widths()[k];
+      depth[k] = prm.initial_depth(a, a + mesh.widths()[k]);
+      if (!(depth[k] >= 0) || !std::isfinite(depth[k]))
+        throw InputError("column: the initial depth must be finite and non-negative");
+    }
+  };
+  initialise();
+  resize_work();
+  if (sch.adaptive)
+    for (int level = 0; level < sch.max_refinement; ++level)
+    {
+      adapt();
+      initialise();  // exact cell averages of the released column on the refined mesh
+    }
+  resize_work();
+}
+
+void Solver::resize_work()
+{
+  const std::size_t n = mesh.n_cells();
+  for (auto* v : {&h1, &q1, &h2, &q2, &u_c, &slope_h, &slope_u})
+    v->assign(n, 0.0);
+  face_mass.assign(n + 1, 0.0);
+  face_mom.assign(n + 1, 0.0);
+  stuck.assign(n, 0);
+}
+
+double Solver::mass() const
+{
+  double m = 0;
+  for (int k = 0; k < mesh.n_cells(); ++k)
+    m += depth[k] * mesh.widths()[k];
+  return m;
+}
+
+double Solver::max_velocity(double min_depth) const
+{
+  double u = 0;
+  for (int k = 0; k < mesh.n_cells(); ++k)
+    if (depth[k] > min_depth && depth[k] > sch.dry_depth)
+      u = std::max(u, std::abs(discharge[k] / depth[k]));
+  return u;
+}
+
+double Solver::cfl_step() const
+{
+  // Signal speed per cell: |u| + 2c bounds every HLL speed of the faces around it (the dry-front
+  // speed u + 2c included), so the step holds for wet/dry faces too.
+  const int n = mesh.n_cells();
+  double rate = 0;  // max speed / dx
+  for (int k = 0; k < n; ++k)
+  {
+    const double h = depth[k];
+    if (h <= 0)
+      continue;
+    const double u = h > sch.dry_depth ? std::abs(discharge[k] / h) : 0.0;
+    rate = std::max(rate, (u + 2 * std::sqrt(kG * h)) / mesh.widths()[k]);
+  }
+  return rate > 0 ? sch.cfl / rate : sch.max_dt;
+}
+
+double Solver::euler_stage(const std::vector<double>& h, const std::vector<double>& q, double dt,
+                           std::vector<double>& h_out, std::vector<double>& q_out, double& mass_lost)
+{
+  const int n = mesh.n_cells();
+  const std::vector<double>& dx = mesh.widths();
+  const std::vector<double>& xc = mesh.centres();
+  const double dry = sch.dry_depth;
+  const double wall_l = prm.left == Boundary::wall ? -1.0 : 1.0;
+  const double wall_r = prm.right == Boundary::wall ? -1.0 : 1.0;
+  for (int k = 0; k < n; ++k)
+    u_c[k] = h[k] > dry ? q[k] / h[k] : 0.0;
+
+  // Limited slopes; ghost cells mirror the boundary cells (wall: u reversed).
+  if (sch.reconstruction == Reconstruction::muscl && n > 1)
+    for (int k = 0; k < n; ++k)
+    {
+      const double hl = k > 0 ? h[k - 1] : h[0], hr = k < n - 1 ? h[k + 1] : h[n - 1];
+      const double ul = k > 0 ? u_c[k - 1] : wall_l * u_c[0];
+      const double ur = k < n - 1 ? u_c[k + 1] : wall_r * u_c[n - 1];
+      const double dl = k > 0 ? xc[k] - xc[k - 1] : dx[0];
+      const double dr = k < n - 1 ? xc[k + 1] - xc[k] : dx[n - 1];
+      slope_h[k] = minmod((h[k] - hl) / dl, (hr - h[k]) / dr);
+      slope_u[k] = minmod((u_c[k] - ul) / dl, (ur - u_c[k]) / dr);
+    }
+
+  double cfl_used = 0;
+  for (int f = 0; f <= n; ++f)
+  {
+    double hL = 0, uL = 0, hR = 0, uR = 0;
+    if (f > 0)
+    {
+      hL = h[f - 1] + 0.5 * dx[f - 1] * slope_h[f - 1];
+      uL = u_c[f - 1] + 0.5 * dx[f - 1] * slope_u[f - 1];
+    }
+    if (f < n)
+    {
+      hR = h[f] - 0.5 * dx[f] * slope_h[f];
+      uR = u_c[f] - 0.5 * dx[f] * slope_u[f];
+    }
+    if (f == 0)
+    {
+      hL = hR;
+      uL = wall_l * uR;
+    }
+    if (f == n)
+    {
+      hR = hL;
+      uR = wall_r * uL;
+    }
+    if (hL <= dry)
+      uL = 0;
+    if (hR <= dry)
+      uR = 0;
+    const Flux F = hll_flux(hL, uL, hR, uR, kG);
+    face_mass[f] = F.mass;
+    face_mom[f] = F.momentum;
+    const double width = f == 0 ? dx[0] : f == n ? dx[n - 1] : std::min(dx[f - 1], dx[f]);
+    cfl_used = std::max(cfl_used, dt * F.max_speed / width);
+  }
+  if (prm.left == Boundary::wall)
+    face_mass[0] = 0;
+  if (prm.right == Boundary::wall)
+    face_mass[n] = 0;
+
+  // Explicit momentum update with gravity along the bed; which cells friction holds at rest.
+  const double mu_s = prm.friction.static_mu();
+  for (int k = 0; k < n; ++k)
+  {
+    q_out[k] = q[k] - dt / dx[k] * (face_mom[k + 1] - face_mom[k]) + dt * g_sin * h[k];
+    stuck[k] = h[k] <= dry || (q[k] == 0 && std::abs(q_out[k]) <= dt * G * mu_s * h[k]);
+  }
+  // No mass crosses a face between material at rest that stays at rest (no diffusive creep).
+  for (int f = 1; f < n; ++f)
+    if (stuck[f - 1] && stuck[f] && q[f - 1] == 0 && q[f] == 0)
+      face_mass[f] = 0;
+  if (prm.left == Boundary::outflow && stuck[0] && q[0] == 0)
+    face_mass[0] = 0;
+  if (prm.right == Boundary::outflow && stuck[n - 1] && q[n - 1] == 0)
+    face_mass[n] = 0;
+  mass_lost = dt * (face_mass[n] - face_mass[0]);
+
+  for (int k = 0; k < n; ++k)
+  {
+    double hn = h[k] - dt / dx[k] * (face_mass[k + 1] - face_mass[k]);
+    if (hn < 0)
+    {
+      if (hn < -roundoff * std::max(h[k], dry))
+        return -1;  // the caller retries with a smaller step
+      hn = 0;
+    }
+    h_out[k] = hn;
+    if (hn <= dry)
+      q_out[k] = 0;
+    else if (prm.friction.mode != Friction::none)
+      q_out[k] = hn * friction_update(q_out[k], hn, dt, G, prm.friction);
+  }
+  return cfl_used;
+}
+
+double Solver::step(double t_stop)
+{
+  double dt = std::min({cfl_step(), sch.max_dt, t_stop - t});
+  constexpr int max_retries = 20;
+  for (int attempt = 0; attempt <= max_retries; ++attempt)
+  {
+    double m1 = 0, m2 = 0;
+    const double c1 = euler_stage(depth, discharge, dt, h1, q1, m1);
+    const double c2 = c1 < 0 || c1 > positivity_cfl * (1 + roundoff)
+                          ? -1.0
+                          : euler_stage(h1, q1, dt, h2, q2, m2);
+    if (c2 < 0 || c2 > positivity_cfl * (1 + roundoff))
+    {
+      dt *= 0.5;  // a stage broke the positivity limit (reconstructed speeds, or stage 2 faster)
+      continue;
+    }
+    const int n = mesh.n_cells();
+    for (int k = 0; k < n; ++k)
+    {
+      // Heun / SSP-RK2: the average of the start and the second stage.
+      depth[k] = 0.5 * (depth[k] + h2[k]);
+      // A cell that friction holds at rest in the last stage is at rest at the end of the step
+      // (else the average would only halve its momentum each step and never stop it).
+      discharge[k] = depth[k] > sch.dry_depth && q2[k] != 0 ? 0.5 * (discharge[k] + q2[k]) : 0.0;
+      if (!std::isfinite(depth[k]) || !std::isfinite(discharge[k]))
+      {
+        std::ostringstream s;
+        s << "depth-averaged solver: non-finite state at t = " << t << " s, x = " << x()[k]
+          << " m (h = " << depth[k] << ", q = " << discharge[k] << ")";
+        throw std::runtime_error(s.str());
+      }
+    }
+    outflow_mass += 0.5 * (m1 + m2);
+    t = dt >= t_stop - t ? t_stop : t + dt;
+    ++steps;
+    if (sch.adaptive && steps % sch.adapt_interval == 0)
+      adapt();
+    return dt;
+  }
+  std::ostringstream s;
+  s << "depth-averaged solver: no positive step found at t = " << t << " s (dt = " << dt << " s)";
+  throw std::runtime_error(s.str());
+}
+
+void Solver::advance_to(double t_end)
+{
+  while (t < t_end)
+    step(t_end);
+}
+
+void Solver::adapt()
+{
+  // Refine where the depth jumps by more than refine_fraction of its maximum and at wet/dry
+  // transitions, plus a buffer of `buffer` cells so that the front stays in fine cells between
+  // adaptations; coarsen elsewhere.
+  constexpr int buffer = 4;
+  const int n = mesh.n_cells();
+  double h_max = 0;
+  for (const double v : depth)
+    h_max = std::max(h_max, v);
+  const double jump_limit = sch.refine_fraction * h_max;
+  std::vector<int> mark(n, 0), flags(n, -1);
+  for (int k = 0; k + 1 < n; ++k)
+  {
+    const bool wet_a = depth[k] > sch.dry_depth, wet_b = depth[k + 1] > sch.dry_depth;
+    if (wet_a != wet_b || std::abs(depth[k + 1] - depth[k]) > jump_limit)
+      mark[k] = mark[k + 1] = 1;
+  }
+  for (int k = 0; k < n; ++k)
+    if (mark[k])
+      for (int j = std::max(0, k - buffer); j <= std::min(n - 1, k + buffer); ++j)
+        flags[j] = 1;
+  mesh.adapt(flags, {&depth, &discharge}, sch.max_refinement);
+  for (int k = 0; k < mesh.n_cells(); ++k)
+    if (depth[k] <= sch.dry_depth)
+      discharge[k] = 0;
+  resize_work();
+}
+
+SurfaceProfile Solver::profile() const
+{
+  SurfaceProfile p;
+  p.time = t;
+  p.x = mesh.centres();
+  p.h = depth;
+  return p;
+}
+
+std::string Solver::vtu() const
+{
+  const int n = mesh.n_cells();
+  std::vector<double> u(n), mu(n), Ic(n), Iv(n), lev(n);
+  for (int k = 0; k < n; ++k)
+  {
+    u[k] = depth[k] > sch.dry_depth ? discharge[k] / depth[k] : 0.0;
+    const BasalState b = depth[k] > sch.dry_depth ? basal_state(depth[k], u[k], G, prm.friction)
+                                                  : BasalState{};
+    mu[k] = b.mu;
+    Ic[k] = b.Ic;
+    Iv[k] = b.Iv;
+    lev[k] = mesh.levels()[k];
+  }
+  return mesh.vtu({{"h", &depth}, {"u", &u}, {"q", &discharge}, {"mu_eff", &mu}, {"I_c", &Ic},
+                   {"I_v", &Iv}, {"level", &lev}},
+                  t);
+}
+
+}  // namespace viscol::depth_averaged

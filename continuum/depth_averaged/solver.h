@@ -1,0 +1,109 @@
+#pragma once
+// Depth-averaged granular flow along a 1-D channel: finite volumes on the active cells of a deal.II
+// Triangulation<1> (Mesh1D), MUSCL/minmod reconstruction of (h, u), HLL fluxes, SSP-RK2 (Heun) in
+// time with a CFL step, and an implicit, non-reversing basal friction that stops a flow exactly.
+// See docs/depth_averaged.md for the equations, the scheme and its measured accuracy and cost.
+
+#include "continuum/depth_averaged/kernels.h"
+#include "continuum/depth_averaged/mesh.h"
+#include "coupling/collapse/metrics.h"
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace viscol::depth_averaged
+{
+enum class Boundary
+{
+  wall,    // reflective: no mass or momentum crosses
+  outflow  // transmissive (zero gradient); mass leaving is counted in mass_out()
+};
+
+enum class Reconstruction
+{
+  first_order,  // piecewise constant (Godunov-type HLL)
+  muscl         // piecewise linear (h, u) limited by minmod
+};
+
+/// The physical problem: channel, bed, gravity, friction and the initial depth (at rest).
+struct ShallowProblem
+{
+  double x_min = 0, x_max = 1;  // m
+  int n_cells = 200;            // cells of the initial (coarsest) mesh
+  std::string mesh_file;        // a 1-D mesh instead of the uniform one (empty: uniform)
+  double gravity = 9.81;        // m/s^2
+  double slope_rad = 0;         // bed inclination, positive downhill in +x
+  double earth_pressure = 1;    // k in the pressure k g cos(theta) h^2 / 2
+  Boundary left = Boundary::wall, right = Boundary::wall;
+  FrictionModel friction;
+  /// Mean initial depth over the cell [a, b] (m). The material starts at rest.
+  std::function<double(double a, double b)> initial_depth;
+
+  /// Throws InputError for an impossible setting.
+  void validate() const;
+};
+
+struct SchemeSettings
+{
+  Reconstruction reconstruction = Reconstruction::muscl;
+  double cfl = 0.45;       // Courant number per stage; 0.5 is the positivity limit
+  double max_dt = 1.0;     // s, upper bound on the step (the CFL step wins when smaller)
+  double dry_depth = 1e-10;  // m: below it a cell holds no momentum (u = 0)
+  bool adaptive = false;   // refine near fronts and steep gradients, coarsen elsewhere
+  int max_refinement = 2;  // levels above the initial mesh
+  int adapt_interval = 5;  // steps between adaptations
+  double refine_fraction = 0.05;  // refine where |jump of h| > this fraction of max h
+
+  void validate() const;
+};
+
+class Solver
+{
+public:
+  Solver(const ShallowProblem& problem, const SchemeSettings& scheme);
+
+  /// One SSP-RK2 step with dt = min(max_dt, CFL step, t_stop - t); returns dt.
+  double step(double t_stop = 1e300);
+  /// Steps until time() == t (exactly).
+  void advance_to(double t);
+
+  double time() const { return t; }
+  long n_steps() const { return steps; }
+  int n_cells() const { return mesh.n_cells(); }
+  const std::vector<double>& x() const { return mesh.centres(); }
+  const std::vector<double>& dx() const { return mesh.widths(); }
+  const std::vector<double>& h() const { return depth; }
+  const std::vector<double>& q() const { return discharge; }
+  /// Volume per unit width in the channel, sum h dx (m^2), and what left through outflow ends.
+  double mass() const;
+  double mass_out() const { return outflow_mass; }
+  /// Largest |u| over cells deeper than `min_depth`.
+  double max_velocity(double min_depth) const;
+  /// h(x) at the cell centres now.
+  SurfaceProfile profile() const;
+  /// VTU of h, u, q, mu_eff, I_c, I_v, refinement level.
+  std::string vtu() const;
+
+private:
+  ShallowProblem prm;
+  SchemeSettings sch;
+  Mesh1D mesh;
+  std::vector<double> depth, discharge;
+  double t = 0, outflow_mass = 0, G = 0, g_sin = 0, kG = 0;
+  long steps = 0;
+  // work arrays (sized once per mesh change; no allocation in the step loop)
+  std::vector<double> h1, q1, h2, q2, face_mass, face_mom, u_c, slope_h, slope_u;
+  std::vector<char> stuck;
+
+  void resize_work();
+  /// Forward Euler stage from (h, q) to (h_out, q_out); returns the largest CFL number it used
+  /// (dt * speed / dx); negative when a depth turned negative (the caller retries).
+  double euler_stage(const std::vector<double>& h, const std::vector<double>& q, double dt,
+                     std::vector<double>& h_out, std::vector<double>& q_out, double& mass_lost);
+  double cfl_step() const;
+  void adapt();
+};
+
+}  // namespace viscol::depth_averaged
