@@ -1,7 +1,38 @@
+// viscol collapse --model depth-averaged: the fast continuum tier (continuum/depth_averaged).
 #include "apps/commands/collapse_models.h"
+#include "continuum/depth_averaged/collapse.h"
+#include "coupling/common/summary.h"
+#include "coupling/rheology/rheology_json.h"
+
+#include <iostream>
 
 namespace viscol::app
 {
-void declare_collapse_depth_averaged(Parameters&) {}
-void run_collapse_depth_averaged(RunContext&) { not_built_yet("the depth_averaged collapse", "issue #6"); }
+void declare_collapse_depth_averaged(Parameters& prm) { depth_averaged::DepthAveragedSettings::declare(prm); }
+
+void run_collapse_depth_averaged(RunContext& ctx)
+{
+  const Parameters& prm = ctx.prm;
+  const Material material = Material::parse(prm);
+  const ColumnGeometry column = ColumnGeometry::parse(prm);
+  const MetricsSettings metrics = MetricsSettings::parse(prm, material.d_mean());
+  const auto settings = depth_averaged::DepthAveragedSettings::parse(prm);
+  const std::string rheology_file = prm.get("collapse/rheology");
+  const rheology::RheologyRecord record =
+      rheology_file.empty() ? rheology::RheologyRecord{} : rheology::read_rheology_file(rheology_file);
+  ctx.out.write("rheology.json", rheology::to_json(record).dump(2) + "\n");  // the law used
+
+  const auto run = depth_averaged::run_collapse(settings, column, material, record.law, metrics, &ctx.out);
+  Json results = run.to_json(settings, record.law);
+  if (settings.benchmark)
+    results["benchmark"] = depth_averaged::benchmark_collapse(
+        settings, column, material, record.law, metrics, ctx.out,
+        {25, 50, 100, 200, 400, 800, 1600, 3200});
+  write_summary(ctx.out, "collapse", prm, results);
+  std::cout << "depth-averaged collapse: runout " << run.metrics.runout << " m ((L-L0)/L0 = "
+            << run.metrics.relative_runout << "), H_inf " << run.metrics.final_height
+            << " m, repose " << run.metrics.repose_angle_deg << " deg, "
+            << (run.stopped ? "stopped" : "end-time cap") << " at " << run.stop_time << " s, "
+            << run.wall_time << " s wall -> " << ctx.out.directory() << "/summary.json\n";
+}
 }  // namespace viscol::app

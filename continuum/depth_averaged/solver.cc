@@ -2,6 +2,7 @@
 
 #include "coupling/common/parameters.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -110,17 +111,25 @@ double Solver::max_velocity(double min_depth) const
 
 double Solver::cfl_step() const
 {
-  // Signal speed per cell: |u| + 2c bounds every HLL speed of the faces around it (the dry-front
-  // speed u + 2c included), so the step holds for wet/dry faces too.
+  // HLL signal speeds of the first-order face states: max(|u| + c) between wet cells, |u| + 2c
+  // towards a dry neighbour (the dry-front speed). The stages check the speeds of the
+  // reconstructed states and halve the step if the positivity limit is exceeded.
   const int n = mesh.n_cells();
-  double rate = 0;  // max speed / dx
-  for (int k = 0; k < n; ++k)
-  {
+  const std::vector<double>& dx = mesh.widths();
+  auto speed = [this](int k, bool dry_next) {
     const double h = depth[k];
     if (h <= 0)
-      continue;
+      return 0.0;
     const double u = h > sch.dry_depth ? std::abs(discharge[k] / h) : 0.0;
-    rate = std::max(rate, (u + 2 * std::sqrt(kG * h)) / mesh.widths()[k]);
+    return u + (dry_next ? 2.0 : 1.0) * std::sqrt(kG * h);
+  };
+  double rate = 0;  // max speed / width
+  for (int f = 0; f <= n; ++f)
+  {
+    const int L = f > 0 ? f - 1 : 0, R = f < n ? f : n - 1;
+    const bool dryL = depth[L] <= 0, dryR = depth[R] <= 0;
+    const double s = std::max(speed(L, dryR), speed(R, dryL));
+    rate = std::max(rate, s / std::min(dx[L], dx[R]));
   }
   return rate > 0 ? sch.cfl / rate : sch.max_dt;
 }
@@ -305,10 +314,28 @@ void Solver::adapt()
 
 SurfaceProfile Solver::profile() const
 {
+  // Samples at the centres of the finest cells (a coarser cell repeats its average over its
+  // finest sub-cells) plus both channel ends: then the trapezoid rule of the metrics integrates
+  // the piecewise-constant cell averages exactly, sum h dx, on any adapted mesh.
   SurfaceProfile p;
   p.time = t;
-  p.x = mesh.centres();
-  p.h = depth;
+  const int n = mesh.n_cells();
+  const std::vector<double>& dx = mesh.widths();
+  const double finest = *std::min_element(dx.begin(), dx.end());
+  p.x.push_back(mesh.x_min());
+  p.h.push_back(depth.front());
+  for (int k = 0; k < n; ++k)
+  {
+    const int m = std::max(1, static_cast<int>(std::lround(dx[k] / finest)));
+    const double a = mesh.centres()[k] - 0.5 * dx[k], w = dx[k] / m;
+    for (int j = 0; j < m; ++j)
+    {
+      p.x.push_back(a + (j + 0.5) * w);
+      p.h.push_back(depth[k]);
+    }
+  }
+  p.x.push_back(mesh.x_max());
+  p.h.push_back(depth.back());
   return p;
 }
 

@@ -81,7 +81,7 @@ public:
   double mass_out() const { return outflow_mass; }
   /// Largest |u| over cells deeper than `min_depth`.
   double max_velocity(double min_depth) const;
-  /// h(x) at the cell centres now.
+  /// h(x) now: the finest cells' centres and both channel ends (its trapezoid integral is sum h dx).
   SurfaceProfile profile() const;
   /// VTU of h, u, q, mu_eff, I_c, I_v, refinement level.
   std::string vtu() const;

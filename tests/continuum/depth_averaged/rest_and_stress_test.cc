@@ -178,9 +178,13 @@ TEST(Stress, ThinFilmsAndDryRegionsOnSlopes)
     std::cout << "20-deg slope, friction " << friction_deg << " deg: max |u| " << s.max_velocity(0)
               << " m/s at t = " << s.time() << " s, " << s.n_steps() << " steps\n";
     if (friction_deg == 25.0)
+    {
       EXPECT_EQ(s.max_velocity(0), 0.0);
+    }
     if (friction_deg == 15.0)
+    {
       EXPECT_GT(s.mass_out(), 0.5 * m0);
+    }
   }
   ShallowProblem p;
   p.initial_depth = [](double, double) { return -1.0; };

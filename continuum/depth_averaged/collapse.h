@@ -1,0 +1,71 @@
+#pragma once
+// The depth-averaged column collapse: parameters (section `depth_averaged`), the run from the
+// released column to the deposit at rest, its metrics, VTU/PVD fields, and a resolution benchmark.
+
+#include "continuum/depth_averaged/solver.h"
+#include "coupling/collapse/column.h"
+#include "coupling/collapse/metrics.h"
+#include "coupling/common/material.h"
+#include "coupling/common/output.h"
+#include "coupling/common/parameters.h"
+#include "coupling/rheology/rheology_law.h"
+
+#include <nlohmann/json.hpp>
+
+namespace viscol::depth_averaged
+{
+struct DepthAveragedSettings
+{
+  int n_cells = 200;
+  std::string mesh_file;
+  SchemeSettings scheme;
+  Friction friction = Friction::full;
+  double earth_pressure = 1;
+  double gravity = 9.81;
+  Boundary right = Boundary::wall;
+  double end_time = 5;           // s, cap
+  double stop_velocity = 1e-3;   // m/s
+  double stop_duration = 0.1;    // s
+  double output_interval = 0.01; // s, profiles for x_f(t)
+  bool vtu = true;
+  double vtu_interval = 0.05;    // s
+  bool benchmark = false;
+
+  static void declare(Parameters& prm, const std::string& section = "depth_averaged");
+  static DepthAveragedSettings parse(const Parameters& prm, const std::string& section = "depth_averaged");
+};
+
+struct CollapseRun
+{
+  CollapseMetrics metrics;
+  std::vector<SurfaceProfile> history;
+  int n_cells = 0;        // at the end (adaptive meshes change)
+  long n_steps = 0;
+  double stop_time = 0;   // s, when the run ended
+  bool stopped = false;   // true: the flow stopped; false: the end-time cap ended it
+  double mass_error = 0;  // relative, |V_end + V_out - V_0| / V_0 of the cell averages
+  bool reached_channel_end = false;
+  double wall_time = 0;   // s
+
+  /// results block of summary.json: {"model", "metrics", "solver"}.
+  nlohmann::ordered_json to_json(const DepthAveragedSettings& s, const rheology::RheologyLaw& law) const;
+};
+
+/// The problem of a released column of `column` made of `material` with the friction of `law`.
+ShallowProblem collapse_problem(const DepthAveragedSettings& s, const ColumnGeometry& column,
+                                const Material& material, const rheology::RheologyLaw& law);
+
+/// Runs the collapse until it stops (max |u| < stop_velocity for stop_duration) or end_time.
+/// Writes VTU/PVD into `out` when it is not null and s.vtu is set.
+CollapseRun run_collapse(const DepthAveragedSettings& s, const ColumnGeometry& column,
+                         const Material& material, const rheology::RheologyLaw& law,
+                         const MetricsSettings& metrics, RunOutput* out);
+
+/// Run time against runout and profile error over uniform resolutions (errors against the
+/// finest); writes benchmark.csv and returns the table with the cheapest resolution within 1 %.
+nlohmann::ordered_json benchmark_collapse(const DepthAveragedSettings& s, const ColumnGeometry& column,
+                                          const Material& material, const rheology::RheologyLaw& law,
+                                          const MetricsSettings& metrics, RunOutput& out,
+                                          const std::vector<int>& resolutions);
+
+}  // namespace viscol::depth_averaged
