@@ -7,3 +7,9 @@ target_include_directories(viscol_coupling PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BI
 target_link_libraries(viscol_coupling PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_link_libraries(viscol_coupling PRIVATE viscol_dealii)
 viscol_target_defaults(viscol_coupling)
+# calibration/plots.cc runs scripts/plots/calibration_plots.py: from the source tree, or installed.
+include(GNUInstallDirs)
+target_compile_definitions(viscol_coupling PRIVATE VISCOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  VISCOL_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/viscol")
+install(FILES ${CMAKE_SOURCE_DIR}/scripts/plots/calibration_plots.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/viscol/scripts/plots)
