@@ -137,7 +137,73 @@ const char* status_name(FitStatus s)
   return "?";
 }
 
+namespace
+{
+// One weighted fit with the given weights (1 / se per point).
+FitResult fit_weighted(LawId id, const FitData& data, const FitOptions& options,
+                       const std::vector<double>& sqrt_w, bool weighted);
+
+// Effective standard errors sqrt(se_y^2 + sum_j (df/dx_j se_xj)^2) at parameters p.
+std::vector<double> effective_se(LawId id, const FitData& data, const ParameterVector& p)
+{
+  std::vector<double> se(data.y.size());
+  for (std::size_t i = 0; i < se.size(); ++i)
+  {
+    const LawValue v = evaluate(id, p, data.x[i]);
+    const LawInputs& e = data.x_se[i];
+    double var = data.y_se[i] * data.y_se[i];
+    for (const auto& [d, s] : {std::pair{v.d_dIc, e.Ic}, std::pair{v.d_dIv, e.Iv}, std::pair{v.d_dphi, e.phi}})
+      if (std::isfinite(d) && std::isfinite(s) && s > 0)
+        var += d * d * s * s;
+    se[i] = std::sqrt(var);
+  }
+  return se;
+}
+}  // namespace
+
 FitResult fit_law(LawId id, const FitData& data, const FitOptions& options)
+{
+  const std::size_t n = data.y.size();
+  const bool weighted = options.use_weights && !data.y_se.empty() && data.y_se.size() == n &&
+                        std::all_of(data.y_se.begin(), data.y_se.end(),
+                                    [](double s) { return std::isfinite(s) && s > 0; });
+  std::vector<double> sqrt_w(n, 1.0);
+  if (weighted)
+    for (std::size_t i = 0; i < n; ++i)
+      sqrt_w[i] = 1.0 / data.y_se[i];
+  FitResult res = fit_weighted(id, data, options, sqrt_w, weighted);
+  if (options.use_weights && !data.y_se.empty() && !weighted)
+    res.warnings.push_back("unweighted: some points have no standard error");
+  if (!weighted || data.x_se.size() != n || !res.ok())
+    return res;
+  // Effective variance: reweight at the fitted parameters until they settle.
+  constexpr int max_passes = 5;
+  constexpr double settle = 1e-6;  // relative change of every parameter
+  FitOptions next = options;
+  for (int pass = 1; pass <= max_passes; ++pass)
+  {
+    const std::vector<double> se = effective_se(id, data, res.p);
+    for (std::size_t i = 0; i < n; ++i)
+      sqrt_w[i] = 1.0 / se[i];
+    next.initial = res.p;
+    FitResult again = fit_weighted(id, data, next, sqrt_w, true);
+    again.n_reweightings = pass;
+    if (!again.ok())
+      return again;
+    double change = 0;
+    for (std::size_t k = 0; k < law_info(id).n_parameters; ++k)
+      change = std::max(change, std::abs(again.p[k] - res.p[k]) / std::max(std::abs(res.p[k]), 1e-300));
+    res = std::move(again);
+    if (change < settle)
+      break;
+  }
+  return res;
+}
+
+namespace
+{
+FitResult fit_weighted(LawId id, const FitData& data, const FitOptions& options,
+                       const std::vector<double>& sqrt_w, bool weighted)
 {
   const LawInfo& info = law_info(id);
   FitResult res;
@@ -158,7 +224,8 @@ FitResult fit_law(LawId id, const FitData& data, const FitOptions& options)
   res.n_free = k;
 
   // ---- the data must be able to constrain k parameters -----------------------------------
-  if (data.x.size() != n || (!data.y_se.empty() && data.y_se.size() != n))
+  if (data.x.size() != n || (!data.y_se.empty() && data.y_se.size() != n) ||
+      (!data.x_se.empty() && data.x_se.size() != n))
   {
     res.message = "inputs, values and standard errors differ in length";
     return res;
@@ -178,15 +245,7 @@ FitResult fit_law(LawId id, const FitData& data, const FitOptions& options)
       return res;
     }
 
-  res.weighted = options.use_weights && !data.y_se.empty() &&
-                 std::all_of(data.y_se.begin(), data.y_se.end(),
-                             [](double s) { return std::isfinite(s) && s > 0; });
-  std::vector<double> sqrt_w(n, 1.0);
-  if (res.weighted)
-    for (std::size_t i = 0; i < n; ++i)
-      sqrt_w[i] = 1.0 / data.y_se[i];
-  else if (options.use_weights && !data.y_se.empty())
-    res.warnings.push_back("unweighted: some points have no standard error");
+  res.weighted = weighted;
 
   // ---- Levenberg-Marquardt in q ------------------------------------------------------------
   Eigen::VectorXd q(k);
@@ -291,6 +350,8 @@ FitResult fit_law(LawId id, const FitData& data, const FitOptions& options)
   return res;
 }
 
+}  // namespace
+
 nlohmann::ordered_json to_json(const FitResult& r, bool with_residuals)
 {
   const LawInfo& info = law_info(r.law);
@@ -318,6 +379,7 @@ nlohmann::ordered_json to_json(const FitResult& r, bool with_residuals)
   j["n_points"] = r.n_points;
   j["n_free"] = r.n_free;
   j["weighted"] = r.weighted;
+  j["effective_variance_passes"] = r.n_reweightings;
   j["rmse"] = r.rmse;
   j["r2"] = r.r2;
   j["reduced_chi2"] = r.reduced_chi2;

@@ -20,6 +20,10 @@ struct FitData
   std::vector<LawInputs> x;
   std::vector<double> y;
   std::vector<double> y_se;  // empty, or one per point; used as weights 1/se^2 when all > 0
+  /// Optional standard errors of the inputs (empty, or one per point; 0 = exact). When given,
+  /// the weights use the effective variance se_y^2 + sum_j (df/dx_j se_xj)^2, re-evaluated at
+  /// the fitted parameters and refitted until the parameters settle (Orear 1982).
+  std::vector<LawInputs> x_se;
 };
 
 struct FitOptions
@@ -62,6 +66,7 @@ struct FitResult
   std::size_t n_points = 0, n_free = 0;
   int n_evaluations = 0;
   bool weighted = false;
+  int n_reweightings = 0;               // effective-variance passes (0: inputs taken as exact)
   double condition_number = 0;          // of the column-scaled weighted Jacobian
   DataRange range;
   Eigen::MatrixXd covariance;           // of the free parameters, in registry order

@@ -71,6 +71,8 @@ Selection select(LawId id, const std::vector<CalibrationPoint>& points, const Fi
     s.data.x.push_back(x);
     s.data.y.push_back(y);
     s.data.y_se.push_back(se);
+    auto se_or_0 = [](const Measured& m) { return std::isfinite(m.se) && m.se > 0 ? m.se : 0.0; };
+    s.data.x_se.push_back({se_or_0(p.I_c), se_or_0(p.I_v), needs_phi ? se_or_0(p.phi_s) : 0.0});
     s.rows.push_back(row);
   }
   return s;
@@ -207,7 +209,7 @@ FitReport fit_all(const std::vector<CalibrationPoint>& points, const FitAllOptio
   j["kind"] = "viscol calibration report";
   j["data_range"] = range_json(points);
   j["selection"] = {{"dry_I_v_max", o.dry_Iv_max}, {"viscous_I_c_max", o.viscous_Ic_max},
-                    {"weighted", o.use_weights}};
+                    {"weighted", o.use_weights}, {"input_errors", o.input_errors}};
 
   // phi laws first: their phi_m is held by the mu laws that contain phi_m.
   const LawId order_first[] = {LawId::jop_phi, LawId::boyer_phi, LawId::eq3_2_phi};
@@ -248,7 +250,10 @@ FitReport fit_all(const std::vector<CalibrationPoint>& points, const FitAllOptio
       }
     // A free phi_m starts above every point: no point is excluded for phi_s >= phi_m.
     const Selection s = select(id, points, o, phi_m_from == "fitted" ? HUGE_VAL : phi_m);
-    FitResult r = fit_law(id, s.data, fo);
+    FitData data = s.data;
+    if (!o.input_errors)
+      data.x_se.clear();
+    FitResult r = fit_law(id, data, fo);
     nlohmann::ordered_json lj = to_json(r, o.with_residuals);
     lj["regime"] = info.regime == Regime::dry ? "dry" : info.regime == Regime::viscous ? "viscous" : "all";
     if (!phi_m_from.empty())

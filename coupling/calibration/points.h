@@ -58,6 +58,7 @@ struct FitAllOptions
   double dry_Iv_max = 1e-3;      // Jop row fitted to points with I_v <= this (paper Fig. 6a)
   double viscous_Ic_max = 0.01;  // Boyer row fitted to points with I_c <= this (paper Fig. 4c,d)
   bool use_weights = true;       // weights 1/se^2 where every point of a fit has a se
+  bool input_errors = true;      // effective variance from the se of I_c, I_v (and phi_s)
   bool with_residuals = true;
   /// Fit phi_m of the Eq. 3.5 laws instead of holding Eq. 3.2's (it starts above the largest
   /// phi_s of the data, and a step that crosses a data point is rejected by the minimiser).

@@ -157,3 +157,43 @@ TEST(CalibrationFit, JsonListsParametersWithErrorsAndRange)
   EXPECT_NEAR(j["validity"]["I_c_max"].get<double>(), 0.5, 1e-12);
   EXPECT_EQ(j["residuals"].size(), r.n_points);
 }
+
+// Noisy inputs: f_v(phi) = k_v (phi_m - phi)^(-n_v) with 0.1 % noise on phi_s, whose errors are
+// amplified by the divergence at phi_m. With the inputs' standard errors in the weights
+// (effective variance) the standard errors cover the truth; treating phi_s as exact they do not.
+TEST(CalibrationFit, EffectiveVarianceAccountsForNoisyInputs)
+{
+  constexpr int n_rep = 60;
+  constexpr double phi_noise = 0.001;
+  const LawId id = LawId::eq3_5_fv;
+  const ParameterVector t = truth(id);
+  int covered_eiv = 0, covered_exact = 0;
+  double z2_eiv = 0, z2_exact = 0;
+  for (int rep = 0; rep < n_rep; ++rep)
+  {
+    Synthetic d = synthetic(id, t, noise, 500 + rep);
+    std::mt19937 rng(900 + rep);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    FitData data{d.x, d.y, d.se, {}};
+    for (LawInputs& x : data.x)
+    {
+      const double e = phi_noise * x.phi;
+      x.phi += e * normal(rng);
+      data.x_se.push_back({0.0, 0.0, e});
+    }
+    const FitResult eiv = fit_law(id, data);
+    data.x_se.clear();
+    const FitResult exact = fit_law(id, data);
+    ASSERT_TRUE(eiv.ok() && exact.ok()) << eiv.message << " / " << exact.message;
+    EXPECT_GE(eiv.n_reweightings, 1);
+    const double ze = (eiv.p[1] - t[1]) / eiv.se[1], zx = (exact.p[1] - t[1]) / exact.se[1];
+    covered_eiv += std::abs(ze) < 2, covered_exact += std::abs(zx) < 2;
+    z2_eiv += ze * ze, z2_exact += zx * zx;
+  }
+  std::printf("noisy phi_s: n_v coverage(2se) %d%% with effective variance (rms z %.2f), %d%% "
+              "taking phi_s exact (rms z %.2f)\n", covered_eiv * 100 / n_rep, std::sqrt(z2_eiv / n_rep),
+              covered_exact * 100 / n_rep, std::sqrt(z2_exact / n_rep));
+  EXPECT_GE(covered_eiv, 0.85 * n_rep);
+  EXPECT_LT(std::sqrt(z2_eiv / n_rep), 1.5);
+  EXPECT_GT(std::sqrt(z2_exact / n_rep), std::sqrt(z2_eiv / n_rep));
+}
