@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <Eigen/Dense>
 #include <unsupported/Eigen/NonLinearOptimization>
 
 namespace viscol::calibration
@@ -188,6 +189,7 @@ FitResult fit_law(LawId id, const FitData& data, const FitOptions& options)
     next.initial = res.p;
     FitResult again = fit_weighted(id, data, next, sqrt_w, true);
     again.n_reweightings = pass;
+    again.n_evaluations += res.n_evaluations;
     if (!again.ok())
       return again;
     double change = 0;
@@ -336,12 +338,16 @@ FitResult fit_weighted(LawId id, const FitData& data, const FitOptions& options,
   }
   const Eigen::MatrixXd V = svd.matrixV();
   const Eigen::MatrixXd inv_scaled = V * s.array().square().inverse().matrix().asDiagonal() * V.transpose();
-  res.covariance = res.reduced_chi2 * (scale.cwiseInverse().asDiagonal() * inv_scaled *
-                                       scale.cwiseInverse().asDiagonal());
+  const Eigen::MatrixXd cov = res.reduced_chi2 * (scale.cwiseInverse().asDiagonal() * inv_scaled *
+                                                   scale.cwiseInverse().asDiagonal());
+  res.covariance.resize(k * k);
+  for (std::size_t a = 0; a < k; ++a)
+    for (std::size_t b = 0; b < k; ++b)
+      res.covariance[a * k + b] = cov(a, b);
   for (std::size_t j = 0; j < k; ++j)
   {
     const std::size_t i = map.free[j];
-    res.se[i] = std::sqrt(res.covariance(j, j));
+    res.se[i] = std::sqrt(cov(j, j));
     if (res.se[i] > std::abs(res.p[i]))
       res.warnings.push_back(std::string("poorly constrained: ") + info.parameters[i].name +
                              " (se larger than the value)");

@@ -5,7 +5,6 @@
 // rank test that reports a law the data cannot constrain as "not identifiable" instead of
 // returning numbers.
 
-#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -64,12 +63,16 @@ struct FitResult
   double rmse = 0, r2 = 0;              // unweighted
   double reduced_chi2 = 0;              // s^2 = sum w r^2 / (n - k)
   std::size_t n_points = 0, n_free = 0;
-  int n_evaluations = 0;
+  int n_evaluations = 0;                // residual evaluations, all passes
   bool weighted = false;
   int n_reweightings = 0;               // effective-variance passes (0: inputs taken as exact)
   double condition_number = 0;          // of the column-scaled weighted Jacobian
   DataRange range;
-  Eigen::MatrixXd covariance;           // of the free parameters, in registry order
+  /// Covariance of the free parameters (n_free x n_free, row-major, free parameters in registry
+  /// order). Plain storage: the header stays free of Eigen types, whose alignment depends on
+  /// the compile flags of the including program.
+  std::vector<double> covariance;
+  double cov(std::size_t i, std::size_t j) const { return covariance[i * n_free + j]; }
   bool ok() const { return status == FitStatus::ok; }
 };
 
