@@ -1,9 +1,9 @@
 #include "coupling/calibration/fit.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-#include <Eigen/Dense>
 #include <unsupported/Eigen/NonLinearOptimization>
 
 namespace viscol::calibration
@@ -19,7 +19,7 @@ struct Parametrisation
 {
   LawId law;
   ParameterVector base;
-  std::vector<std::size_t> free;  // registry indices of the free parameters
+  std::vector<std::size_t> free; // registry indices of the free parameters
   std::vector<bool> log_scale;
 
   ParameterVector full(const Eigen::VectorXd& q) const
@@ -75,24 +75,24 @@ const char* lm_status_text(int s)
 {
   switch (s)
   {
-    case Eigen::LevenbergMarquardtSpace::RelativeReductionTooSmall:
-      return "relative reduction of the sum of squares below ftol";
-    case Eigen::LevenbergMarquardtSpace::RelativeErrorTooSmall:
-      return "relative change of the parameters below xtol";
-    case Eigen::LevenbergMarquardtSpace::RelativeErrorAndReductionTooSmall:
-      return "sum of squares and parameters converged";
-    case Eigen::LevenbergMarquardtSpace::CosinusTooSmall:
-      return "residuals orthogonal to the Jacobian (gtol)";
-    case Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation:
-      return "too many function evaluations";
-    case Eigen::LevenbergMarquardtSpace::FtolTooSmall:
-    case Eigen::LevenbergMarquardtSpace::XtolTooSmall:
-    case Eigen::LevenbergMarquardtSpace::GtolTooSmall:
-      return "tolerance too small: no further improvement possible (at machine precision)";
-    case Eigen::LevenbergMarquardtSpace::ImproperInputParameters:
-      return "improper input parameters";
-    default:
-      return "stopped";
+  case Eigen::LevenbergMarquardtSpace::RelativeReductionTooSmall:
+    return "relative reduction of the sum of squares below ftol";
+  case Eigen::LevenbergMarquardtSpace::RelativeErrorTooSmall:
+    return "relative change of the parameters below xtol";
+  case Eigen::LevenbergMarquardtSpace::RelativeErrorAndReductionTooSmall:
+    return "sum of squares and parameters converged";
+  case Eigen::LevenbergMarquardtSpace::CosinusTooSmall:
+    return "residuals orthogonal to the Jacobian (gtol)";
+  case Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation:
+    return "too many function evaluations";
+  case Eigen::LevenbergMarquardtSpace::FtolTooSmall:
+  case Eigen::LevenbergMarquardtSpace::XtolTooSmall:
+  case Eigen::LevenbergMarquardtSpace::GtolTooSmall:
+    return "tolerance too small: no further improvement possible (at machine precision)";
+  case Eigen::LevenbergMarquardtSpace::ImproperInputParameters:
+    return "improper input parameters";
+  default:
+    return "stopped";
   }
 }
 
@@ -112,7 +112,7 @@ DataRange range_of(const FitData& data)
   return r;
 }
 
-}  // namespace
+} // namespace
 
 FitOptions FitOptions::defaults(LawId id)
 {
@@ -128,12 +128,12 @@ const char* status_name(FitStatus s)
 {
   switch (s)
   {
-    case FitStatus::ok:
-      return "ok";
-    case FitStatus::not_identifiable:
-      return "not identifiable";
-    case FitStatus::failed:
-      return "failed";
+  case FitStatus::ok:
+    return "ok";
+  case FitStatus::not_identifiable:
+    return "not identifiable";
+  case FitStatus::failed:
+    return "failed";
   }
   return "?";
 }
@@ -153,14 +153,15 @@ std::vector<double> effective_se(LawId id, const FitData& data, const ParameterV
     const LawValue v = evaluate(id, p, data.x[i]);
     const LawInputs& e = data.x_se[i];
     double var = data.y_se[i] * data.y_se[i];
-    for (const auto& [d, s] : {std::pair{v.d_dIc, e.Ic}, std::pair{v.d_dIv, e.Iv}, std::pair{v.d_dphi, e.phi}})
+    for (const auto& [d, s] :
+         {std::pair{v.d_dIc, e.Ic}, std::pair{v.d_dIv, e.Iv}, std::pair{v.d_dphi, e.phi}})
       if (std::isfinite(d) && std::isfinite(s) && s > 0)
         var += d * d * s * s;
     se[i] = std::sqrt(var);
   }
   return se;
 }
-}  // namespace
+} // namespace
 
 FitResult fit_law(LawId id, const FitData& data, const FitOptions& options)
 {
@@ -179,7 +180,7 @@ FitResult fit_law(LawId id, const FitData& data, const FitOptions& options)
     return res;
   // Effective variance: reweight at the fitted parameters until they settle.
   constexpr int max_passes = 5;
-  constexpr double settle = 1e-6;  // relative change of every parameter
+  constexpr double settle = 1e-6; // relative change of every parameter
   FitOptions next = options;
   for (int pass = 1; pass <= max_passes; ++pass)
   {
@@ -194,7 +195,8 @@ FitResult fit_law(LawId id, const FitData& data, const FitOptions& options)
       return again;
     double change = 0;
     for (std::size_t k = 0; k < law_info(id).n_parameters; ++k)
-      change = std::max(change, std::abs(again.p[k] - res.p[k]) / std::max(std::abs(res.p[k]), 1e-300));
+      change =
+          std::max(change, std::abs(again.p[k] - res.p[k]) / std::max(std::abs(res.p[k]), 1e-300));
     res = std::move(again);
     if (change < settle)
       break;
@@ -327,8 +329,7 @@ FitResult fit_weighted(LawId id, const FitData& data, const FitOptions& options,
     // The right singular vector of the smallest singular value names the degenerate combination.
     const Eigen::VectorXd v = svd.matrixV().col(k - 1);
     std::ostringstream m;
-    m << "singular J^T W J (condition " << res.condition_number
-      << "): the data cannot separate";
+    m << "singular J^T W J (condition " << res.condition_number << "): the data cannot separate";
     for (std::size_t j = 0; j < k; ++j)
       if (std::abs(v[j]) > 0.2)
         m << ' ' << info.parameters[map.free[j]].name;
@@ -337,9 +338,10 @@ FitResult fit_weighted(LawId id, const FitData& data, const FitOptions& options,
     return res;
   }
   const Eigen::MatrixXd V = svd.matrixV();
-  const Eigen::MatrixXd inv_scaled = V * s.array().square().inverse().matrix().asDiagonal() * V.transpose();
+  const Eigen::MatrixXd inv_scaled =
+      V * s.array().square().inverse().matrix().asDiagonal() * V.transpose();
   const Eigen::MatrixXd cov = res.reduced_chi2 * (scale.cwiseInverse().asDiagonal() * inv_scaled *
-                                                   scale.cwiseInverse().asDiagonal());
+                                                  scale.cwiseInverse().asDiagonal());
   res.covariance.resize(k * k);
   for (std::size_t a = 0; a < k; ++a)
     for (std::size_t b = 0; b < k; ++b)
@@ -356,7 +358,38 @@ FitResult fit_weighted(LawId id, const FitData& data, const FitOptions& options,
   return res;
 }
 
-}  // namespace
+} // namespace
+
+nlohmann::ordered_json law_table_json()
+{
+  nlohmann::ordered_json table = nlohmann::ordered_json::array();
+  for (LawId id : all_laws())
+  {
+    const LawInfo& info = law_info(id);
+    nlohmann::ordered_json e;
+    e["name"] = info.name;
+    e["formula"] = info.formula;
+    e["source"] = info.source;
+    e["quantity"] = quantity_name(info.quantity);
+    e["inputs"] = info.inputs;
+    e["fitted_to"] = info.regime == Regime::dry       ? "dry points"
+                     : info.regime == Regime::viscous ? "viscous points"
+                                                      : "all points";
+    nlohmann::ordered_json prm = nlohmann::ordered_json::array();
+    for (std::size_t k = 0; k < info.n_parameters; ++k)
+    {
+      const ParameterInfo& p = info.parameters[k];
+      prm.push_back({{"name", p.name},
+                     {"paper_value", p.paper_value},
+                     {"bound", p.bound == Bound::positive ? "positive" : "free"},
+                     {"fixed_by_default", p.fixed_by_default},
+                     {"note", p.note}});
+    }
+    e["parameters"] = prm;
+    table.push_back(e);
+  }
+  return table;
+}
 
 nlohmann::ordered_json to_json(const FitResult& r, bool with_residuals)
 {
@@ -391,12 +424,12 @@ nlohmann::ordered_json to_json(const FitResult& r, bool with_residuals)
   j["reduced_chi2"] = r.reduced_chi2;
   j["condition_number"] = r.condition_number;
   j["n_evaluations"] = r.n_evaluations;
-  j["validity"] = {{"I_c_min", r.range.Ic_min}, {"I_c_max", r.range.Ic_max},
-                   {"I_v_min", r.range.Iv_min}, {"I_v_max", r.range.Iv_max},
+  j["validity"] = {{"I_c_min", r.range.Ic_min},    {"I_c_max", r.range.Ic_max},
+                   {"I_v_min", r.range.Iv_min},    {"I_v_max", r.range.Iv_max},
                    {"phi_s_min", r.range.phi_min}, {"phi_s_max", r.range.phi_max}};
   if (with_residuals)
     j["residuals"] = r.residuals;
   return j;
 }
 
-}  // namespace viscol::calibration
+} // namespace viscol::calibration

@@ -11,22 +11,25 @@ namespace
 // Initial gap between a free phi_m of the Eq. 3.5 laws and the densest point.
 constexpr double free_phi_m_margin = 0.005;
 
-bool positive(double v) { return std::isfinite(v) && v > 0; }
+bool positive(double v)
+{
+  return std::isfinite(v) && v > 0;
+}
 
 // The rows a law is fitted to and the observation it compares with.
 struct Selection
 {
   FitData data;
-  std::vector<std::size_t> rows;   // index in the point table of each fitted row
-  std::size_t n_excluded_phi = 0;  // rows with phi_s >= phi_m (Eq. 3.5 laws)
+  std::vector<std::size_t> rows;  // index in the point table of each fitted row
+  std::size_t n_excluded_phi = 0; // rows with phi_s >= phi_m (Eq. 3.5 laws)
 };
 
 Selection select(LawId id, const std::vector<CalibrationPoint>& points, const FitAllOptions& o,
                  double phi_m)
 {
   const LawInfo& info = law_info(id);
-  const bool needs_phi = info.quantity == Quantity::tau_c_over_sigma || info.quantity == Quantity::f_v ||
-                         id == LawId::eq3_5_mu;
+  const bool needs_phi = info.quantity == Quantity::tau_c_over_sigma ||
+                         info.quantity == Quantity::f_v || id == LawId::eq3_5_mu;
   Selection s;
   for (std::size_t row = 0; row < points.size(); ++row)
   {
@@ -51,20 +54,20 @@ Selection select(LawId id, const std::vector<CalibrationPoint>& points, const Fi
     double y = missing, se = missing;
     switch (info.quantity)
     {
-      case Quantity::mu_eff:
-        y = p.mu_eff.value, se = p.mu_eff.se;
-        break;
-      case Quantity::phi_s:
-        y = p.phi_s.value, se = p.phi_s.se;
-        break;
-      case Quantity::tau_c_over_sigma:
-        if (positive(p.sigma))
-          y = p.tau_c.value / p.sigma, se = p.tau_c.se / p.sigma;
-        break;
-      case Quantity::f_v:  // tau_v / (eta_f gamma_dot) = tau_v / (sigma I_v); se of I_v ignored
-        if (positive(p.sigma) && x.Iv > 0)
-          y = p.tau_v.value / (p.sigma * x.Iv), se = p.tau_v.se / (p.sigma * x.Iv);
-        break;
+    case Quantity::mu_eff:
+      y = p.mu_eff.value, se = p.mu_eff.se;
+      break;
+    case Quantity::phi_s:
+      y = p.phi_s.value, se = p.phi_s.se;
+      break;
+    case Quantity::tau_c_over_sigma:
+      if (positive(p.sigma))
+        y = p.tau_c.value / p.sigma, se = p.tau_c.se / p.sigma;
+      break;
+    case Quantity::f_v: // tau_v / (eta_f gamma_dot) = tau_v / (sigma I_v); se of I_v ignored
+      if (positive(p.sigma) && x.Iv > 0)
+        y = p.tau_v.value / (p.sigma * x.Iv), se = p.tau_v.se / (p.sigma * x.Iv);
+      break;
     }
     if (!std::isfinite(y))
       continue;
@@ -94,7 +97,10 @@ nlohmann::ordered_json range_json(const std::vector<CalibrationPoint>& points)
   nlohmann::ordered_json j;
   j["n_points"] = n;
   if (n)
-    j.update({{"I_c_min", lo_c}, {"I_c_max", hi_c}, {"I_v_min", lo_v}, {"I_v_max", hi_v},
+    j.update({{"I_c_min", lo_c},
+              {"I_c_max", hi_c},
+              {"I_v_min", lo_v},
+              {"I_v_max", hi_v},
               {"I_v_min_positive", std::isfinite(lo_v_pos) ? lo_v_pos : 0.0}});
   return j;
 }
@@ -113,7 +119,8 @@ std::vector<double> decades(double lo, double hi)
   std::vector<double> v{0.0};
   if (!(lo > 0) || !(hi >= lo))
     return v;
-  for (int k = static_cast<int>(std::floor(std::log10(lo))); k <= static_cast<int>(std::ceil(std::log10(hi))); ++k)
+  for (int k = static_cast<int>(std::floor(std::log10(lo)));
+       k <= static_cast<int>(std::ceil(std::log10(hi))); ++k)
     v.push_back(std::pow(10.0, k));
   return v;
 }
@@ -136,7 +143,8 @@ nlohmann::ordered_json curve(LawId id, const ParameterVector& p, const char* xna
 
 // Sampled curves of a fitted law over the data range, for the plot script: the script draws
 // the fits from these samples and never re-implements a formula.
-void add_curves(nlohmann::ordered_json& out, const FitResult& r, const nlohmann::ordered_json& range, int n)
+void add_curves(nlohmann::ordered_json& out, const FitResult& r,
+                const nlohmann::ordered_json& range, int n)
 {
   if (!r.ok() || !range.contains("I_c_max"))
     return;
@@ -147,13 +155,15 @@ void add_curves(nlohmann::ordered_json& out, const FitResult& r, const nlohmann:
   const std::vector<double> gc = log_grid(ic_lo, ic_hi, n), gv = log_grid(iv_lo, iv_hi, n);
   const LawInfo& info = law_info(r.law);
   const std::string inputs = info.inputs;
-  auto along_Ic = [&](double Iv) {
+  auto along_Ic = [&](double Iv)
+  {
     std::vector<LawInputs> x;
     for (double Ic : gc)
       x.push_back({Ic, Iv, 0});
     out.push_back(curve(r.law, r.p, "I_c", {{"I_v", Iv}}, gc, x));
   };
-  auto along_Iv = [&](double Ic) {
+  auto along_Iv = [&](double Ic)
+  {
     std::vector<LawInputs> x;
     for (double Iv : gv)
       x.push_back({Ic, Iv, 0});
@@ -165,7 +175,8 @@ void add_curves(nlohmann::ordered_json& out, const FitResult& r, const nlohmann:
     along_Iv(0.0);
   else if (inputs == "I_c, I_v")
   {
-    for (double Iv : decades(range["I_v_min_positive"].get<double>(), range["I_v_max"].get<double>()))
+    for (double Iv :
+         decades(range["I_v_min_positive"].get<double>(), range["I_v_max"].get<double>()))
       along_Ic(Iv);
     for (double Ic : decades(range["I_c_min"].get<double>(), range["I_c_max"].get<double>()))
       along_Iv(Ic);
@@ -180,7 +191,8 @@ void add_curves(nlohmann::ordered_json& out, const FitResult& r, const nlohmann:
     {
       for (double X : xs)
         x.push_back({0.0, r.law == LawId::ge_phi ? X / 12 : (X / a_v) * (X / a_v) / 12, 0});
-      out.push_back(curve(r.law, r.p, r.law == LawId::ge_phi ? "G" : "A_sqrtG", nlohmann::ordered_json::object(), xs, x));
+      out.push_back(curve(r.law, r.p, r.law == LawId::ge_phi ? "G" : "A_sqrtG",
+                          nlohmann::ordered_json::object(), xs, x));
     }
   }
   if (r.law == LawId::eq3_5_fc || r.law == LawId::eq3_5_fv)
@@ -199,7 +211,7 @@ void add_curves(nlohmann::ordered_json& out, const FitResult& r, const nlohmann:
   }
 }
 
-}  // namespace
+} // namespace
 
 FitReport fit_all(const std::vector<CalibrationPoint>& points, const FitAllOptions& o)
 {
@@ -208,8 +220,10 @@ FitReport fit_all(const std::vector<CalibrationPoint>& points, const FitAllOptio
   nlohmann::ordered_json& j = report.json;
   j["kind"] = "viscol calibration report";
   j["data_range"] = range_json(points);
-  j["selection"] = {{"dry_I_v_max", o.dry_Iv_max}, {"viscous_I_c_max", o.viscous_Ic_max},
-                    {"weighted", o.use_weights}, {"input_errors", o.input_errors}};
+  j["selection"] = {{"dry_I_v_max", o.dry_Iv_max},
+                    {"viscous_I_c_max", o.viscous_Ic_max},
+                    {"weighted", o.use_weights},
+                    {"input_errors", o.input_errors}};
 
   // phi laws first: their phi_m is held by the mu laws that contain phi_m.
   const LawId order_first[] = {LawId::jop_phi, LawId::boyer_phi, LawId::eq3_2_phi};
@@ -218,7 +232,8 @@ FitReport fit_all(const std::vector<CalibrationPoint>& points, const FitAllOptio
     if (std::find(order.begin(), order.end(), id) == order.end())
       order.push_back(id);
 
-  auto phi_m_of = [&](LawId phi_law) {
+  auto phi_m_of = [&](LawId phi_law)
+  {
     const FitResult& r = report.results[static_cast<std::size_t>(phi_law)];
     return r.ok() ? r.p[0] : paper_parameters(phi_law)[0];
   };
@@ -255,7 +270,9 @@ FitReport fit_all(const std::vector<CalibrationPoint>& points, const FitAllOptio
       data.x_se.clear();
     FitResult r = fit_law(id, data, fo);
     nlohmann::ordered_json lj = to_json(r, o.with_residuals);
-    lj["regime"] = info.regime == Regime::dry ? "dry" : info.regime == Regime::viscous ? "viscous" : "all";
+    lj["regime"] = info.regime == Regime::dry       ? "dry"
+                   : info.regime == Regime::viscous ? "viscous"
+                                                    : "all";
     if (!phi_m_from.empty())
       lj["phi_m_from"] = phi_m_from;
     if (o.with_residuals)
@@ -283,7 +300,8 @@ FitReport fit_all(const std::vector<CalibrationPoint>& points, const FitAllOptio
   if (!report.chosen_ok)
   {
     chosen["message"] = std::string(law_info(mu_law).name) + ": " + status_name(rm.status) + " (" +
-                        rm.message + "); eq3_2_phi: " + status_name(rp.status) + " (" + rp.message + ")";
+                        rm.message + "); eq3_2_phi: " + status_name(rp.status) + " (" + rp.message +
+                        ")";
   }
   else
   {
@@ -294,7 +312,7 @@ FitReport fit_all(const std::vector<CalibrationPoint>& points, const FitAllOptio
       for (std::size_t k = 0; k < info.n_parameters; ++k)
       {
         if (r == &rm && std::string(info.parameters[k].name) == "phi_m")
-          continue;  // Eq. 3.1b holds Eq. 3.2's phi_m
+          continue; // Eq. 3.1b holds Eq. 3.2's phi_m
         prm[info.parameters[k].name] = r->p[k];
         se[info.parameters[k].name] = r->se[k];
       }
@@ -315,4 +333,4 @@ FitReport fit_all(const std::vector<CalibrationPoint>& points, const FitAllOptio
   return report;
 }
 
-}  // namespace viscol::calibration
+} // namespace viscol::calibration

@@ -36,7 +36,10 @@ inline void sqrt_d(double I, double& r, double& dr)
 }
 
 // Chain rule for a parameter fitted through a positive-combination input, guarding 0*inf.
-inline double times(double a, double b) { return (a == 0 || b == 0) ? 0.0 : a * b; }
+inline double times(double a, double b)
+{
+  return (a == 0 || b == 0) ? 0.0 : a * b;
+}
 
 using P = ParameterInfo;
 constexpr Bound F = Bound::free;
@@ -46,88 +49,178 @@ constexpr Bound Pos = Bound::positive;
 // 3.2 and the caption of Fig. 11 (f_c, f_v). Tapia's a_mu and a_phi are given as ranges in
 // Table 1; the midpoints of the ranges are used. alpha in Eq. 3.5 has no published value: 1.
 const std::array<LawInfo, n_laws> registry = {{
-    {LawId::jop_mu, "jop_mu", "mu_1c + delta_mu_c / (1 + I_c0 / I_c)",
-     "paper Table 1 row 1; Jop, Forterre & Pouliquen (2006)", Quantity::mu_eff, Regime::dry,
-     "I_c", 3,
-     {P{"mu_1c", 0.265, F, false, "static friction"}, P{"delta_mu_c", 0.36, F, false, "mu_2c - mu_1c"},
-      P{"I_c0", 0.35, Pos, false, ""}}},
-    {LawId::jop_phi, "jop_phi", "phi_m / (1 + beta_c I_c)",
-     "paper Table 1 row 1; Jop et al. (2006)", Quantity::phi_s, Regime::dry, "I_c", 2,
+    {LawId::jop_mu,
+     "jop_mu",
+     "mu_1c + delta_mu_c / (1 + I_c0 / I_c)",
+     "paper Table 1 row 1; Jop, Forterre & Pouliquen (2006)",
+     Quantity::mu_eff,
+     Regime::dry,
+     "I_c",
+     3,
+     {P{"mu_1c", 0.265, F, false, "static friction"},
+      P{"delta_mu_c", 0.36, F, false, "mu_2c - mu_1c"}, P{"I_c0", 0.35, Pos, false, ""}}},
+    {LawId::jop_phi,
+     "jop_phi",
+     "phi_m / (1 + beta_c I_c)",
+     "paper Table 1 row 1; Jop et al. (2006)",
+     Quantity::phi_s,
+     Regime::dry,
+     "I_c",
+     2,
      {P{"phi_m", 0.605, Pos, false, ""}, P{"beta_c", 0.25, Pos, false, ""}}},
-    {LawId::boyer_mu, "boyer_mu",
+    {LawId::boyer_mu,
+     "boyer_mu",
      "mu_1v + delta_mu_v / (1 + I_v0 / I_v) + I_v + 5/2 phi_m I_v^0.5",
-     "paper Table 1 row 2; Boyer, Guazzelli & Pouliquen (2011)", Quantity::mu_eff,
-     Regime::viscous, "I_v", 4,
-     {P{"mu_1v", 0.265, F, false, ""}, P{"delta_mu_v", 0.36, F, false, "written delta_mu_c in Table 1"},
+     "paper Table 1 row 2; Boyer, Guazzelli & Pouliquen (2011)",
+     Quantity::mu_eff,
+     Regime::viscous,
+     "I_v",
+     4,
+     {P{"mu_1v", 0.265, F, false, ""},
+      P{"delta_mu_v", 0.36, F, false, "written delta_mu_c in Table 1"},
       P{"I_v0", 0.035, Pos, false, ""},
       P{"phi_m", 0.605, Pos, true, "held at the phi fit's phi_m"}}},
-    {LawId::boyer_phi, "boyer_phi", "phi_m / (1 + beta_v I_v^0.5)",
-     "paper Table 1 row 2; Boyer et al. (2011)", Quantity::phi_s, Regime::viscous, "I_v", 2,
+    {LawId::boyer_phi,
+     "boyer_phi",
+     "phi_m / (1 + beta_v I_v^0.5)",
+     "paper Table 1 row 2; Boyer et al. (2011)",
+     Quantity::phi_s,
+     Regime::viscous,
+     "I_v",
+     2,
      {P{"phi_m", 0.605, Pos, false, ""}, P{"beta_v", 0.78, Pos, false, ""}}},
-    {LawId::trulsson_mu, "trulsson_mu",
+    {LawId::trulsson_mu,
+     "trulsson_mu",
      "mu_1s + (mu_2s - mu_1s) / (1 + (I_s0 / I_s)^0.5), I_s = I_v + alpha_s I_c",
      "paper Table 1 row 3 (I_s as the paper writes it); Trulsson, Andreotti & Claudin (2012)",
-     Quantity::mu_eff, Regime::all, "I_c, I_v", 4,
-     {P{"mu_1s", 0.265, F, false, ""}, P{"mu_2s", 2.2, F, false, ""}, P{"I_s0", 0.25, Pos, false, ""},
+     Quantity::mu_eff,
+     Regime::all,
+     "I_c, I_v",
+     4,
+     {P{"mu_1s", 0.265, F, false, ""}, P{"mu_2s", 2.2, F, false, ""},
+      P{"I_s0", 0.25, Pos, false, ""},
       P{"alpha_s", 0.03, Pos, false, "Table 1; the text quotes 0.035"}}},
-    {LawId::trulsson_phi, "trulsson_phi", "phi_m / (1 + beta_s1 I_s^0.5), I_s = I_v + alpha_s I_c",
-     "paper Table 1 row 3; Trulsson et al. (2012)", Quantity::phi_s, Regime::all, "I_c, I_v", 3,
+    {LawId::trulsson_phi,
+     "trulsson_phi",
+     "phi_m / (1 + beta_s1 I_s^0.5), I_s = I_v + alpha_s I_c",
+     "paper Table 1 row 3; Trulsson et al. (2012)",
+     Quantity::phi_s,
+     Regime::all,
+     "I_c, I_v",
+     3,
      {P{"phi_m", 0.605, Pos, false, ""}, P{"beta_s1", 0.80, Pos, false, ""},
       P{"alpha_s", 0.03, Pos, false, "fitted separately from the mu law's alpha_s"}}},
-    {LawId::tapia_mu, "tapia_mu", "mu_c [1 + a_mu (I_v + alpha_mu I_c^2)^0.5]",
-     "paper Table 1 row 4; Tapia, Ichihara, Pouliquen & Guazzelli (2022)", Quantity::mu_eff,
-     Regime::all, "I_c, I_v", 3,
-     {P{"mu_c", 0.265, F, false, ""}, P{"a_mu", 6.875, Pos, false, "Table 1 range [3.79, 9.96], midpoint"},
+    {LawId::tapia_mu,
+     "tapia_mu",
+     "mu_c [1 + a_mu (I_v + alpha_mu I_c^2)^0.5]",
+     "paper Table 1 row 4; Tapia, Ichihara, Pouliquen & Guazzelli (2022)",
+     Quantity::mu_eff,
+     Regime::all,
+     "I_c, I_v",
+     3,
+     {P{"mu_c", 0.265, F, false, ""},
+      P{"a_mu", 6.875, Pos, false, "Table 1 range [3.79, 9.96], midpoint"},
       P{"alpha_mu", 0.0088, Pos, false, ""}}},
-    {LawId::tapia_phi, "tapia_phi", "phi_c [1 - a_phi (I_v + alpha_phi I_c^2)^0.5]",
-     "paper Table 1 row 4; Tapia et al. (2022)", Quantity::phi_s, Regime::all, "I_c, I_v", 3,
-     {P{"phi_c", 0.605, Pos, false, ""}, P{"a_phi", 0.335, Pos, false, "Table 1 range [0.25, 0.42], midpoint"},
+    {LawId::tapia_phi,
+     "tapia_phi",
+     "phi_c [1 - a_phi (I_v + alpha_phi I_c^2)^0.5]",
+     "paper Table 1 row 4; Tapia et al. (2022)",
+     Quantity::phi_s,
+     Regime::all,
+     "I_c, I_v",
+     3,
+     {P{"phi_c", 0.605, Pos, false, ""},
+      P{"a_phi", 0.335, Pos, false, "Table 1 range [0.25, 0.42], midpoint"},
       P{"alpha_phi", 0.1, Pos, false, ""}}},
-    {LawId::ge_mu, "ge_mu",
+    {LawId::ge_mu,
+     "ge_mu",
      "mu_c (1 + A G^0.5), A = a_v - delta_a / (1 + c I_v / I_c), G = 12 (I_v + lambda_St I_c^2)",
      "paper Table 1 row 5, Eqs. 2.6-2.8; Ge, Man, Huppert, Hill & Galindo-Torres (2023)",
-     Quantity::mu_eff, Regime::all, "I_c, I_v", 4,
+     Quantity::mu_eff,
+     Regime::all,
+     "I_c, I_v",
+     4,
      {P{"mu_c", 0.265, F, false, ""}, P{"a_v", 4.0, F, false, ""}, P{"delta_a", 3.0, F, false, ""},
       P{"c", 41.0, Pos, false, ""}}},
-    {LawId::ge_phi, "ge_phi", "phi_m / (1 + b_phi G^0.5)",
+    {LawId::ge_phi,
+     "ge_phi",
+     "phi_m / (1 + b_phi G^0.5)",
      "paper Table 1 row 5 (printed phi_m (1 + b_phi G^0.5); the sign cannot be right since phi_s "
      "falls with G in Fig. 5a, see docs/calibration.md); Ge et al. (2023)",
-     Quantity::phi_s, Regime::all, "I_c, I_v", 2,
+     Quantity::phi_s,
+     Regime::all,
+     "I_c, I_v",
+     2,
      {P{"phi_m", 0.605, Pos, false, ""}, P{"b_phi", 0.188, Pos, false, ""}}},
-    {LawId::eq3_1a_mu, "eq3_1a_mu",
-     "mu_1c + (mu_2c - mu_1c) / (1 + I_c0 / I_c) + mu_3v / (1 + I_v0 / I_v)", "paper Eq. 3.1a",
-     Quantity::mu_eff, Regime::all, "I_c, I_v", 5,
-     {P{"mu_1c", 0.265, F, false, ""}, P{"mu_2c", 0.625, F, false, ""}, P{"I_c0", 0.35, Pos, false, ""},
-      P{"mu_3v", 1.1, F, false, ""}, P{"I_v0", 0.05, Pos, false, ""}}},
-    {LawId::eq3_1b_mu, "eq3_1b_mu",
-     "mu_1c + (mu_2c - mu_1c) / (1 + I_c0 / I_c) + I_v + 5/2 phi_m I_v^0.5", "paper Eq. 3.1b",
-     Quantity::mu_eff, Regime::all, "I_c, I_v", 4,
-     {P{"mu_1c", 0.265, F, false, ""}, P{"mu_2c", 0.625, F, false, ""}, P{"I_c0", 0.35, Pos, false, ""},
+    {LawId::eq3_1a_mu,
+     "eq3_1a_mu",
+     "mu_1c + (mu_2c - mu_1c) / (1 + I_c0 / I_c) + mu_3v / (1 + I_v0 / I_v)",
+     "paper Eq. 3.1a",
+     Quantity::mu_eff,
+     Regime::all,
+     "I_c, I_v",
+     5,
+     {P{"mu_1c", 0.265, F, false, ""}, P{"mu_2c", 0.625, F, false, ""},
+      P{"I_c0", 0.35, Pos, false, ""}, P{"mu_3v", 1.1, F, false, ""},
+      P{"I_v0", 0.05, Pos, false, ""}}},
+    {LawId::eq3_1b_mu,
+     "eq3_1b_mu",
+     "mu_1c + (mu_2c - mu_1c) / (1 + I_c0 / I_c) + I_v + 5/2 phi_m I_v^0.5",
+     "paper Eq. 3.1b",
+     Quantity::mu_eff,
+     Regime::all,
+     "I_c, I_v",
+     4,
+     {P{"mu_1c", 0.265, F, false, ""}, P{"mu_2c", 0.625, F, false, ""},
+      P{"I_c0", 0.35, Pos, false, ""},
       P{"phi_m", 0.605, Pos, true, "held at the Eq. 3.2 fit's phi_m"}}},
-    {LawId::eq3_2_phi, "eq3_2_phi", "phi_m / ((1 + beta_c I_c) (1 + beta_v I_v^(0.5 + I_c)))",
-     "paper Eq. 3.2", Quantity::phi_s, Regime::all, "I_c, I_v", 3,
-     {P{"phi_m", 0.605, Pos, false, ""}, P{"beta_c", 0.25, Pos, false, ""}, P{"beta_v", 0.78, Pos, false, ""}}},
-    {LawId::eq3_5_fc, "eq3_5_fc",
+    {LawId::eq3_2_phi,
+     "eq3_2_phi",
+     "phi_m / ((1 + beta_c I_c) (1 + beta_v I_v^(0.5 + I_c)))",
+     "paper Eq. 3.2",
+     Quantity::phi_s,
+     Regime::all,
+     "I_c, I_v",
+     3,
+     {P{"phi_m", 0.605, Pos, false, ""}, P{"beta_c", 0.25, Pos, false, ""},
+      P{"beta_v", 0.78, Pos, false, ""}}},
+    {LawId::eq3_5_fc,
+     "eq3_5_fc",
      "tau_c / sigma = f_c(phi_s) (alpha I_c^2 + I_v), f_c = k_c (phi_m - phi_s)^(-n_c)",
      "paper Eq. 3.5a contact part, f_c from the caption of Fig. 11 (1/55, 2.6)",
-     Quantity::tau_c_over_sigma, Regime::all, "phi_s, I_c, I_v", 4,
+     Quantity::tau_c_over_sigma,
+     Regime::all,
+     "phi_s, I_c, I_v",
+     4,
      {P{"k_c", 1.0 / 55.0, Pos, false, ""}, P{"n_c", 2.6, Pos, false, ""},
       P{"alpha", 1.0, Pos, false, "no published value"},
       P{"phi_m", 0.605, Pos, true, "held at the Eq. 3.2 fit's phi_m"}}},
-    {LawId::eq3_5_fv, "eq3_5_fv", "tau_v / (eta_f gamma_dot) = f_v(phi_s) = k_v (phi_m - phi_s)^(-n_v)",
-     "paper Eq. 3.5a viscous part, f_v from the caption of Fig. 11 (1/15, 2)", Quantity::f_v,
-     Regime::all, "phi_s", 3,
+    {LawId::eq3_5_fv,
+     "eq3_5_fv",
+     "tau_v / (eta_f gamma_dot) = f_v(phi_s) = k_v (phi_m - phi_s)^(-n_v)",
+     "paper Eq. 3.5a viscous part, f_v from the caption of Fig. 11 (1/15, 2)",
+     Quantity::f_v,
+     Regime::all,
+     "phi_s",
+     3,
      {P{"k_v", 1.0 / 15.0, Pos, false, ""}, P{"n_v", 2.0, Pos, false, ""},
       P{"phi_m", 0.605, Pos, true, "held at the Eq. 3.2 fit's phi_m"}}},
-    {LawId::eq3_5_mu, "eq3_5_mu",
+    {LawId::eq3_5_mu,
+     "eq3_5_mu",
      "f_c(phi_s) alpha I_c^2 + [f_c(phi_s) + f_v(phi_s)] I_v with f_c, f_v as eq3_5_fc, eq3_5_fv",
-     "paper Eq. 3.5b", Quantity::mu_eff, Regime::all, "phi_s, I_c, I_v", 6,
+     "paper Eq. 3.5b",
+     Quantity::mu_eff,
+     Regime::all,
+     "phi_s, I_c, I_v",
+     6,
      {P{"k_c", 1.0 / 55.0, Pos, false, ""}, P{"n_c", 2.6, Pos, false, ""},
       P{"alpha", 1.0, Pos, false, "no published value"}, P{"k_v", 1.0 / 15.0, Pos, false, ""},
-      P{"n_v", 2.0, Pos, false, ""}, P{"phi_m", 0.605, Pos, true, "held at the Eq. 3.2 fit's phi_m"}}},
+      P{"n_v", 2.0, Pos, false, ""},
+      P{"phi_m", 0.605, Pos, true, "held at the Eq. 3.2 fit's phi_m"}}},
 }};
 
-const std::array<LawId, n_laws> law_list = [] {
+const std::array<LawId, n_laws> law_list = []
+{
   std::array<LawId, n_laws> ids{};
   for (std::size_t i = 0; i < n_laws; ++i)
     ids[i] = registry[i].id;
@@ -194,7 +287,7 @@ LawValue trulsson_mu(const ParameterVector& p, const LawInputs& x)
   const double r = std::sqrt(Is), r0 = std::sqrt(p[2]);
   const double s = r + r0;
   const double dmu = p[1] - p[0];
-  const double h = r / s;  // 1 / (1 + sqrt(I_s0 / I_s))
+  const double h = r / s; // 1 / (1 + sqrt(I_s0 / I_s))
   LawValue out;
   out.value = p[0] + dmu * h;
   const double d_dIs = r > 0 ? dmu * r0 / (s * s) * 0.5 / r : inf_derivative;
@@ -335,18 +428,18 @@ LawValue eq3_5_mu(const ParameterVector& p, const LawInputs& x)
   const PowerGap fc = power_gap(p[0], p[1], p[5], x.phi);
   const PowerGap fv = power_gap(p[3], p[4], p[5], x.phi);
   const double Ic2 = x.Ic * x.Ic;
-  const double wc = p[2] * Ic2 + x.Iv;  // multiplies f_c
+  const double wc = p[2] * Ic2 + x.Iv; // multiplies f_c
   LawValue out;
   out.value = fc.value * wc + fv.value * x.Iv;
   out.d_dIc = fc.value * 2 * p[2] * x.Ic;
   out.d_dIv = fc.value + fv.value;
   out.d_dphi = fc.d_dphi * wc + fv.d_dphi * x.Iv;
-  out.d_dp = {fc.d_dk * wc,          fc.d_dn * wc,          fc.value * Ic2,
-              fv.d_dk * x.Iv,        fv.d_dn * x.Iv,        fc.d_dphim * wc + fv.d_dphim * x.Iv};
+  out.d_dp = {fc.d_dk * wc,   fc.d_dn * wc,   fc.value * Ic2,
+              fv.d_dk * x.Iv, fv.d_dn * x.Iv, fc.d_dphim * wc + fv.d_dphim * x.Iv};
   return out;
 }
 
-}  // namespace
+} // namespace
 
 void lambda_st(double x, double& lambda, double& dlambda_dx)
 {
@@ -355,11 +448,13 @@ void lambda_st(double x, double& lambda, double& dlambda_dx)
   constexpr double x_series = 0.05;
   if (x < x_series)
   {
-    lambda = 1.0 / 9 + x * (-1.0 / 54 + x * (1.0 / 324 + x * (-1.0 / 4860 + x * (-1.0 / 58320 + x / 244944))));
-    dlambda_dx = -1.0 / 54 + x * (2.0 / 324 + x * (-3.0 / 4860 + x * (-4.0 / 58320 + x * 5.0 / 244944)));
+    lambda = 1.0 / 9 + x * (-1.0 / 54 +
+                            x * (1.0 / 324 + x * (-1.0 / 4860 + x * (-1.0 / 58320 + x / 244944))));
+    dlambda_dx =
+        -1.0 / 54 + x * (2.0 / 324 + x * (-3.0 / 4860 + x * (-4.0 / 58320 + x * 5.0 / 244944)));
     return;
   }
-  if (std::isinf(x))  // St = 0 (I_c = 0): lambda = 1/18
+  if (std::isinf(x)) // St = 0 (I_c = 0): lambda = 1/18
   {
     lambda = 1.0 / ge_stokes;
     dlambda_dx = 0;
@@ -391,8 +486,14 @@ double ge_factor_A(double a_v, double delta_a, double c, double Ic, double Iv)
   return a_v - delta_a * (s > 0 ? Ic / s : 1.0);
 }
 
-const LawInfo& law_info(LawId id) { return registry[static_cast<std::size_t>(id)]; }
-const std::array<LawId, n_laws>& all_laws() { return law_list; }
+const LawInfo& law_info(LawId id)
+{
+  return registry[static_cast<std::size_t>(id)];
+}
+const std::array<LawId, n_laws>& all_laws()
+{
+  return law_list;
+}
 
 LawId law_from_name(const std::string& name)
 {
@@ -421,21 +522,22 @@ std::size_t parameter_index(LawId id, const std::string& name)
   for (std::size_t i = 0; i < info.n_parameters; ++i)
     if (name == info.parameters[i].name)
       return i;
-  throw InputError(std::string("calibration law ") + info.name + " has no parameter '" + name + "'");
+  throw InputError(std::string("calibration law ") + info.name + " has no parameter '" + name +
+                   "'");
 }
 
 const char* quantity_name(Quantity q)
 {
   switch (q)
   {
-    case Quantity::mu_eff:
-      return "mu_eff";
-    case Quantity::phi_s:
-      return "phi_s";
-    case Quantity::tau_c_over_sigma:
-      return "tau_c/sigma";
-    case Quantity::f_v:
-      return "tau_v/(eta_f gamma_dot)";
+  case Quantity::mu_eff:
+    return "mu_eff";
+  case Quantity::phi_s:
+    return "phi_s";
+  case Quantity::tau_c_over_sigma:
+    return "tau_c/sigma";
+  case Quantity::f_v:
+    return "tau_v/(eta_f gamma_dot)";
   }
   return "?";
 }
@@ -444,46 +546,46 @@ LawValue evaluate(LawId id, const ParameterVector& p, const LawInputs& x)
 {
   switch (id)
   {
-    case LawId::jop_mu:
-      return jop_mu(p, x);
-    case LawId::jop_phi:
-      return phi_over(p[0], p[1], x.Ic, 1.0, 0.0);
-    case LawId::boyer_mu:
-      return boyer_mu(p, x);
-    case LawId::boyer_phi:
-    {
-      double r, dr;
-      sqrt_d(x.Iv, r, dr);
-      LawValue out = phi_over(p[0], p[1], r, 0.0, 1.0);
-      out.d_dIv = dr == inf_derivative ? -inf_derivative : out.d_dIv * dr;
-      return out;
-    }
-    case LawId::trulsson_mu:
-      return trulsson_mu(p, x);
-    case LawId::trulsson_phi:
-      return trulsson_phi(p, x);
-    case LawId::tapia_mu:
-      return tapia(p, x, +1.0);
-    case LawId::tapia_phi:
-      return tapia(p, x, -1.0);
-    case LawId::ge_mu:
-      return ge_mu(p, x);
-    case LawId::ge_phi:
-      return ge_phi(p, x);
-    case LawId::eq3_1a_mu:
-      return eq3_1(p, x, true);
-    case LawId::eq3_1b_mu:
-      return eq3_1(p, x, false);
-    case LawId::eq3_2_phi:
-      return eq3_2(p, x);
-    case LawId::eq3_5_fc:
-      return eq3_5_fc(p, x);
-    case LawId::eq3_5_fv:
-      return eq3_5_fv(p, x);
-    case LawId::eq3_5_mu:
-      return eq3_5_mu(p, x);
+  case LawId::jop_mu:
+    return jop_mu(p, x);
+  case LawId::jop_phi:
+    return phi_over(p[0], p[1], x.Ic, 1.0, 0.0);
+  case LawId::boyer_mu:
+    return boyer_mu(p, x);
+  case LawId::boyer_phi:
+  {
+    double r, dr;
+    sqrt_d(x.Iv, r, dr);
+    LawValue out = phi_over(p[0], p[1], r, 0.0, 1.0);
+    out.d_dIv = dr == inf_derivative ? -inf_derivative : out.d_dIv * dr;
+    return out;
+  }
+  case LawId::trulsson_mu:
+    return trulsson_mu(p, x);
+  case LawId::trulsson_phi:
+    return trulsson_phi(p, x);
+  case LawId::tapia_mu:
+    return tapia(p, x, +1.0);
+  case LawId::tapia_phi:
+    return tapia(p, x, -1.0);
+  case LawId::ge_mu:
+    return ge_mu(p, x);
+  case LawId::ge_phi:
+    return ge_phi(p, x);
+  case LawId::eq3_1a_mu:
+    return eq3_1(p, x, true);
+  case LawId::eq3_1b_mu:
+    return eq3_1(p, x, false);
+  case LawId::eq3_2_phi:
+    return eq3_2(p, x);
+  case LawId::eq3_5_fc:
+    return eq3_5_fc(p, x);
+  case LawId::eq3_5_fv:
+    return eq3_5_fv(p, x);
+  case LawId::eq3_5_mu:
+    return eq3_5_mu(p, x);
   }
   return {};
 }
 
-}  // namespace viscol::calibration
+} // namespace viscol::calibration

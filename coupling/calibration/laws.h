@@ -21,22 +21,22 @@ namespace viscol::calibration
 /// Every law the calibration knows. The order is the registry's order.
 enum class LawId
 {
-  jop_mu,        // Table 1 row 1 (Jop et al. 2006), mu_eff(I_c)
-  jop_phi,       // Table 1 row 1, phi_s(I_c)
-  boyer_mu,      // Table 1 row 2 (Boyer et al. 2011), mu_eff(I_v)
-  boyer_phi,     // Table 1 row 2, phi_s(I_v)
-  trulsson_mu,   // Table 1 row 3 (Trulsson et al. 2012), mu_eff(I_s), I_s = I_v + alpha_s I_c
-  trulsson_phi,  // Table 1 row 3, phi_s(I_s)
-  tapia_mu,      // Table 1 row 4 (Tapia et al. 2022), mu_eff(I_v + alpha_mu I_c^2)
-  tapia_phi,     // Table 1 row 4, phi_s(I_v + alpha_phi I_c^2)
-  ge_mu,         // Table 1 row 5 (Ge et al. 2023), mu_eff(A G^0.5), Eqs. 2.6, 2.7
-  ge_phi,        // Table 1 row 5, phi_s(G)
-  eq3_1a_mu,     // paper Eq. 3.1a, mu_eff(I_c, I_v)
-  eq3_1b_mu,     // paper Eq. 3.1b, mu_eff(I_c, I_v)
-  eq3_2_phi,     // paper Eq. 3.2, phi_s(I_c, I_v)
-  eq3_5_fc,      // paper Eq. 3.5a contact part: tau_c/sigma = f_c(phi_s) (alpha I_c^2 + I_v)
-  eq3_5_fv,      // paper Eq. 3.5a viscous part: tau_v/(eta_f gamma_dot) = f_v(phi_s)
-  eq3_5_mu       // paper Eq. 3.5b: mu_eff = f_c alpha I_c^2 + (f_c + f_v) I_v
+  jop_mu,       // Table 1 row 1 (Jop et al. 2006), mu_eff(I_c)
+  jop_phi,      // Table 1 row 1, phi_s(I_c)
+  boyer_mu,     // Table 1 row 2 (Boyer et al. 2011), mu_eff(I_v)
+  boyer_phi,    // Table 1 row 2, phi_s(I_v)
+  trulsson_mu,  // Table 1 row 3 (Trulsson et al. 2012), mu_eff(I_s), I_s = I_v + alpha_s I_c
+  trulsson_phi, // Table 1 row 3, phi_s(I_s)
+  tapia_mu,     // Table 1 row 4 (Tapia et al. 2022), mu_eff(I_v + alpha_mu I_c^2)
+  tapia_phi,    // Table 1 row 4, phi_s(I_v + alpha_phi I_c^2)
+  ge_mu,        // Table 1 row 5 (Ge et al. 2023), mu_eff(A G^0.5), Eqs. 2.6, 2.7
+  ge_phi,       // Table 1 row 5, phi_s(G)
+  eq3_1a_mu,    // paper Eq. 3.1a, mu_eff(I_c, I_v)
+  eq3_1b_mu,    // paper Eq. 3.1b, mu_eff(I_c, I_v)
+  eq3_2_phi,    // paper Eq. 3.2, phi_s(I_c, I_v)
+  eq3_5_fc,     // paper Eq. 3.5a contact part: tau_c/sigma = f_c(phi_s) (alpha I_c^2 + I_v)
+  eq3_5_fv,     // paper Eq. 3.5a viscous part: tau_v/(eta_f gamma_dot) = f_v(phi_s)
+  eq3_5_mu      // paper Eq. 3.5b: mu_eff = f_c alpha I_c^2 + (f_c + f_v) I_v
 };
 inline constexpr std::size_t n_laws = 16;
 /// The largest number of parameters of any law (Eq. 3.5b has six).
@@ -45,10 +45,10 @@ inline constexpr std::size_t max_parameters = 6;
 /// What a law predicts; it selects the measured column a fit compares with.
 enum class Quantity
 {
-  mu_eff,         // tau / sigma
-  phi_s,          // bulk solid fraction
-  tau_c_over_sigma,  // contact shear stress / sigma
-  f_v             // tau_v / (eta_f gamma_dot) = tau_v / (sigma I_v)
+  mu_eff,           // tau / sigma
+  phi_s,            // bulk solid fraction
+  tau_c_over_sigma, // contact shear stress / sigma
+  f_v               // tau_v / (eta_f gamma_dot) = tau_v / (sigma I_v)
 };
 
 /// Which points the calibration fits a law to (paper section 2.4: the Jop row to dry systems,
@@ -56,23 +56,23 @@ enum class Quantity
 enum class Regime
 {
   all,
-  dry,     // I_v <= dry_Iv_max (FitAllOptions)
-  viscous  // I_c <= viscous_Ic_max (FitAllOptions)
+  dry,    // I_v <= dry_Iv_max (FitAllOptions)
+  viscous // I_c <= viscous_Ic_max (FitAllOptions)
 };
 
 /// How a parameter is kept in bounds during the fit.
 enum class Bound
 {
-  free,      // any real value
-  positive   // fitted as log(p)
+  free,    // any real value
+  positive // fitted as log(p)
 };
 
 struct ParameterInfo
 {
   const char* name;
-  double paper_value;  // the paper's value for its material (default and initial guess)
+  double paper_value; // the paper's value for its material (default and initial guess)
   Bound bound;
-  bool fixed_by_default;  // held at its value unless the caller frees it (e.g. phi_m in Boyer mu)
+  bool fixed_by_default; // held at its value unless the caller frees it (e.g. phi_m in Boyer mu)
   const char* note;
 };
 
@@ -93,12 +93,12 @@ struct LawValue
 struct LawInfo
 {
   LawId id;
-  const char* name;     // stable key used in reports, e.g. "eq3_1a_mu"
-  const char* formula;  // plain text
-  const char* source;   // paper equation / table row and original reference
+  const char* name;    // stable key used in reports, e.g. "eq3_1a_mu"
+  const char* formula; // plain text
+  const char* source;  // paper equation / table row and original reference
   Quantity quantity;
   Regime regime;
-  const char* inputs;   // e.g. "I_c, I_v"
+  const char* inputs; // e.g. "I_c, I_v"
   std::size_t n_parameters;
   std::array<ParameterInfo, max_parameters> parameters;
 };
@@ -136,4 +136,4 @@ void ge_number(double Ic, double Iv, double& G, double& dG_dIc, double& dG_dIv);
 /// the inertial limit a_v - Delta_a.
 double ge_factor_A(double a_v, double delta_a, double c, double Ic, double Iv);
 
-}  // namespace viscol::calibration
+} // namespace viscol::calibration

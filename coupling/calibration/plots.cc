@@ -13,7 +13,7 @@ namespace
 {
 constexpr const char* script_relative = "scripts/plots/calibration_plots.py";
 constexpr const char* default_python = "/usr/bin/python3";
-constexpr int exit_missing_matplotlib = 3;  // calibration_plots.py's code for an ImportError
+constexpr int exit_missing_matplotlib = 3; // calibration_plots.py's code for an ImportError
 
 std::string shell_quote(const std::string& s)
 {
@@ -31,7 +31,7 @@ int run(const std::string& command)
     return -1;
   return WEXITSTATUS(status);
 }
-}  // namespace
+} // namespace
 
 std::string find_plot_script()
 {
@@ -55,7 +55,8 @@ std::string find_plot_script()
 }
 
 PlotResult make_calibration_plots(const std::string& points_csv, const std::string& report_json,
-                                  const std::string& out_dir, const std::vector<std::string>& figures)
+                                  const std::string& out_dir,
+                                  const std::vector<std::string>& figures)
 {
   namespace fs = std::filesystem;
   PlotResult res;
@@ -84,10 +85,11 @@ PlotResult make_calibration_plots(const std::string& points_csv, const std::stri
   std::string selection;
   for (const std::string& f : figures)
     selection += (selection.empty() ? "" : ",") + f;
-  const int rc = run(shell_quote(python) + " " + shell_quote(script) + " " + shell_quote(points_csv) +
-                     " " + shell_quote(report_json) + " " + shell_quote(out_dir) +
-                     (selection.empty() ? "" : " " + shell_quote(selection)) + " > " +
-                     shell_quote(log_path) + " 2>&1");
+  const int rc =
+      run(shell_quote(python) + " " + shell_quote(script) + " " + shell_quote(points_csv) + " " +
+          shell_quote(report_json) + " " + shell_quote(out_dir) +
+          (selection.empty() ? "" : " " + shell_quote(selection)) + " > " + shell_quote(log_path) +
+          " 2>&1");
   std::ifstream f(log_path);
   std::stringstream ss;
   ss << f.rdbuf();
@@ -100,11 +102,14 @@ PlotResult make_calibration_plots(const std::string& points_csv, const std::stri
   if (rc == 0)
     res.ok = true;
   else if (rc == exit_missing_matplotlib)
-    res.message = "calibration plots: " + python + " lacks matplotlib or numpy (Debian: "
-                  "python3-matplotlib); " + res.log;
+    res.message = "calibration plots: " + python +
+                  " lacks matplotlib or numpy (Debian: "
+                  "python3-matplotlib); " +
+                  res.log;
   else
-    res.message = "calibration plots: " + script + " failed (exit " + std::to_string(rc) + "): " + res.log;
+    res.message =
+        "calibration plots: " + script + " failed (exit " + std::to_string(rc) + "): " + res.log;
   return res;
 }
 
-}  // namespace viscol::calibration
+} // namespace viscol::calibration

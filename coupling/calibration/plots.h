@@ -10,9 +10,9 @@ namespace viscol::calibration
 struct PlotResult
 {
   bool ok = false;
-  std::string message;             // why not ok (no python, no matplotlib, script failed)
-  std::vector<std::string> files;  // PNGs written
-  std::string log;                 // the script's output (skipped figures are named there)
+  std::string message;            // why not ok (no python, no matplotlib, script failed)
+  std::vector<std::string> files; // PNGs written
+  std::string log;                // the script's output (skipped figures are named there)
 };
 
 /// The plot script: $VISCOL_PLOT_SCRIPT, else the source tree's scripts/plots/, else the
@@ -23,6 +23,7 @@ std::string find_plot_script();
 /// subset ("fig04", "fig05", ..., "fig14"; empty: all). Never throws for a missing interpreter
 /// or package: the result says what is missing.
 PlotResult make_calibration_plots(const std::string& points_csv, const std::string& report_json,
-                                  const std::string& out_dir, const std::vector<std::string>& figures = {});
+                                  const std::string& out_dir,
+                                  const std::vector<std::string>& figures = {});
 
-}  // namespace viscol::calibration
+} // namespace viscol::calibration

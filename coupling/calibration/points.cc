@@ -79,7 +79,7 @@ struct Target
   bool is_se = false;
 };
 
-}  // namespace
+} // namespace
 
 std::string csv_header()
 {
@@ -165,7 +165,7 @@ std::vector<CalibrationPoint> from_csv(const std::string& text, const std::strin
         if (expected && unit != expected && !(unit.empty() && std::string(expected) == "1"))
           throw InputError(where + ": column '" + key + "' has unit [" + unit + "], expected [" +
                            expected + "]");
-        columns.push_back(target);  // unknown columns: both pointers null, ignored
+        columns.push_back(target); // unknown columns: both pointers null, ignored
       }
       continue;
     }
@@ -213,4 +213,4 @@ std::vector<CalibrationPoint> read_csv(const std::string& path)
   return from_csv(ss.str(), path);
 }
 
-}  // namespace viscol::calibration
+} // namespace viscol::calibration

@@ -27,17 +27,17 @@ struct Measured
 struct CalibrationPoint
 {
   // controls
-  double sigma = missing;  // normal stress on the free wall [Pa]
-  double U_w = missing;    // wall velocity [m/s]
-  double eta_f = missing;  // fluid viscosity [Pa s]
+  double sigma = missing; // normal stress on the free wall [Pa]
+  double U_w = missing;   // wall velocity [m/s]
+  double eta_f = missing; // fluid viscosity [Pa s]
   // measured in steady state
-  Measured I_c, I_v;       // inertial and viscous numbers (paper Eq. 1.1)
-  Measured mu_eff, phi_s;  // tau / sigma, bulk solid fraction
-  Measured St, G, A;       // I_c^2 / I_v, Ge's G (Eq. 2.6) and A (Eq. 2.8)
-  Measured tau_c, tau_v;   // contact and lubrication parts of the wall shear stress [Pa]
-  Measured Z_c, phi_NR;    // coordination number, non-rattler solid fraction
-  Measured T_g;            // granular temperature rho_p <(u - <u>)^2> [Pa]
-  double wall_time = missing;  // wall-clock time of the run [s]
+  Measured I_c, I_v;          // inertial and viscous numbers (paper Eq. 1.1)
+  Measured mu_eff, phi_s;     // tau / sigma, bulk solid fraction
+  Measured St, G, A;          // I_c^2 / I_v, Ge's G (Eq. 2.6) and A (Eq. 2.8)
+  Measured tau_c, tau_v;      // contact and lubrication parts of the wall shear stress [Pa]
+  Measured Z_c, phi_NR;       // coordination number, non-rattler solid fraction
+  Measured T_g;               // granular temperature rho_p <(u - <u>)^2> [Pa]
+  double wall_time = missing; // wall-clock time of the run [s]
 };
 
 /// The CSV header: one column per control, value and standard error, as "name[unit]"
@@ -55,23 +55,23 @@ std::vector<CalibrationPoint> read_csv(const std::string& path);
 
 struct FitAllOptions
 {
-  double dry_Iv_max = 1e-3;      // Jop row fitted to points with I_v <= this (paper Fig. 6a)
-  double viscous_Ic_max = 0.01;  // Boyer row fitted to points with I_c <= this (paper Fig. 4c,d)
-  bool use_weights = true;       // weights 1/se^2 where every point of a fit has a se
-  bool input_errors = true;      // effective variance from the se of I_c, I_v (and phi_s)
+  double dry_Iv_max = 1e-3;     // Jop row fitted to points with I_v <= this (paper Fig. 6a)
+  double viscous_Ic_max = 0.01; // Boyer row fitted to points with I_c <= this (paper Fig. 4c,d)
+  bool use_weights = true;      // weights 1/se^2 where every point of a fit has a se
+  bool input_errors = true;     // effective variance from the se of I_c, I_v (and phi_s)
   bool with_residuals = true;
   /// Fit phi_m of the Eq. 3.5 laws instead of holding Eq. 3.2's (it starts above the largest
   /// phi_s of the data, and a step that crosses a data point is rejected by the minimiser).
   bool free_phi_m_eq3_5 = false;
-  LawId chosen_mu = LawId::eq3_1a_mu;  // eq3_1a_mu or eq3_1b_mu; phi is always eq3_2_phi
-  int curve_samples = 60;        // points per sampled curve in the report
+  LawId chosen_mu = LawId::eq3_1a_mu; // eq3_1a_mu or eq3_1b_mu; phi is always eq3_2_phi
+  int curve_samples = 60;             // points per sampled curve in the report
 };
 
 struct FitReport
 {
-  std::vector<FitResult> results;  // registry order
+  std::vector<FitResult> results; // registry order
   nlohmann::ordered_json json;
-  bool chosen_ok = false;          // the chosen mu and phi laws were both fitted
+  bool chosen_ok = false; // the chosen mu and phi laws were both fitted
 };
 
 /// Fit every law to the points that carry its inputs and its measured quantity.
@@ -79,4 +79,4 @@ struct FitReport
 /// eq3_2_phi's fit (the paper's phi_m where those fits fail).
 FitReport fit_all(const std::vector<CalibrationPoint>& points, const FitAllOptions& options = {});
 
-}  // namespace viscol::calibration
+} // namespace viscol::calibration

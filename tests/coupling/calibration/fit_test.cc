@@ -22,7 +22,7 @@ FitResult fit_synthetic(LawId id, unsigned s)
   const Synthetic d = synthetic(id, truth(id), noise, s);
   return fit_law(id, FitData{d.x, d.y, d.se});
 }
-}  // namespace
+} // namespace
 
 // One fixed seed: every free parameter of every law within two standard errors of the truth.
 TEST(CalibrationFit, RecoversEveryLawWithinTwoStandardErrors)
@@ -44,7 +44,8 @@ TEST(CalibrationFit, RecoversEveryLawWithinTwoStandardErrors)
       }
       const double z = (r.p[k] - t[k]) / r.se[k];
       std::printf("recovery %-13s %-10s true %-10.5g fit %-10.5g se %-9.3g (rel %.2e) z %+.2f\n",
-                  info.name, info.parameters[k].name, t[k], r.p[k], r.se[k], r.se[k] / std::abs(t[k]), z);
+                  info.name, info.parameters[k].name, t[k], r.p[k], r.se[k],
+                  r.se[k] / std::abs(t[k]), z);
       EXPECT_LT(std::abs(z), 2.0) << info.name << " " << info.parameters[k].name;
     }
   }
@@ -191,8 +192,9 @@ TEST(CalibrationFit, EffectiveVarianceAccountsForNoisyInputs)
     z2_eiv += ze * ze, z2_exact += zx * zx;
   }
   std::printf("noisy phi_s: n_v coverage(2se) %d%% with effective variance (rms z %.2f), %d%% "
-              "taking phi_s exact (rms z %.2f)\n", covered_eiv * 100 / n_rep, std::sqrt(z2_eiv / n_rep),
-              covered_exact * 100 / n_rep, std::sqrt(z2_exact / n_rep));
+              "taking phi_s exact (rms z %.2f)\n",
+              covered_eiv * 100 / n_rep, std::sqrt(z2_eiv / n_rep), covered_exact * 100 / n_rep,
+              std::sqrt(z2_exact / n_rep));
   EXPECT_GE(covered_eiv, 0.85 * n_rep);
   EXPECT_LT(std::sqrt(z2_eiv / n_rep), 1.5);
   EXPECT_GT(std::sqrt(z2_exact / n_rep), std::sqrt(z2_eiv / n_rep));

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "coupling/calibration/fit.h"
 #include "coupling/common/parameters.h"
 #include "coupling/rheology/rheology_law.h"
 
@@ -14,8 +15,11 @@ using namespace viscol::calibration;
 namespace
 {
 // Interior test points: (I_c, I_v, phi) with phi below phi_m for the Eq. 3.5 laws.
-const LawInputs samples[] = {{0.01, 1e-3, 0.58}, {0.2, 0.05, 0.55}, {0.003, 0.3, 0.5},
-                             {0.45, 1e-5, 0.52}, {0.05, 0.8, 0.45}};
+const LawInputs samples[] = {{0.01, 1e-3, 0.58},
+                             {0.2, 0.05, 0.55},
+                             {0.003, 0.3, 0.5},
+                             {0.45, 1e-5, 0.52},
+                             {0.05, 0.8, 0.45}};
 
 // Central difference with a relative step; returns the derivative of f at v.
 template <class F>
@@ -29,7 +33,7 @@ void expect_close(double analytic, double numeric, const std::string& what)
 {
   EXPECT_NEAR(analytic, numeric, 2e-6 * std::max(1.0, std::abs(numeric))) << what;
 }
-}  // namespace
+} // namespace
 
 TEST(CalibrationLaws, ParameterDerivativesMatchFiniteDifferences)
 {
@@ -44,7 +48,8 @@ TEST(CalibrationLaws, ParameterDerivativesMatchFiniteDifferences)
       for (std::size_t k = 0; k < info.n_parameters; ++k)
       {
         const double num = central(
-            [&](double pk) {
+            [&](double pk)
+            {
               ParameterVector p = p0;
               p[k] = pk;
               return evaluate(id, p, x).value;
@@ -65,9 +70,21 @@ TEST(CalibrationLaws, InputDerivativesMatchFiniteDifferences)
     for (const LawInputs& x : samples)
     {
       const LawValue v = evaluate(id, p, x);
-      const double dIc = central([&](double t) { return evaluate(id, p, {t, x.Iv, x.phi}).value; }, x.Ic);
-      const double dIv = central([&](double t) { return evaluate(id, p, {x.Ic, t, x.phi}).value; }, x.Iv);
-      const double dphi = central([&](double t) { return evaluate(id, p, {x.Ic, x.Iv, t}).value; }, x.phi);
+      const double dIc = central(
+          [&](double t) {
+            return evaluate(id, p, {t, x.Iv, x.phi}).value;
+          },
+          x.Ic);
+      const double dIv = central(
+          [&](double t) {
+            return evaluate(id, p, {x.Ic, t, x.phi}).value;
+          },
+          x.Iv);
+      const double dphi = central(
+          [&](double t) {
+            return evaluate(id, p, {x.Ic, x.Iv, t}).value;
+          },
+          x.phi);
       expect_close(v.d_dIc, dIc, std::string(info.name) + " d/dI_c");
       expect_close(v.d_dIv, dIv, std::string(info.name) + " d/dI_v");
       expect_close(v.d_dphi, dphi, std::string(info.name) + " d/dphi");
@@ -78,10 +95,10 @@ TEST(CalibrationLaws, InputDerivativesMatchFiniteDifferences)
 TEST(CalibrationLaws, LambdaStokesLimitsAndSeriesJoin)
 {
   double lam, dlam;
-  lambda_st(0.0, lam, dlam);  // St -> infinity (dry)
+  lambda_st(0.0, lam, dlam); // St -> infinity (dry)
   EXPECT_DOUBLE_EQ(lam, 1.0 / 9);
   EXPECT_DOUBLE_EQ(dlam, -1.0 / 54);
-  lambda_st(HUGE_VAL, lam, dlam);  // St -> 0 (viscous)
+  lambda_st(HUGE_VAL, lam, dlam); // St -> 0 (viscous)
   EXPECT_DOUBLE_EQ(lam, 1.0 / 18);
   lambda_st(1e4, lam, dlam);
   EXPECT_NEAR(lam, 1e4 / (18 * (1e4 - 1)), 1e-15);
@@ -99,7 +116,14 @@ TEST(CalibrationLaws, LambdaStokesLimitsAndSeriesJoin)
   for (double x : {1e-3, 0.049, 0.051, 0.3, 2.0, 30.0})
   {
     lambda_st(x, lam, dlam);
-    const double num = central([](double t) { double a, b; lambda_st(t, a, b); return a; }, x);
+    const double num = central(
+        [](double t)
+        {
+          double a, b;
+          lambda_st(t, a, b);
+          return a;
+        },
+        x);
     EXPECT_NEAR(dlam, num, 1e-8) << x;
   }
 }
@@ -107,12 +131,12 @@ TEST(CalibrationLaws, LambdaStokesLimitsAndSeriesJoin)
 TEST(CalibrationLaws, GeNumberLimits)
 {
   double G, a, b;
-  ge_number(0.1, 0.0, G, a, b);  // dry: G = 12 I_c^2 / 9
+  ge_number(0.1, 0.0, G, a, b); // dry: G = 12 I_c^2 / 9
   EXPECT_NEAR(G, 12 * 0.01 / 9, 1e-15);
-  ge_number(0.0, 0.2, G, a, b);  // no inertia: G = 12 I_v
+  ge_number(0.0, 0.2, G, a, b); // no inertia: G = 12 I_v
   EXPECT_NEAR(G, 2.4, 1e-15);
-  EXPECT_NEAR(ge_factor_A(4, 3, 41, 0.1, 0.0), 1.0, 1e-15);  // inertial limit a_v - delta_a
-  EXPECT_NEAR(ge_factor_A(4, 3, 41, 0.0, 0.1), 4.0, 1e-15);  // viscous limit a_v
+  EXPECT_NEAR(ge_factor_A(4, 3, 41, 0.1, 0.0), 1.0, 1e-15); // inertial limit a_v - delta_a
+  EXPECT_NEAR(ge_factor_A(4, 3, 41, 0.0, 0.1), 4.0, 1e-15); // viscous limit a_v
 }
 
 TEST(CalibrationLaws, LimitsAtZeroAndInfinity)
@@ -140,7 +164,7 @@ TEST(CalibrationLaws, LimitsAtZeroAndInfinity)
   // I -> infinity: plateaus, or the asymptotic growth of the viscous terms.
   EXPECT_NEAR(at(LawId::jop_mu, big, 0), 0.625, 1e-9);
   EXPECT_NEAR(at(LawId::jop_phi, big, 0), 0.0, 1e-9);
-  EXPECT_NEAR(at(LawId::boyer_mu, 0, big) / big, 1.0, 1e-5);  // mu ~ I_v
+  EXPECT_NEAR(at(LawId::boyer_mu, 0, big) / big, 1.0, 1e-5); // mu ~ I_v
   EXPECT_NEAR(at(LawId::boyer_phi, 0, big), 0.0, 1e-5);
   EXPECT_NEAR(at(LawId::trulsson_mu, 0, big), 2.2, 1e-5);
   EXPECT_NEAR(at(LawId::trulsson_mu, big, 0), 2.2, 1e-5);
@@ -187,4 +211,16 @@ TEST(CalibrationLaws, RegistryNamesAndLookup)
     EXPECT_NO_THROW(parameter_index(LawId::eq3_2_phi, n)) << n;
   for (std::size_t i = 0; i < n_laws; ++i)
     EXPECT_EQ(static_cast<std::size_t>(all_laws()[i]), i);
+}
+
+TEST(CalibrationLaws, LawTableListsEveryLawWithItsParameters)
+{
+  const auto t = law_table_json();
+  ASSERT_EQ(t.size(), n_laws);
+  EXPECT_EQ(t[10]["name"], "eq3_1a_mu");
+  EXPECT_EQ(t[10]["parameters"].size(), 5u);
+  EXPECT_EQ(t[10]["parameters"][3]["name"], "mu_3v");
+  EXPECT_DOUBLE_EQ(t[10]["parameters"][3]["paper_value"].get<double>(), 1.1);
+  EXPECT_EQ(t[0]["fitted_to"], "dry points");
+  EXPECT_EQ(t[2]["parameters"][3]["fixed_by_default"], true); // Boyer's phi_m
 }

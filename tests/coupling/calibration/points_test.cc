@@ -16,7 +16,10 @@ using namespace viscol::calibration::testing;
 
 namespace
 {
-bool same(double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
+bool same(double a, double b)
+{
+  return (std::isnan(a) && std::isnan(b)) || a == b;
+}
 
 std::filesystem::path scratch(const std::string& name)
 {
@@ -25,12 +28,12 @@ std::filesystem::path scratch(const std::string& name)
   std::filesystem::create_directories(dir);
   return dir;
 }
-}  // namespace
+} // namespace
 
 TEST(CalibrationPoints, CsvRoundTripIsExact)
 {
   std::vector<CalibrationPoint> pts = synthetic_points(0.01, 7);
-  pts[3].T_g = {};  // a missing value survives as missing
+  pts[3].T_g = {}; // a missing value survives as missing
   pts[4].St = {HUGE_VAL, 0};
   const auto back = from_csv(to_csv(pts));
   ASSERT_EQ(back.size(), pts.size());
@@ -45,7 +48,7 @@ TEST(CalibrationPoints, CsvRoundTripIsExact)
     EXPECT_TRUE(same(back[i].wall_time, pts[i].wall_time));
   }
   EXPECT_TRUE(std::isnan(back[3].T_g.value));
-  EXPECT_TRUE(std::isnan(back[4].St.value));  // non-finite values are written as missing
+  EXPECT_TRUE(std::isnan(back[4].St.value)); // non-finite values are written as missing
   EXPECT_EQ(csv_header().substr(0, 40), "sigma[Pa],U_w[m/s],eta_f[Pa s],I_c[1],I_");
 }
 
@@ -92,16 +95,18 @@ TEST(CalibrationPoints, FitAllRecoversThePaperLawFromASweep)
   EXPECT_EQ(ch["phi_law"], "eq3_2_phi");
   // The names RheologyLaw reads, at the paper's values within two standard errors.
   const std::pair<const char*, double> expected[] = {
-      {"mu_1c", 0.265}, {"mu_2c", 0.625}, {"I_c0", 0.35}, {"mu_3v", 1.1},
+      {"mu_1c", 0.265}, {"mu_2c", 0.625}, {"I_c0", 0.35},   {"mu_3v", 1.1},
       {"I_v0", 0.05},   {"phi_m", 0.605}, {"beta_c", 0.25}, {"beta_v", 0.78}};
   for (const auto& [name, value] : expected)
   {
-    const double v = ch["parameters"][name].get<double>(), se = ch["standard_errors"][name].get<double>();
+    const double v = ch["parameters"][name].get<double>(),
+                 se = ch["standard_errors"][name].get<double>();
     EXPECT_GT(se, 0) << name;
     EXPECT_LT(std::abs(v - value), 2 * se) << name << " = " << v << " +- " << se;
   }
   EXPECT_NEAR(ch["validity"]["I_c_min"].get<double>(), 1e-3, 1e-12);
-  EXPECT_EQ(ch["validity"]["I_v_max"].get<double>(), rep.json["data_range"]["I_v_max"].get<double>());
+  EXPECT_EQ(ch["validity"]["I_v_max"].get<double>(),
+            rep.json["data_range"]["I_v_max"].get<double>());
   // Every law appears; Jop only on dry points, Boyer only on I_c <= 0.01.
   EXPECT_EQ(rep.json["laws"].size(), n_laws);
   EXPECT_EQ(rep.json["laws"]["jop_mu"]["regime"], "dry");
@@ -123,7 +128,7 @@ TEST(CalibrationPoints, FitAllSaysNotIdentifiableForDryOnlyData)
   EXPECT_FALSE(rep.chosen_ok);
   EXPECT_EQ(rep.json["chosen"]["status"], "not identifiable");
   EXPECT_EQ(rep.json["laws"]["eq3_1a_mu"]["status"], "not identifiable");
-  EXPECT_EQ(rep.json["laws"]["jop_mu"]["status"], "ok");  // the dry law is fine
+  EXPECT_EQ(rep.json["laws"]["jop_mu"]["status"], "ok"); // the dry law is fine
   EXPECT_FALSE(rep.json["chosen"].contains("parameters"));
 }
 
@@ -138,14 +143,15 @@ TEST(CalibrationPlots, ScriptWritesTheFigure4PngFromSyntheticData)
     std::ofstream f(dir / "report.json");
     f << fit_all(pts).json.dump(1);
   }
-  const PlotResult r = make_calibration_plots((dir / "points.csv").string(), (dir / "report.json").string(),
-                                              (dir / "png").string());
+  const PlotResult r = make_calibration_plots(
+      (dir / "points.csv").string(), (dir / "report.json").string(), (dir / "png").string());
   ASSERT_TRUE(r.ok) << r.message;
-  EXPECT_TRUE(std::filesystem::file_size(dir / "png" / "fig04_dry_and_viscous.png") > 10000) << r.log;
+  EXPECT_TRUE(std::filesystem::file_size(dir / "png" / "fig04_dry_and_viscous.png") > 10000)
+      << r.log;
   // Every figure is drawn when every column is present.
-  for (const char* f : {"fig05_ge.png", "fig06_mu.png", "fig07_phi.png", "fig08_mu_F_and_phi_collapse.png",
-                        "fig09_mu_vs_phi.png", "fig11_stress_partition.png", "fig12_fabric.png",
-                        "fig14_temperature.png"})
+  for (const char* f : {"fig05_ge.png", "fig06_mu.png", "fig07_phi.png",
+                        "fig08_mu_F_and_phi_collapse.png", "fig09_mu_vs_phi.png",
+                        "fig11_stress_partition.png", "fig12_fabric.png", "fig14_temperature.png"})
     EXPECT_TRUE(std::filesystem::exists(dir / "png" / f)) << f << "\n" << r.log;
   EXPECT_EQ(r.files.size(), 9u) << r.log;
 }
@@ -163,8 +169,9 @@ TEST(CalibrationPlots, MissingColumnsAreSkippedAndMissingPythonIsAClearMessage)
     std::ofstream f(dir / "report.json");
     f << fit_all(pts).json.dump();
   }
-  const PlotResult r = make_calibration_plots((dir / "points.csv").string(), (dir / "report.json").string(),
-                                              (dir / "png").string(), {"fig12", "fig14"});
+  const PlotResult r =
+      make_calibration_plots((dir / "points.csv").string(), (dir / "report.json").string(),
+                             (dir / "png").string(), {"fig12", "fig14"});
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_TRUE(r.files.empty()) << r.log;
   EXPECT_NE(r.log.find("skipped fig14"), std::string::npos) << r.log;
@@ -172,8 +179,8 @@ TEST(CalibrationPlots, MissingColumnsAreSkippedAndMissingPythonIsAClearMessage)
   EXPECT_FALSE(std::filesystem::exists(dir / "png" / "fig14_temperature.png"));
 
   setenv("VISCOL_PYTHON", "/nonexistent/python3", 1);
-  const PlotResult none = make_calibration_plots((dir / "points.csv").string(),
-                                                 (dir / "report.json").string(), (dir / "png").string());
+  const PlotResult none = make_calibration_plots(
+      (dir / "points.csv").string(), (dir / "report.json").string(), (dir / "png").string());
   unsetenv("VISCOL_PYTHON");
   EXPECT_FALSE(none.ok);
   EXPECT_NE(none.message.find("no python interpreter"), std::string::npos) << none.message;
@@ -186,7 +193,8 @@ TEST(CalibrationPoints, FreePhiMOfTheStressPartitionFindsTheDivergence)
   std::vector<CalibrationPoint> pts = synthetic_points(0.01, 11);
   for (CalibrationPoint& p : pts)
     p.phi_s.value = evaluate(LawId::eq3_2_phi, paper_parameters(LawId::eq3_2_phi),
-                             {p.I_c.value, p.I_v.value, 0}).value;
+                             {p.I_c.value, p.I_v.value, 0})
+                        .value;
   FitAllOptions o;
   o.free_phi_m_eq3_5 = true;
   const FitReport free = fit_all(pts, o);

@@ -68,7 +68,7 @@ inline Synthetic synthetic(LawId id, const ParameterVector& p, double rel, unsig
   {
     x.phi = synthetic_phi(x.Ic, x.Iv);
     if (law_info(id).quantity == Quantity::f_v && x.Iv <= 0)
-      continue;  // tau_v / (eta_f gamma_dot) needs a fluid
+      continue; // tau_v / (eta_f gamma_dot) needs a fluid
     const double y = evaluate(id, p, x).value;
     s.x.push_back(x);
     s.y.push_back(y * (1 + rel * normal(rng)));
@@ -121,4 +121,4 @@ inline std::vector<CalibrationPoint> synthetic_points(double rel, unsigned seed)
   return out;
 }
 
-}  // namespace viscol::calibration::testing
+} // namespace viscol::calibration::testing
