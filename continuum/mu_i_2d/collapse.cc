@@ -1,0 +1,200 @@
+#include "continuum/mu_i_2d/collapse.h"
+
+#include "continuum/mu_i_2d/two_phase_solver.h"
+#include "coupling/common/parameters.h"
+
+#include <deal.II/base/mpi.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace viscol::mu_i_2d
+{
+namespace
+{
+constexpr double standard_gravity = 9.81;  // m/s^2
+constexpr double pi = 3.14159265358979323846;
+
+/// Signed distance to the free faces (x = L0, z = H0) of the column [0, L0] x [0, H0]; > 0 inside.
+double column_distance(double x, double z, double L0, double H0)
+{
+  if (x <= L0 && z <= H0)
+    return std::min(L0 - x, H0 - z);
+  return -std::hypot(std::max(x - L0, 0.0), std::max(z - H0, 0.0));
+}
+}  // namespace
+
+void validate(const Settings& s, const ColumnGeometry& column, const Material& material)
+{
+  column.validate();
+  material.validate();
+  const double h_fine = column.height / s.cells_per_height;
+  const double h_coarse = h_fine * std::pow(2.0, s.adaptive_levels);
+  if (h_coarse > column.height * s.domain_height_factor)
+    throw InputError("mu_i_2d/adaptive_levels: the coarse cells (" + std::to_string(h_coarse) +
+                     " m) would exceed the domain height; lower it or raise cells_per_height");
+  if (h_fine < 0.25 * material.d_mean())
+    throw InputError("mu_i_2d/cells_per_height: finest cells below d/4 leave the continuum "
+                     "limit; lower it");
+  if (s.cfl > 1.0)
+    throw InputError("mu_i_2d/cfl: the explicit level-set transport is unstable above 1");
+}
+
+CollapseRun run_collapse(const Settings& s, const Material& material, const ColumnGeometry& column,
+                         const rheology::RheologyLaw& law, MPI_Comm comm, const CollapseIO& io)
+{
+  validate(s, column, material);
+  const auto start = std::chrono::steady_clock::now();
+  const auto log = [&](const std::string& line) {
+    if (io.log)
+      io.log(line);
+  };
+
+  FlowConfig cfg;
+  const double h_fine = column.height / s.cells_per_height;
+  const double h_coarse = h_fine * std::pow(2.0, s.adaptive_levels);
+  cfg.length = column.channel_length;
+  cfg.height = column.height * s.domain_height_factor;
+  cfg.coarse_nx = static_cast<unsigned int>(std::ceil(cfg.length / h_coarse - 1e-9));
+  cfg.coarse_nz = static_cast<unsigned int>(std::ceil(cfg.height / h_coarse - 1e-9));
+  cfg.adaptive_levels = s.adaptive_levels;
+  const double slope = column.slope_deg * pi / 180;
+  cfg.gx = standard_gravity * std::sin(slope);
+  cfg.gz = -standard_gravity * std::cos(slope);
+  cfg.bottom = s.bottom == "coulomb" ? BottomCondition::coulomb_friction : BottomCondition::no_slip;
+  cfg.wall_friction = s.wall_friction;
+  cfg.friction_slip_velocity = s.friction_slip_velocity;
+  cfg.side_walls_free_slip = s.side_walls_free_slip;
+  cfg.law = law;
+  cfg.granular.d = material.d_mean();
+  cfg.granular.rho_p = material.rho_p;
+  cfg.granular.eta_f = material.eta_f;
+  cfg.granular.eta_max = s.viscosity_cap;
+  const double phi = law.phi(0, 0).value;
+  cfg.rho_granular = phi * material.rho_p + (1 - phi) * s.fluid_density;
+  cfg.rho_ambient = s.ambient_density;
+  cfg.eta_ambient = s.ambient_viscosity;
+  cfg.track_phase = true;
+  cfg.interface_width_cells = s.interface_width;
+  cfg.reinit_steps = s.reinit_steps;
+  cfg.picard_iterations = s.picard_iterations;
+  cfg.flowing_shear_rate = s.flowing_shear_rate;
+
+  TwoPhaseSolver solver(cfg, comm);
+  const double L0 = column.length, H0 = column.height;
+  solver.setup([L0, H0](double x, double z) { return column_distance(x, z, L0, H0); });
+
+  CollapseRun run;
+  run.h_fine = solver.finest_cell_size();
+  run.interface_eps = solver.interface_eps();
+  run.bulk_density = cfg.rho_granular;
+  run.ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
+  const unsigned int n_columns =
+      static_cast<unsigned int>(std::ceil(column.channel_length / (0.5 * run.h_fine)));
+  const double V0 = solver.phase_volume();
+  auto record = [&](double t) {
+    run.history.push_back(solver.surface_profile(n_columns, t));
+    const double V = solver.phase_volume();
+    run.phase_volume.push_back(V);
+    run.max_phase_volume_error = std::max(run.max_phase_volume_error, std::abs(V - V0) / V0);
+  };
+  unsigned int vtu_index = 0;
+  auto write_fields = [&](double t) {
+    if (io.vtu_directory.empty() || s.vtu_interval <= 0)
+      return;
+    run.vtu_files.emplace_back(t, solver.write_vtu(io.vtu_directory, vtu_index++));
+  };
+  record(0);
+  write_fields(0);
+  {
+    std::ostringstream m;
+    m << "mu_i_2d: " << solver.n_cells() << " cells, " << solver.n_flow_dofs()
+      << " flow dofs, finest h " << run.h_fine << " m, eps " << run.interface_eps << " m, rho "
+      << cfg.rho_granular << " kg/m^3, " << run.ranks << " rank(s)";
+    log(m.str());
+  }
+
+  // Free-fall time of the column: the deposit is not declared at rest before a few of these.
+  const double t_fall = std::sqrt(H0 / standard_gravity);
+  double t = 0, next_profile = s.profile_interval, next_vtu = s.vtu_interval, peak_speed = 0;
+  run.max_cells = solver.n_cells();
+  run.max_flow_dofs = solver.n_flow_dofs();
+  while (t < s.end_time - 1e-12)
+  {
+    const double dt = std::min({s.max_time_step, solver.advective_time_step(s.cfl), s.end_time - t});
+    const StepInfo info = solver.step(dt);
+    t += dt;
+    ++run.steps;
+    if (!solver.finite())
+      throw std::runtime_error("mu_i_2d: NaN at t = " + std::to_string(t) +
+                               " s; lower mu_i_2d/cfl or mu_i_2d/max_time_step");
+    peak_speed = std::max(peak_speed, info.max_speed);
+    if (run.steps % s.refine_interval == 0)
+    {
+      solver.adapt_mesh();
+      run.max_cells = std::max(run.max_cells, solver.n_cells());
+      run.max_flow_dofs = std::max(run.max_flow_dofs, solver.n_flow_dofs());
+    }
+    if (t >= next_profile - 1e-12)
+    {
+      record(t);
+      next_profile += s.profile_interval;
+    }
+    if (s.vtu_interval > 0 && t >= next_vtu - 1e-12)
+    {
+      write_fields(t);
+      next_vtu += s.vtu_interval;
+    }
+    if (io.progress)
+      io.progress(t, s.end_time);
+    if (run.steps % 50 == 0)
+    {
+      std::ostringstream m;
+      m << "mu_i_2d: step " << run.steps << " t " << t << " s dt " << dt << " s, max speed "
+        << info.max_speed << " m/s, " << solver.n_cells() << " cells";
+      log(m.str());
+    }
+    if (t > 3 * t_fall && peak_speed > 10 * s.rest_speed && info.max_speed < s.rest_speed)
+    {
+      run.reached_rest = true;
+      break;
+    }
+  }
+  if (run.history.back().time < t)
+    record(t);
+  if (vtu_index == 0 || run.vtu_files.back().first < t)
+    write_fields(t);
+  run.final_time = t;
+  run.final_cells = solver.n_cells();
+  run.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.wall_seconds = dealii::Utilities::MPI::max(run.wall_seconds, comm);
+  return run;
+}
+
+struct MpiSession::Impl
+{
+  std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> init;
+  int argc = 1;
+  char name[8] = "viscol";
+  char* argv_storage[2] = {name, nullptr};
+  char** argv = argv_storage;
+};
+
+MpiSession::MpiSession() : impl(std::make_unique<Impl>())
+{
+  int initialised = 0;
+  MPI_Initialized(&initialised);
+  if (!initialised)
+    impl->init = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(impl->argc, impl->argv, 1);
+}
+
+MpiSession::~MpiSession() = default;
+
+unsigned int MpiSession::rank() const { return dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD); }
+unsigned int MpiSession::size() const { return dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD); }
+
+}  // namespace viscol::mu_i_2d

@@ -1,0 +1,66 @@
+#pragma once
+// The 2-D mu(I) column collapse: builds the channel and the two-phase solver from the shared
+// sections (material, column) and the model's own (mu_i_2d), runs to rest, and returns the
+// surface profiles h(x, t) for CollapseMetrics. Free of deal.II (apps/ include it).
+
+#include "continuum/mu_i_2d/settings.h"
+#include "coupling/collapse/column.h"
+#include "coupling/collapse/metrics.h"
+#include "coupling/common/material.h"
+#include "coupling/rheology/rheology_law.h"
+
+#include <mpi.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace viscol::mu_i_2d
+{
+struct CollapseRun
+{
+  std::vector<SurfaceProfile> history;  // first: the initial column, last: the final deposit
+  std::vector<double> phase_volume;     // m^2, int c over the domain at each profile
+  double max_phase_volume_error = 0;    // relative, max |V(t) - V(0)|/V(0)
+  double final_time = 0, wall_seconds = 0;
+  unsigned long steps = 0, max_cells = 0, final_cells = 0, max_flow_dofs = 0;
+  bool reached_rest = false;
+  double h_fine = 0, interface_eps = 0, bulk_density = 0;
+  unsigned int ranks = 1;
+  std::vector<std::pair<double, std::string>> vtu_files;  // (time, .pvtu name)
+};
+
+/// Where a collapse writes its fields and what it tells the user while it runs.
+struct CollapseIO
+{
+  std::string vtu_directory;                      // empty: no VTU output
+  std::function<void(const std::string&)> log;    // rank 0 only; may be empty
+  std::function<void(double t, double t_end)> progress;  // may be empty
+};
+
+/// Checks settings that cannot work together (InputError "mu_i_2d/key: why").
+void validate(const Settings& s, const ColumnGeometry& column, const Material& material);
+
+/// Runs the collapse on `comm` (every rank calls it; results are identical on every rank).
+CollapseRun run_collapse(const Settings& s, const Material& material, const ColumnGeometry& column,
+                         const rheology::RheologyLaw& law, MPI_Comm comm, const CollapseIO& io);
+
+/// MPI for the solver: initialises MPI (and deal.II's MPI state) if nobody has, finalises it on
+/// destruction only if it initialised it. The viscol main is MPI-agnostic; tests own MPI.
+class MpiSession
+{
+public:
+  MpiSession();
+  ~MpiSession();
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+  unsigned int rank() const;
+  unsigned int size() const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl;
+};
+
+}  // namespace viscol::mu_i_2d

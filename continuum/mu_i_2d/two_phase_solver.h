@@ -1,0 +1,145 @@
+#pragma once
+// Two-phase incompressible mu(I) flow in the vertical plane (x along the bed, z up), after
+// Lagree, Staron & Popinet (JFM 2011): a granular phase (c = 1) with the viscosity of
+// granular_viscosity.h under a light, weakly viscous ambient phase (c = 0); c is a conservative
+// level set (Olsson & Kreiss, JCP 2005) advected by the flow. Taylor-Hood Q2/Q1 for (u, p), Q2
+// for c, parallel::distributed::Triangulation with adaptive refinement on the interface and the
+// flowing layer. See docs/mu_i_2d.md for the equations and the discretisation.
+//
+// One time step (step()):
+//  1. Oseen/Stokes solve with the viscosity lagged from the previous iterate (Picard):
+//     rho (u^{n+1} - u^n)/dt + rho (u^n . grad) u^{n+1} - div(2 eta^n D(u^{n+1})) + grad p = rho g,
+//     div u^{n+1} = 0; sparse direct solve (MUMPS through Trilinos Amesos). dt = 0: steady Stokes
+//     (no inertia), repeated as a Picard iteration by solve_steady().
+//  2. Conservative Galerkin advection of c by u^{n+1}, Crank-Nicolson.
+//  3. reinit_steps pseudo-time steps of the conservative re-initialisation
+//     dc/dtau + div(c (1 - c) n) = div(eps (grad c . n) n), n = grad c / |grad c|.
+// Steps 2 and 3 keep the integral of c exactly (up to the linear solver tolerance).
+
+#include "continuum/mu_i_2d/granular_viscosity.h"
+#include "coupling/collapse/metrics.h"
+#include "coupling/rheology/rheology_law.h"
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace viscol::mu_i_2d
+{
+enum class BottomCondition
+{
+  no_slip,
+  coulomb_friction  // tau = mu_w p u/|u| (regularised), no penetration
+};
+
+struct FlowConfig
+{
+  // Domain [0, length] x [0, height]; boundary ids 0 x = 0, 1 x = length, 2 bottom, 3 top.
+  double length = 0.2, height = 0.05;  // m
+  unsigned int coarse_nx = 20, coarse_nz = 5;
+  unsigned int adaptive_levels = 2;    // refinement levels above the coarse mesh
+  bool periodic_x = false;             // periodic in x (incline layer) instead of side walls
+  bool side_walls_free_slip = false;
+  double gx = 0, gz = -9.81;           // m/s^2
+  BottomCondition bottom = BottomCondition::no_slip;
+  double wall_friction = 0.4;          // -, mu_w of the friction law
+  double friction_slip_velocity = 1e-4;  // m/s, regularisation of the friction law
+
+  rheology::RheologyLaw law = rheology::RheologyLaw::paper_default();
+  GranularConstants granular;
+  double rho_granular = 1600;  // kg/m^3, bulk density of the granular phase
+  double rho_ambient = 1.2;    // kg/m^3
+  double eta_ambient = 1e-3;   // Pa s
+
+  bool track_phase = true;     // false: c = 1 everywhere, frozen (incline layer tests)
+  double interface_width_cells = 0.6;  // eps of the conservative level set, in finest cells
+  unsigned int reinit_steps = 2;
+  unsigned int picard_iterations = 1;
+  double flowing_shear_rate = 1.0;  // 1/s, cells of the granular phase above it are refined
+};
+
+struct StepInfo
+{
+  double picard_change = 0;   // relative change of the velocity in the last Picard iterate
+  double max_speed = 0;       // m/s, in the granular phase (c >= 0.5)
+};
+
+class TwoPhaseSolver
+{
+public:
+  TwoPhaseSolver(const FlowConfig& config, MPI_Comm comm);
+  ~TwoPhaseSolver();
+
+  /// Coarse mesh, then `adaptive_levels` refinements around the interface of the initial phase
+  /// c0 = 1/(1 + exp(-s/eps)), s(x, z) the signed distance (> 0 inside the granular phase).
+  void setup(const std::function<double(double, double)>& signed_distance);
+
+  /// One time step of size dt (s); dt = 0: one Picard iterate of the steady Stokes problem.
+  StepInfo step(double dt);
+  /// Picard iteration of the steady problem until the relative velocity change < tol.
+  /// Returns the number of iterations; throws std::runtime_error if max_iterations is reached.
+  unsigned int solve_steady(double tol, unsigned int max_iterations);
+
+  /// Largest stable step for the advection of c: cfl * min over cells h_K / |u|_K (s).
+  double advective_time_step(double cfl) const;
+  /// Refines the interface band and the flowing layer, coarsens the rest (keeps u, p, c).
+  void adapt_mesh();
+
+  double phase_volume() const;        // m^2: integral of c
+  double max_granular_speed() const;  // m/s, max |u| where c >= 0.5
+  bool finite() const;                // false if u, p or c hold NaN / Inf
+  /// For each of n columns (x_j = (j + 1/2) L/n), the largest z where c = 0.5.
+  SurfaceProfile surface_profile(unsigned int n_columns, double time) const;
+  /// || u_x - exact(z) ||_L2 / || exact ||_L2 over the domain (incline tests).
+  double relative_l2_error_ux(const std::function<double(double)>& exact) const;
+  /// u_x at the point (x, z) (any rank may own it; every rank gets the value).
+  double velocity_x_at(double x, double z) const;
+
+  /// VTU/PVTU of velocity, pressure, phase, viscosity, I_c, I_v; returns the .pvtu file name.
+  std::string write_vtu(const std::string& directory, unsigned int index) const;
+
+  double finest_cell_size() const { return h_fine; }
+  unsigned long n_cells() const;
+  unsigned long n_flow_dofs() const { return dof_flow.n_dofs(); }
+  double interface_eps() const { return eps; }
+  MPI_Comm communicator() const { return comm; }
+
+private:
+  void setup_dofs();
+  void assemble_flow(double dt);
+  void solve_flow();
+  void advect_phase(double dt);
+  void reinitialise_phase();
+  void flag_cells();
+
+  FlowConfig cfg;
+  MPI_Comm comm;
+  double h_fine = 0, eps = 0;
+  bool have_iterate = false;  // false until the first flow solve
+
+  dealii::parallel::distributed::Triangulation<2> tria;
+  dealii::FESystem<2> fe_flow;
+  dealii::FE_Q<2> fe_phase;
+  dealii::DoFHandler<2> dof_flow, dof_phase;
+  dealii::IndexSet flow_owned, flow_relevant, phase_owned, phase_relevant;
+  dealii::AffineConstraints<double> flow_constraints, phase_constraints;
+
+  dealii::TrilinosWrappers::SparseMatrix flow_matrix, phase_matrix;
+  dealii::TrilinosWrappers::MPI::Vector flow_rhs, phase_rhs;
+  dealii::TrilinosWrappers::MPI::Vector solution, old_solution;  // ghosted: iterate, time n
+  dealii::TrilinosWrappers::MPI::Vector phase;                    // ghosted
+  std::function<double(double, double)> initial_distance;
+};
+
+}  // namespace viscol::mu_i_2d
