@@ -1,7 +1,94 @@
+// collapse --model mu-i-2d: wires the 2-D two-phase mu(I) solver (continuum/mu_i_2d) to the
+// shared sections, the collapse metrics and the outputs. Runs under mpirun as well: every rank
+// solves its part, rank 0 writes summary.json, the PVD record and the log.
 #include "apps/commands/collapse_models.h"
+#include "continuum/mu_i_2d/collapse.h"
+#include "coupling/collapse/metrics.h"
+#include "coupling/common/material.h"
+#include "coupling/common/progress.h"
+#include "coupling/common/summary.h"
+
+#include <iostream>
+#include <sstream>
 
 namespace viscol::app
 {
-void declare_collapse_mu_i_2d(Parameters&) {}
-void run_collapse_mu_i_2d(RunContext&) { not_built_yet("the mu_i_2d collapse", "issue #7"); }
+void declare_collapse_mu_i_2d(Parameters& prm) { mu_i_2d::Settings::declare(prm); }
+
+void run_collapse_mu_i_2d(RunContext& ctx)
+{
+  mu_i_2d::MpiSession mpi;
+  const bool root = mpi.rank() == 0;
+  const Material material = Material::parse(ctx.prm);
+  const ColumnGeometry column = ColumnGeometry::parse(ctx.prm);
+  const MetricsSettings metrics_settings = MetricsSettings::parse(ctx.prm, material.d_mean());
+  const mu_i_2d::Settings settings = mu_i_2d::Settings::parse(ctx.prm);
+  if (!ctx.prm.get("collapse/rheology").empty())
+    throw InputError("collapse/rheology: the mu-i-2d model reads only the paper's law so far "
+                     "(leave it empty); rheology.json input is not wired in yet");
+  const rheology::RheologyLaw law = rheology::RheologyLaw::paper_default();
+  mu_i_2d::validate(settings, column, material);
+
+  Progress progress("collapse mu-i-2d", false);
+  mu_i_2d::CollapseIO io;
+  if (settings.vtu_interval > 0)
+    io.vtu_directory = ctx.out.directory();
+  if (root)
+  {
+    io.log = [&ctx](const std::string& line) { ctx.out.log(line); };
+    io.progress = [&progress](double t, double t_end) { progress.update(t / t_end, t); };
+  }
+  const mu_i_2d::CollapseRun run =
+      mu_i_2d::run_collapse(settings, material, column, law, MPI_COMM_WORLD, io);
+  if (root)
+    progress.finish();
+  const CollapseMetrics metrics = measure_collapse(column, run.history, metrics_settings);
+  if (!root)
+    return;
+
+  if (!run.vtu_files.empty())
+  {
+    std::ostringstream pvd;
+    pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
+        << "  <Collection>\n";
+    for (const auto& [t, file] : run.vtu_files)
+      pvd << "    <DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\"" << file
+          << "\"/>\n";
+    pvd << "  </Collection>\n</VTKFile>\n";
+    ctx.out.write("mu_i_2d.pvd", pvd.str());
+  }
+
+  Json solver;
+  solver["ranks"] = run.ranks;
+  solver["steps"] = run.steps;
+  solver["final_time_s"] = run.final_time;
+  solver["reached_rest"] = run.reached_rest;
+  solver["wall_seconds"] = run.wall_seconds;
+  solver["wall_seconds_split"] = {{"flow_assembly", run.time_assemble},
+                                  {"flow_solve", run.time_solve},
+                                  {"phase", run.time_phase},
+                                  {"mesh_adaptation", run.time_adapt}};
+  solver["finest_cell_m"] = run.h_fine;
+  solver["interface_eps_m"] = run.interface_eps;
+  solver["bulk_density_kg_m3"] = run.bulk_density;
+  solver["max_cells"] = run.max_cells;
+  solver["final_cells"] = run.final_cells;
+  solver["max_flow_dofs"] = run.max_flow_dofs;
+  solver["phase_volume_error"] = run.max_phase_volume_error;
+  solver["rheology"] = law.name();
+  Json results;
+  results["model"] = "mu-i-2d";
+  results["metrics"] = metrics.to_json();
+  results["solver"] = solver;
+  if (!run.vtu_files.empty())
+    results["fields"] = "mu_i_2d.pvd";
+  write_summary(ctx.out, "collapse", ctx.prm, results);
+  std::ostringstream m;
+  m << "mu-i-2d: runout " << metrics.runout << " m, (L-L0)/L0 " << metrics.relative_runout
+    << ", H_inf " << metrics.final_height << " m, repose " << metrics.repose_angle_deg
+    << " deg, t " << run.final_time << " s" << (run.reached_rest ? " (at rest)" : " (end_time)")
+    << ", " << run.wall_seconds << " s wall on " << run.ranks << " rank(s)";
+  ctx.out.log(m.str());
+  std::cout << m.str() << "\n";
+}
 }  // namespace viscol::app

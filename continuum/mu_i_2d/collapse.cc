@@ -81,6 +81,7 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
   cfg.interface_width_cells = s.interface_width;
   cfg.reinit_steps = s.reinit_steps;
   cfg.picard_iterations = s.picard_iterations;
+  cfg.direct_solver = s.direct_solver == "mumps" ? "Amesos_Mumps" : "Amesos_Klu";
   cfg.flowing_shear_rate = s.flowing_shear_rate;
 
   TwoPhaseSolver solver(cfg, comm);
@@ -169,6 +170,10 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
     write_fields(t);
   run.final_time = t;
   run.final_cells = solver.n_cells();
+  run.time_assemble = solver.timings().assemble;
+  run.time_solve = solver.timings().solve;
+  run.time_phase = solver.timings().phase;
+  run.time_adapt = solver.timings().adapt;
   run.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.wall_seconds = dealii::Utilities::MPI::max(run.wall_seconds, comm);

@@ -28,6 +28,7 @@ struct CollapseRun
   bool reached_rest = false;
   double h_fine = 0, interface_eps = 0, bulk_density = 0;
   unsigned int ranks = 1;
+  double time_assemble = 0, time_solve = 0, time_phase = 0, time_adapt = 0;  // s, rank 0
   std::vector<std::pair<double, std::string>> vtu_files;  // (time, .pvtu name)
 };
 

@@ -16,6 +16,7 @@
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/trilinos_solver.h>
 
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -131,7 +132,7 @@ void TwoPhaseSolver::solve_flow()
 {
   TrilinosWrappers::MPI::Vector x(flow_owned, comm);
   SolverControl control(1, 0);
-  TrilinosWrappers::SolverDirect::AdditionalData data(false, "Amesos_Mumps");
+  TrilinosWrappers::SolverDirect::AdditionalData data(false, cfg.direct_solver);
   TrilinosWrappers::SolverDirect direct(control, data);
   direct.solve(flow_matrix, x, flow_rhs);
   flow_constraints.distribute(x);
@@ -147,8 +148,13 @@ StepInfo TwoPhaseSolver::step(double dt)
   {
     TrilinosWrappers::MPI::Vector previous(flow_owned, comm);
     previous = solution;
+    const auto t0 = std::chrono::steady_clock::now();
     assemble_flow(dt);
+    const auto t1 = std::chrono::steady_clock::now();
     solve_flow();
+    const auto t2 = std::chrono::steady_clock::now();
+    time_spent.assemble += std::chrono::duration<double>(t1 - t0).count();
+    time_spent.solve += std::chrono::duration<double>(t2 - t1).count();
     TrilinosWrappers::MPI::Vector diff(flow_owned, comm);
     diff = solution;
     diff -= previous;
@@ -160,9 +166,11 @@ StepInfo TwoPhaseSolver::step(double dt)
   }
   if (dt > 0 && cfg.track_phase)
   {
+    const auto t0 = std::chrono::steady_clock::now();
     advect_phase(dt);
     for (unsigned int k = 0; k < cfg.reinit_steps; ++k)
       reinitialise_phase();
+    time_spent.phase += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!std::isfinite(phase.l2_norm()))
       throw std::runtime_error("mu_i_2d: the phase field became NaN/Inf");
   }

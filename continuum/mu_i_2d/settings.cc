@@ -35,6 +35,8 @@ void Settings::declare(Parameters& prm, const std::string& s)
               "Time steps between mesh adaptations");
   prm.declare(s + "/flowing_shear_rate", "1", Pattern::real(0, 1e6), "1/s",
               "Granular cells shearing faster than this are refined (the flowing layer)");
+  prm.declare(s + "/direct_solver", "mumps", Pattern::choice({"mumps", "klu"}), "",
+              "Sparse direct solver of the flow system (Trilinos Amesos): klu or mumps");
   prm.declare(s + "/bottom", "no-slip", Pattern::choice({"no-slip", "coulomb"}), "",
               "Bottom condition: no-slip, or Coulomb friction tau = mu_w p (no penetration)");
   prm.declare(s + "/wall_friction", "0.4", Pattern::real(0, 5), "-",
@@ -68,6 +70,7 @@ Settings Settings::parse(const Parameters& prm, const std::string& s)
   r.interface_width = prm.get_double(s + "/interface_width");
   r.refine_interval = static_cast<unsigned int>(prm.get_integer(s + "/refine_interval"));
   r.flowing_shear_rate = prm.get_double(s + "/flowing_shear_rate");
+  r.direct_solver = prm.get(s + "/direct_solver");
   r.bottom = prm.get(s + "/bottom");
   r.wall_friction = prm.get_double(s + "/wall_friction");
   r.friction_slip_velocity = prm.get_double(s + "/friction_slip_velocity");

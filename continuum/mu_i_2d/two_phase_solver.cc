@@ -16,6 +16,7 @@
 #include <deal.II/numerics/vector_tools.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -178,6 +179,7 @@ void TwoPhaseSolver::adapt_mesh()
 {
   if (cfg.adaptive_levels == 0)
     return;
+  const auto t0 = std::chrono::steady_clock::now();
   flag_cells();
   tria.prepare_coarsening_and_refinement();
   parallel::distributed::SolutionTransfer<2, TrilinosWrappers::MPI::Vector> flow_transfer(dof_flow);
@@ -194,6 +196,7 @@ void TwoPhaseSolver::adapt_mesh()
   solution = u;
   old_solution = u;
   phase = c;
+  time_spent.adapt += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 double TwoPhaseSolver::advective_time_step(double cfl) const

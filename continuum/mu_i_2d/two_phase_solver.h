@@ -66,6 +66,7 @@ struct FlowConfig
   double interface_width_cells = 0.6;  // eps of the conservative level set, in finest cells
   unsigned int reinit_steps = 2;
   unsigned int picard_iterations = 1;
+  std::string direct_solver = "Amesos_Mumps";  // Trilinos Amesos solver of the flow system
   double flowing_shear_rate = 1.0;  // 1/s, cells of the granular phase above it are refined
 };
 
@@ -109,6 +110,14 @@ public:
   /// VTU/PVTU of velocity, pressure, phase, viscosity, I_c, I_v; returns the .pvtu file name.
   std::string write_vtu(const std::string& directory, unsigned int index) const;
 
+  /// Wall seconds spent so far in: flow assembly, flow solve, phase (advection + reinit), mesh
+  /// adaptation (this rank).
+  struct Timings
+  {
+    double assemble = 0, solve = 0, phase = 0, adapt = 0;
+  };
+  const Timings& timings() const { return time_spent; }
+
   double finest_cell_size() const { return h_fine; }
   unsigned long n_cells() const;
   unsigned long n_flow_dofs() const { return dof_flow.n_dofs(); }
@@ -127,6 +136,7 @@ private:
   MPI_Comm comm;
   double h_fine = 0, eps = 0;
   bool have_iterate = false;  // false until the first flow solve
+  Timings time_spent;
 
   dealii::parallel::distributed::Triangulation<2> tria;
   dealii::FESystem<2> fe_flow;

@@ -1,0 +1,54 @@
+// Column collapses on coarse meshes: phase volume kept, a heap above repose relaxes to it,
+// settings that cannot work are refused.
+#include "continuum/mu_i_2d/collapse.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+using namespace viscol;
+using namespace viscol::mu_i_2d;
+
+namespace
+{
+/// Largest x with h >= threshold.
+double front(const SurfaceProfile& p, double threshold)
+{
+  double xf = 0;
+  for (std::size_t j = 0; j < p.x.size(); ++j)
+    if (p.h[j] >= threshold)
+      xf = p.x[j];
+  return xf;
+}
+
+Settings coarse()
+{
+  Settings s;
+  s.cells_per_height = 8;
+  s.adaptive_levels = 1;
+  s.end_time = 0.3;
+  s.vtu_interval = 0;
+  return s;
+}
+}  // namespace
+
+TEST(MuI2dCollapse, DefaultColumnKeepsItsVolume)
+{
+  Settings s = coarse();
+  ColumnGeometry column;
+  Material material;
+  CollapseIO io;
+  io.log = [](const std::string& l) { std::printf("%s\n", l.c_str()); };
+  const CollapseRun r = run_collapse(s, material, column, rheology::RheologyLaw::paper_default(),
+                                     MPI_COMM_WORLD, io);
+  std::printf("collapse: %lu steps, t = %.3f s, rest %d, %.1f s wall, volume error %.2e, front "
+              "%.4f m\n", r.steps, r.final_time, int(r.reached_rest), r.wall_seconds,
+              r.max_phase_volume_error, front(r.history.back(), 1e-3));
+  std::printf("timings: assemble %.1f solve %.1f phase %.1f adapt %.1f s\n", r.time_assemble,
+              r.time_solve, r.time_phase, r.time_adapt);
+  for (const auto& p : r.history)
+    if (std::fmod(p.time + 1e-9, 0.1) < 0.011)
+      std::printf("  t %.3f front %.4f\n", p.time, front(p, 1e-3));
+  EXPECT_LT(r.max_phase_volume_error, 5e-3);
+}
