@@ -1,0 +1,339 @@
+#include "dem/simulation.h"
+
+#include "coupling/common/parameters.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+namespace viscol::dem
+{
+namespace
+{
+constexpr std::size_t min_grains_per_thread = 1000;
+}
+
+Simulation::Simulation(SimulationSettings settings) : s(std::move(settings)) {}
+
+std::size_t Simulation::add_rigid_group(const std::vector<std::size_t>& members,
+                                        const RigidGroup& g)
+{
+  if (ready)
+    throw std::logic_error("add_rigid_group after initialise()");
+  const int k = static_cast<int>(groups.size());
+  for (std::size_t i : members)
+  {
+    if (i >= p.size() || p.group[i] != free_particle)
+      throw std::invalid_argument("rigid group member " + std::to_string(i) +
+                                  " is not a free particle");
+    p.group[i] = k;
+  }
+  groups.push_back(g);
+  groups.back().members = members;
+  return groups.size() - 1;
+}
+
+std::size_t Simulation::add_flat_wall(const FlatWall& w)
+{
+  if (ready)
+    throw std::logic_error("add_flat_wall after initialise()");
+  walls.push_back(w);
+  const double l = norm(w.normal);
+  if (!(l > 0))
+    throw std::invalid_argument("flat wall normal must be non-zero");
+  walls.back().normal = (1.0 / l) * w.normal;
+  return walls.size() - 1;
+}
+
+void Simulation::sort_spatially()
+{
+  if (ready || !groups.empty())
+    throw std::logic_error("sort_spatially only before groups are added and before initialise()");
+  if (p.size() == 0)
+    return;
+  double r_max = *std::max_element(p.radius.begin(), p.radius.end());
+  const double h = 2 * r_max;
+  int nc[3];
+  for (int k = 0; k < 3; ++k)
+    nc[k] = std::max(1, static_cast<int>(s.domain.length(k) / h));
+  std::vector<std::size_t> key(p.size()), order(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+  {
+    const Vec3 x = p.position(i);
+    std::size_t c[3];
+    for (int k = 0; k < 3; ++k)
+      c[k] = static_cast<std::size_t>(std::clamp(
+          static_cast<int>((x[k] - s.domain.lo[k]) / s.domain.length(k) * nc[k]), 0, nc[k] - 1));
+    key[i] = c[0] + nc[0] * (c[1] + static_cast<std::size_t>(nc[1]) * c[2]);
+  }
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  p.permute(order);
+}
+
+TimeStepEstimate Simulation::time_step_estimate() const
+{
+  std::size_t i_min = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.radius[i] < p.radius[i_min])
+      i_min = i;
+  const double r = p.size() ? p.radius[i_min] : 1e-3;
+  const double rho = p.size() ? p.mass[i_min] / (4.0 / 3.0 * pi * r * r * r) : 2650;
+  return estimate_time_step(s.contact, s.lubrication, r, rho, s.impact_speed, s.time_step_safety);
+}
+
+void Simulation::allocate_buffers()
+{
+  const std::size_t n = p.size();
+  // Small systems run on one thread: forking costs more than it gains below ~1000 grains.
+  n_threads = n >= min_grains_per_thread ? std::max(1, omp_get_max_threads()) : 1;
+  buffers.assign(n_threads, std::vector<double>(9 * n, 0.0));
+  overlap_flags.assign(n_threads, {});
+  wall_hist.resize(walls.size());
+  for (auto& h : wall_hist)
+    h.resize(3 * n, 0.0);
+  wall_near.resize(walls.size());
+  wall_ref.resize(walls.size());
+  ref_x.resize(3 * n);
+  group_mass.resize(groups.size());
+  for (std::size_t k = 0; k < groups.size(); ++k)
+  {
+    double m = 0;
+    for (std::size_t i : groups[k].members)
+      m += p.mass[i];
+    group_mass[k] = groups[k].mass > 0 ? groups[k].mass : m;
+  }
+  hm = HertzMindlinCoefficients::from(s.contact);
+  lub_volume = s.lubrication.active() ? s.lubrication.volume() : 0;
+  range = s.lubrication.active() ? s.lubrication.gap_max : 0;
+  pair_kernel = s.lubrication.active() ? &Simulation::pair_forces<true>
+                                       : &Simulation::pair_forces<false>;
+  body_kernel = s.drag.active() ? &Simulation::body_forces<true> : &Simulation::body_forces<false>;
+}
+
+void Simulation::initialise()
+{
+  s.contact.validate();
+  if (s.lubrication.active())
+    s.lubrication.validate();
+  if (p.size() == 0)
+    throw InputError("dem: the simulation has no particles");
+  if (!(s.dt > 0))
+    throw InputError("dem/time_step: must be > 0");
+  const double r_min = *std::min_element(p.radius.begin(), p.radius.end());
+  if (s.skin <= 0)
+    s.skin = 0.2 * r_min;
+  const TimeStepEstimate est = time_step_estimate();
+  if (s.dt > est.stable)
+  {
+    std::ostringstream msg;
+    msg << "dem/time_step: " << s.dt << " s is above the stable step " << est.stable
+        << " s (limited by the " << est.limited_by << " time; Rayleigh " << est.rayleigh
+        << " s, Hertz contact " << est.hertz << " s, lubrication " << est.lubrication << " s)";
+    if (!s.allow_unstable_time_step)
+      throw InputError(msg.str());
+    std::cerr << "warning: " << msg.str() << "\n";
+  }
+  // Grains glued to groups are driven, not integrated: zero inverse mass and inertia (and
+  // m_eff of a grain against a wall grain is the grain's own mass).
+  for (const auto& g : groups)
+    for (std::size_t i : g.members)
+    {
+      p.inv_mass[i] = 0;
+      p.inv_inertia[i] = 0;
+      p.set_velocity(i, g.velocity);
+      p.set_omega(i, {});
+    }
+  allocate_buffers();
+  rebuild();
+  compute_forces();
+  ready = true;
+}
+
+void Simulation::resume()
+{
+  allocate_buffers();
+  // Rebuild-independent derived state: the near-wall lists and the displacement since rebuild.
+  for (std::size_t w = 0; w < walls.size(); ++w)
+  {
+    wall_near[w].clear();
+    for (std::uint32_t i = 0; i < p.size(); ++i)
+      if (p.group[i] == free_particle &&
+          dot(p.position(i) - wall_ref[w], walls[w].normal) < p.radius[i] + s.skin)
+        wall_near[w].push_back(i);
+  }
+  max_disp2 = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+  {
+    const double dx = p.x[i] - ref_x[3 * i], dy = p.y[i] - ref_x[3 * i + 1],
+                 dz = p.z[i] - ref_x[3 * i + 2];
+    max_disp2 = std::max(max_disp2, dx * dx + dy * dy + dz * dz);
+  }
+  compute_forces();
+  ready = true;
+}
+
+void Simulation::rebuild()
+{
+  const std::size_t n = p.size();
+  for (int k = 0; k < 3; ++k)
+    if (s.domain.periodic[k])
+    {
+      std::vector<double>& c = k == 0 ? p.x : (k == 1 ? p.y : p.z);
+      for (std::size_t i = 0; i < n; ++i)
+        c[i] = s.domain.wrap(k, c[i]);
+    }
+  list.build(p, s.domain, range, s.skin);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    ref_x[3 * i] = p.x[i];
+    ref_x[3 * i + 1] = p.y[i];
+    ref_x[3 * i + 2] = p.z[i];
+  }
+  for (std::size_t w = 0; w < walls.size(); ++w)
+  {
+    wall_ref[w] = walls[w].point;
+    wall_near[w].clear();
+    for (std::uint32_t i = 0; i < n; ++i)
+    {
+      const bool near = p.group[i] == free_particle &&
+                        dot(p.position(i) - walls[w].point, walls[w].normal) < p.radius[i] + s.skin;
+      if (near)
+        wall_near[w].push_back(i);
+      else
+        wall_hist[w][3 * i] = wall_hist[w][3 * i + 1] = wall_hist[w][3 * i + 2] = 0;
+    }
+  }
+  max_disp2 = 0;
+}
+
+void Simulation::kick_half()
+{
+  const double h = 0.5 * s.dt;
+  for (std::size_t k = 0; k < groups.size(); ++k)
+  {
+    RigidGroup& g = groups[k];
+    const Vec3 F = g.total_force() + g.external_force;
+    for (int a = 0; a < 3; ++a)
+      if (g.force_controlled[a])
+        g.velocity[a] += h * (F[a] - g.damping * g.velocity[a]) / group_mass[k];
+  }
+  const std::size_t n = p.size();
+  double* vx = p.vx.data(); double* vy = p.vy.data(); double* vz = p.vz.data();
+  double* wx = p.wx.data(); double* wy = p.wy.data(); double* wz = p.wz.data();
+  const double* fx = p.fx.data(); const double* fy = p.fy.data(); const double* fz = p.fz.data();
+  const double* tx = p.tx.data(); const double* ty = p.ty.data(); const double* tz = p.tz.data();
+  const double* im = p.inv_mass.data(); const double* ii = p.inv_inertia.data();
+#pragma omp parallel for schedule(static) if (n_threads > 1) num_threads(n_threads)
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    vx[i] += h * fx[i] * im[i];
+    vy[i] += h * fy[i] * im[i];
+    vz[i] += h * fz[i] * im[i];
+    wx[i] += h * tx[i] * ii[i];
+    wy[i] += h * ty[i] * ii[i];
+    wz[i] += h * tz[i] * ii[i];
+  }
+  for (const auto& g : groups)
+    for (std::size_t i : g.members)
+      p.set_velocity(i, g.velocity);
+}
+
+void Simulation::drift()
+{
+  const double dt = s.dt;
+  const std::size_t n = p.size();
+  double* x = p.x.data(); double* y = p.y.data(); double* z = p.z.data();
+  const double* vx = p.vx.data(); const double* vy = p.vy.data(); const double* vz = p.vz.data();
+  const double* rx = ref_x.data();
+  double d2 = 0;
+#pragma omp parallel for schedule(static) if (n_threads > 1) num_threads(n_threads) reduction(max : d2)
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    x[i] += dt * vx[i];
+    y[i] += dt * vy[i];
+    z[i] += dt * vz[i];
+    const double dx = x[i] - rx[3 * i], dy = y[i] - rx[3 * i + 1], dz = z[i] - rx[3 * i + 2];
+    d2 = std::max(d2, dx * dx + dy * dy + dz * dz);
+  }
+  for (auto& g : groups)
+    g.displacement += dt * g.velocity;
+  double wall_move = 0;
+  for (std::size_t w = 0; w < walls.size(); ++w)
+  {
+    walls[w].point += dt * walls[w].velocity;
+    wall_move = std::max(wall_move, std::abs(dot(walls[w].point - wall_ref[w], walls[w].normal)));
+  }
+  max_disp2 = d2;
+  if (std::sqrt(max_disp2) + wall_move > 0.5 * s.skin)
+    rebuild();
+}
+
+void Simulation::compute_forces()
+{
+  (this->*pair_kernel)();
+  reduce_and_sum_groups();
+  wall_forces();
+  (this->*body_kernel)();
+}
+
+void Simulation::step()
+{
+  if (!ready)
+    initialise();
+  kick_half();
+  drift();
+  compute_forces();
+  kick_half();
+  t += s.dt;
+  ++n_steps;
+  check_blow_up();
+}
+
+void Simulation::run(long n, long sample_every,
+                     const std::function<void(const Simulation&)>& sample)
+{
+  for (long k = 1; k <= n; ++k)
+  {
+    step();
+    if (sample && sample_every > 0 && k % sample_every == 0)
+      sample(*this);
+  }
+}
+
+void Simulation::blow_up(const std::string& what, std::size_t i) const
+{
+  std::ostringstream msg;
+  msg << "DEM blow-up at step " << n_steps << ", t = " << t << " s: " << what << " (particle "
+      << i << ", id " << p.id[i] << ", at " << p.x[i] << " " << p.y[i] << " " << p.z[i]
+      << " m, v " << p.vx[i] << " " << p.vy[i] << " " << p.vz[i]
+      << " m/s); reduce the time step or check the set-up";
+  throw std::runtime_error(msg.str());
+}
+
+void Simulation::check_blow_up() const
+{
+  for (const auto& f : overlap_flags)
+    if (f.ratio > s.max_overlap_fraction)
+      blow_up("overlap " + std::to_string(f.ratio) + " of the smaller radius", f.i);
+  const double lim2 = s.max_speed * s.max_speed;
+  const std::size_t n = p.size();
+  // A cheap scan (no branch taken in a healthy run); NaN fails the comparison too.
+  bool bad = false;
+  for (std::size_t i = 0; i < n; ++i)
+    bad |= !(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i] <= lim2);
+  if (bad)
+    for (std::size_t i = 0; i < n; ++i)
+      if (!(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i] <= lim2) ||
+          !std::isfinite(p.x[i] + p.y[i] + p.z[i]))
+        blow_up("speed beyond dem max_speed or not a number", i);
+}
+
+}  // namespace viscol::dem

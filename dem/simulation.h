@@ -1,0 +1,156 @@
+#pragma once
+// The DEM step loop: velocity Verlet for translation and rotation of spheres, Hertz-Mindlin-Tsuji
+// contacts, lubrication (optional), Stokes drag (optional), gravity, periodic directions, rigid
+// groups of glued grains (imposed velocity or servo) and flat walls.
+//
+// A scene fills the particles, adds groups and walls, then calls step() or run(). The kernels are
+// chosen once, at initialise(): the pair loop is a template instantiated for dry and lubricated
+// pairs, the per-grain loop for with/without drag; nothing is allocated or looked up per step.
+// Forces are accumulated over a half list into one buffer per OpenMP thread (deterministic for a
+// fixed thread count: a restarted run repeats the uninterrupted one bit for bit).
+
+#include "dem/contact/drag.h"
+#include "dem/contact/hertz_mindlin.h"
+#include "dem/contact/lubrication.h"
+#include "dem/domain.h"
+#include "dem/neighbour_list.h"
+#include "dem/particles.h"
+#include "dem/timestep.h"
+#include "dem/walls.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace viscol::dem
+{
+struct SimulationSettings
+{
+  Domain domain;
+  ContactModel contact;
+  Lubrication lubrication;           // eta_f = 0: dry (the list shrinks to contact range)
+  StokesDrag drag;
+  Vec3 gravity;                      // m/s^2
+  double dt = 1e-7;                  // s
+  double skin = 0;                   // m, Verlet skin (0: 0.1 of the smallest diameter)
+  double impact_speed = 1;           // m/s, largest expected impact speed for the time step
+  double time_step_safety = 0.2;     // -, see timestep.h
+  bool allow_unstable_time_step = false;  // true: warn instead of refusing dt > dt_max
+  double max_overlap_fraction = 0.2; // -, blow-up: overlap beyond this fraction of the smaller R
+  double max_speed = 1e3;            // m/s, blow-up: runaway (also catches NaN)
+};
+
+/// One contact or lubricated pair at the current state (measurements and output, not the loop).
+struct PairRecord
+{
+  std::size_t i, j;
+  Vec3 branch;        // m, x_i - x_j (image as in the list)
+  Vec3 contact_force; // N, on i
+  Vec3 lubrication_force;  // N, on i
+  double overlap;     // m (negative: gap)
+};
+
+class Simulation
+{
+public:
+  explicit Simulation(SimulationSettings settings);
+
+  ParticleSet& particles() { return p; }
+  const ParticleSet& particles() const { return p; }
+  const SimulationSettings& settings() const { return s; }
+  SimulationSettings& mutable_settings() { return s; }  // before initialise() only
+
+  /// Glues `members` (free grains) to a new rigid group; returns its index.
+  std::size_t add_rigid_group(const std::vector<std::size_t>& members, const RigidGroup& g);
+  RigidGroup& rigid_group(std::size_t k) { return groups[k]; }
+  const RigidGroup& rigid_group(std::size_t k) const { return groups[k]; }
+  std::size_t n_rigid_groups() const { return groups.size(); }
+  std::size_t add_flat_wall(const FlatWall& w);
+  FlatWall& flat_wall(std::size_t k) { return walls[k]; }
+  const FlatWall& flat_wall(std::size_t k) const { return walls[k]; }
+  std::size_t n_flat_walls() const { return walls.size(); }
+
+  /// Reorders the grains along the cell grid for memory locality. Only before initialise().
+  void sort_spatially();
+  /// Checks the time step, builds the list, evaluates the forces of the initial state.
+  /// Called by the first step() when not called before. Throws InputError for dt > dt_max.
+  void initialise();
+  bool initialised() const { return ready; }
+  void step();
+  /// Runs n steps; calls `sample(*this)` after every `sample_every`-th step (0: never).
+  void run(long n, long sample_every = 0,
+           const std::function<void(const Simulation&)>& sample = {});
+
+  double time() const { return t; }
+  long step_count() const { return n_steps; }
+  TimeStepEstimate time_step_estimate() const;
+  const NeighbourList& neighbour_list() const { return list; }
+  double alpha() const { return s.contact.alpha; }
+
+  /// Contacts per grain (overlap > 0) for the current state, grains and flat walls.
+  std::vector<int> contact_counts() const;
+  /// Every listed pair in contact or within gap_max, with its forces recomputed (history as is).
+  std::vector<PairRecord> pairs() const;
+
+  // Checkpoint access (io/hdf5): the state beyond particles, groups and walls.
+  struct State
+  {
+    double& time;
+    long& steps;
+    NeighbourList& list;
+    std::vector<double>& reference_x;  // positions at the last rebuild (x, y, z interleaved)
+    std::vector<std::vector<double>>& wall_history;  // per flat wall: 3 per grain
+    std::vector<Vec3>& wall_reference;  // wall points at the last rebuild
+  };
+  State state() { return {t, n_steps, list, ref_x, wall_hist, wall_ref}; }
+  /// After restoring a state: re-derive buffers without rebuilding the list.
+  void resume();
+
+private:
+  template <bool Lubricated>
+  void pair_forces();
+  template <bool Drag>
+  void body_forces();
+  void wall_forces();
+  void reduce_and_sum_groups();
+  void compute_forces();
+  void kick_half();
+  void drift();
+  void rebuild();
+  void check_blow_up() const;
+  void allocate_buffers();
+  [[noreturn]] void blow_up(const std::string& what, std::size_t i) const;
+
+  SimulationSettings s;
+  ParticleSet p;
+  std::vector<RigidGroup> groups;
+  std::vector<FlatWall> walls;
+  NeighbourList list;
+  HertzMindlinCoefficients hm;
+  double lub_volume = 0;
+  double range = 0;
+  bool ready = false;
+  double t = 0;
+  long n_steps = 0;
+  double max_disp2 = 0;           // largest squared displacement since the last rebuild
+  std::vector<double> ref_x;      // 3 n
+  std::vector<std::vector<double>> wall_hist;  // per wall: 3 n (hx, hy, hz interleaved)
+  std::vector<std::vector<std::uint32_t>> wall_near;  // per wall: grains within reach
+  std::vector<Vec3> wall_ref;
+  std::vector<double> group_mass;
+
+  // Per-thread force buffers: 9 arrays (f, torque, lubrication force) of n each; thread 0
+  // writes f and torque directly into the particle arrays.
+  int n_threads = 1;
+  std::vector<std::vector<double>> buffers;
+  struct OverlapFlag
+  {
+    double ratio = 0;
+    std::size_t i = 0;
+  };
+  std::vector<OverlapFlag> overlap_flags;  // per thread
+  void (Simulation::*pair_kernel)() = nullptr;
+  void (Simulation::*body_kernel)() = nullptr;
+};
+
+}  // namespace viscol::dem

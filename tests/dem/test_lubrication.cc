@@ -1,0 +1,147 @@
+// Lubrication kernels against paper Eq. 2.2, 2.3, 2.5, and a viscous approach (tests/dem).
+
+#include "dem/contact/drag.h"
+#include "dem/contact/lubrication.h"
+#include "helpers.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace viscol::dem;
+using namespace viscol::dem::test;
+
+namespace
+{
+constexpr double R = 1.25e-3, d = 2.5e-3;
+
+Lubrication paper_lubrication(double eta, bool G_f)
+{
+  Lubrication l;
+  l.eta_f = eta;
+  l.gap_min = d / 10;
+  l.gap_max = d;
+  l.use_G_f = G_f;
+  return l;
+}
+}  // namespace
+
+TEST(Lubrication, EquationsAtSeveralGaps)
+{
+  const Lubrication l = paper_lubrication(1e-3, true);
+  const double R_eff = 0.5 * R, V = std::pow(d / 1.25, 3);
+  EXPECT_NEAR(l.volume(), V, 1e-15 * V);
+  for (double gap : {0.3e-3, 0.5e-3, 1e-3, 2e-3})
+  {
+    const double G = 1 - 1 / std::sqrt(1 + V / (pi * R_eff * gap * gap));
+    const double cn = 6 * pi * 1e-3 * R_eff * R_eff * G * G / gap;
+    const double ct = 6 * pi * 1e-3 * R_eff * (8.0 / 15.0 * std::log(R_eff / gap) + 0.9588);
+    const auto c = lubrication_coefficients(l, l.volume(), R_eff, gap);
+    EXPECT_NEAR(c.normal, cn, 1e-13 * cn) << gap;
+    EXPECT_NEAR(c.tangential, ct, 1e-13 * std::abs(ct)) << gap;
+  }
+  // G_f runs from about 0.9 at gap_min to about 0.2 at gap_max (paper section 4.1).
+  EXPECT_NEAR(lubrication_G_f(R_eff, l.gap_min, V), 0.877, 2e-3);
+  EXPECT_NEAR(lubrication_G_f(R_eff, l.gap_max, V), 0.222, 2e-3);
+}
+
+TEST(Lubrication, ClampAndCutOff)
+{
+  const Lubrication l = paper_lubrication(1e-2, true);
+  const double R_eff = 0.5 * R;
+  const auto at_min = lubrication_coefficients(l, l.volume(), R_eff, l.gap_min);
+  for (double gap : {0.5 * l.gap_min, 0.0, -1e-6})  // below gap_min and overlapping
+  {
+    const auto c = lubrication_coefficients(l, l.volume(), R_eff, gap);
+    EXPECT_EQ(c.normal, at_min.normal);
+    EXPECT_EQ(c.tangential, at_min.tangential);
+  }
+  EXPECT_GT(lubrication_coefficients(l, l.volume(), R_eff, 0.999 * l.gap_max).normal, 0);
+  EXPECT_EQ(lubrication_coefficients(l, l.volume(), R_eff, l.gap_max).normal, 0);
+  EXPECT_EQ(lubrication_coefficients(l, l.volume(), R_eff, 2 * l.gap_max).tangential, 0);
+  // G_f switched off: G_f = 1.
+  const Lubrication one = paper_lubrication(1e-2, false);
+  const double gap = 1e-3;
+  EXPECT_NEAR(lubrication_coefficients(one, one.volume(), R_eff, gap).normal,
+              6 * pi * 1e-2 * R_eff * R_eff / gap, 1e-15);
+}
+
+namespace
+{
+/// Approach speed of two spheres (R each) along their line of centres, integrated by the DEM,
+/// sampled when the gap passes `targets`.
+std::vector<double> viscous_approach(double eta, bool G_f, double u0, double gap0,
+                                     const std::vector<double>& targets)
+{
+  SimulationSettings s = two_sphere_settings(1.0, 2e-7);
+  s.lubrication = paper_lubrication(eta, G_f);
+  Simulation sim(s);
+  sim.particles().add({-R - gap0 / 2, 0, 0}, R, rho_grain, {0.5 * u0, 0, 0});
+  sim.particles().add({R + gap0 / 2, 0, 0}, R, rho_grain, {-0.5 * u0, 0, 0});
+  std::vector<double> u;
+  std::size_t next = 0;
+  double gap_prev = gap0, u_prev = u0;
+  while (next < targets.size() && sim.step_count() < 2000000)
+  {
+    sim.step();
+    const double gap = -overlap01(sim);
+    const double uu = sim.particles().vx[0] - sim.particles().vx[1];
+    if (gap <= targets[next])
+    {
+      const double th = (gap_prev - targets[next]) / (gap_prev - gap);
+      u.push_back(u_prev + th * (uu - u_prev));
+      ++next;
+    }
+    gap_prev = gap;
+    u_prev = uu;
+  }
+  return u;
+}
+}  // namespace
+
+TEST(Lubrication, ViscousApproachFollowsTheOde)
+{
+  // m_eff du/dgap = 6 pi eta R_eff^2 G_f^2 / max(gap, gap_min): with G_f = 1 and gap > gap_min
+  // u(gap) = u0 - (6 pi eta R_eff^2 / m_eff) ln(gap0 / gap); below gap_min the rate is constant.
+  const double eta = 0.05, u0 = 0.2, gap0 = 0.99 * d;
+  const double m_eff = 0.5 * rho_grain * 4.0 / 3.0 * pi * R * R * R, R_eff = 0.5 * R;
+  const double A = 6 * pi * eta * R_eff * R_eff / m_eff;
+  const double gmin = d / 10;
+  const std::vector<double> targets = {2e-3, 1e-3, 0.5e-3, gmin, 0.5 * gmin};
+  const auto u = viscous_approach(eta, false, u0, gap0, targets);
+  ASSERT_EQ(u.size(), targets.size());
+  for (std::size_t k = 0; k + 1 < targets.size(); ++k)
+  {
+    const double exact = u0 - A * std::log(gap0 / targets[k]);
+    EXPECT_NEAR(u[k], exact, 1e-3 * u0) << targets[k];
+  }
+  const double at_min = u0 - A * std::log(gap0 / gmin);
+  EXPECT_NEAR(u.back(), at_min - A * (gmin - 0.5 * gmin) / gmin, 1e-3 * u0);
+
+  // With G_f: the same ODE by quadrature (Simpson on ln(gap)).
+  const auto ug = viscous_approach(eta, true, u0, gap0, {0.5e-3});
+  ASSERT_EQ(ug.size(), 1u);
+  const double V = std::pow(d / 1.25, 3);
+  const int n = 2000;
+  const double a = std::log(0.5e-3), b = std::log(gap0), h = (b - a) / n;
+  double integral = 0;
+  for (int k = 0; k <= n; ++k)
+  {
+    const double g = std::exp(a + k * h);
+    const double G = lubrication_G_f(R_eff, g, V);
+    integral += (k == 0 || k == n ? 1 : (k % 2 ? 4 : 2)) * G * G;  // integrand G^2/g dg = G^2 dln g
+  }
+  integral *= h / 3;
+  EXPECT_NEAR(ug[0], u0 - A * integral, 1e-3 * u0);
+}
+
+TEST(Drag, StokesDragInALinearProfile)
+{
+  StokesDrag s;
+  s.enabled = true;
+  s.eta_f = 1e-3;
+  s.grad_row[2] = {100, 0, 0};  // u_z = 100 x
+  const Vec3 f = stokes_drag(s, R, {0.01, 0, 0}, {0, 0, 0.5});
+  EXPECT_NEAR(f.z, 3 * pi * 2 * R * 1e-3 * (1.0 - 0.5), 1e-15);
+  EXPECT_EQ(f.x, 0);
+}
