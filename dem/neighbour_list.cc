@@ -87,6 +87,7 @@ void NeighbourList::build(const ParticleSet& p, const Domain& d, double range, d
     const int c1 = (cell_of[i] / nc[0]) % nc[1];
     const int c2 = cell_of[i] / (nc[0] * nc[1]);
     const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i] + range_plus_skin;
+    const bool i_glued = p.group[i] != free_particle;
     row.clear();
     for (int oz = -1; oz <= 1; ++oz)
     {
@@ -121,7 +122,7 @@ void NeighbourList::build(const ParticleSet& p, const Domain& d, double range, d
           for (std::uint32_t q = cell_start[c]; q < cell_start[c + 1]; ++q)
           {
             const std::uint32_t j = cell_particles[q];
-            if (j <= i)
+            if (j <= i || (i_glued && p.group[j] != free_particle))
               continue;
             const double dx = xi - p.x[j] + s.x, dy = yi - p.y[j] + s.y, dz = zi - p.z[j] + s.z;
             const double cut = ri + p.radius[j];
@@ -168,7 +169,8 @@ std::vector<std::array<std::uint32_t, 3>> NeighbourList::brute_force(const Parti
   std::vector<std::array<std::uint32_t, 3>> pairs;
   for (std::uint32_t i = 0; i < p.size(); ++i)
     for (std::uint32_t j = i + 1; j < p.size(); ++j)
-      for (std::uint32_t code = 0; code < 27; ++code)
+      if (p.group[i] == free_particle || p.group[j] == free_particle)
+        for (std::uint32_t code = 0; code < 27; ++code)
       {
         const int m[3] = {int(code % 3) - 1, int(code / 3 % 3) - 1, int(code / 9) - 1};
         bool allowed = true;

@@ -8,7 +8,8 @@
 // image of j it sees (a code into `shift`), so the pair loop adds a constant vector instead of a
 // minimum-image search. Each entry carries the tangential contact history (hx, hy, hz: the Mindlin
 // spring of i relative to j), which is carried over to the new list at every rebuild.
-// A periodic direction needs at least 3 cells (box length >= 3 cut-offs).
+// A periodic direction needs at least 3 cells (box length >= 3 cut-offs). Pairs of two glued
+// grains (members of rigid groups) are never listed: rigid bodies do not interact.
 
 #include "dem/domain.h"
 #include "dem/particles.h"

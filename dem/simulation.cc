@@ -130,17 +130,7 @@ void Simulation::initialise()
   const double r_min = *std::min_element(p.radius.begin(), p.radius.end());
   if (s.skin <= 0)
     s.skin = 0.2 * r_min;
-  const TimeStepEstimate est = time_step_estimate();
-  if (s.dt > est.stable)
-  {
-    std::ostringstream msg;
-    msg << "dem/time_step: " << s.dt << " s is above the stable step " << est.stable
-        << " s (limited by the " << est.limited_by << " time; Rayleigh " << est.rayleigh
-        << " s, Hertz contact " << est.hertz << " s, lubrication " << est.lubrication << " s)";
-    if (!s.allow_unstable_time_step)
-      throw InputError(msg.str());
-    std::cerr << "warning: " << msg.str() << "\n";
-  }
+  check_time_step();
   // Grains glued to groups are driven, not integrated: zero inverse mass and inertia (and
   // m_eff of a grain against a wall grain is the grain's own mass).
   for (const auto& g : groups)
@@ -157,27 +147,53 @@ void Simulation::initialise()
   ready = true;
 }
 
+void Simulation::check_time_step() const
+{
+  const TimeStepEstimate est = time_step_estimate();
+  if (s.dt > est.stable)
+  {
+    std::ostringstream msg;
+    msg << "dem/time_step: " << s.dt << " s is above the stable step " << est.stable
+        << " s (limited by the " << est.limited_by << " time; Rayleigh " << est.rayleigh
+        << " s, Hertz contact " << est.hertz << " s, lubrication " << est.lubrication << " s)";
+    if (!s.allow_unstable_time_step)
+      throw InputError(msg.str());
+    std::cerr << "warning: " << msg.str() << "\n";
+  }
+}
+
+void Simulation::set_contact_model(const ContactModel& c)
+{
+  c.validate();
+  s.contact = c;
+  hm = HertzMindlinCoefficients::from(s.contact);
+}
+
+void Simulation::set_time_step(double dt)
+{
+  s.dt = dt;
+  check_time_step();
+}
+
 void Simulation::resume()
 {
+  const double r_min = *std::min_element(p.radius.begin(), p.radius.end());
+  if (s.skin <= 0)
+    s.skin = 0.2 * r_min;
   allocate_buffers();
-  // Rebuild-independent derived state: the near-wall lists and the displacement since rebuild.
+  // The near-wall lists as the last rebuild made them (from the reference positions).
   for (std::size_t w = 0; w < walls.size(); ++w)
   {
     wall_near[w].clear();
     for (std::uint32_t i = 0; i < p.size(); ++i)
+    {
+      const Vec3 x{ref_x[3 * i], ref_x[3 * i + 1], ref_x[3 * i + 2]};
       if (p.group[i] == free_particle &&
-          dot(p.position(i) - wall_ref[w], walls[w].normal) < p.radius[i] + s.skin)
+          dot(x - wall_ref[w], walls[w].normal) < p.radius[i] + s.skin)
         wall_near[w].push_back(i);
+    }
   }
-  max_disp2 = 0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-  {
-    const double dx = p.x[i] - ref_x[3 * i], dy = p.y[i] - ref_x[3 * i + 1],
-                 dz = p.z[i] - ref_x[3 * i + 2];
-    max_disp2 = std::max(max_disp2, dx * dx + dy * dy + dz * dz);
-  }
-  compute_forces();
-  ready = true;
+  ready = true;  // forces and histories are restored, not recomputed
 }
 
 void Simulation::rebuild()

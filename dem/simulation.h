@@ -59,6 +59,10 @@ public:
   const ParticleSet& particles() const { return p; }
   const SimulationSettings& settings() const { return s; }
   SimulationSettings& mutable_settings() { return s; }  // before initialise() only
+  /// Changes the contact law between steps (e.g. a stiffness ramp while preparing a packing).
+  void set_contact_model(const ContactModel& c);
+  /// Changes the time step between steps; refuses a step above the stable one (see initialise).
+  void set_time_step(double dt);
 
   /// Glues `members` (free grains) to a new rigid group; returns its index.
   std::size_t add_rigid_group(const std::vector<std::size_t>& members, const RigidGroup& g);
@@ -103,7 +107,7 @@ public:
     std::vector<Vec3>& wall_reference;  // wall points at the last rebuild
   };
   State state() { return {t, n_steps, list, ref_x, wall_hist, wall_ref}; }
-  /// After restoring a state: re-derive buffers without rebuilding the list.
+  /// After restoring a state (io/hdf5): re-derive buffers; neither rebuilds nor evaluates.
   void resume();
 
 private:
@@ -119,6 +123,7 @@ private:
   void rebuild();
   void check_blow_up() const;
   void allocate_buffers();
+  void check_time_step() const;
   [[noreturn]] void blow_up(const std::string& what, std::size_t i) const;
 
   SimulationSettings s;

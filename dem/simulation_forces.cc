@@ -31,7 +31,7 @@ struct PairOutput
 };
 
 template <bool Lubricated>
-inline void pair_interaction(const PairInput& in, const HertzMindlinCoefficients& hm,
+[[gnu::always_inline]] inline void pair_interaction(const PairInput& in, const HertzMindlinCoefficients& hm,
                              const Lubrication& lub, double V, double dt, double& hx, double& hy,
                              double& hz, PairOutput& out)
 {
@@ -62,7 +62,8 @@ inline void pair_interaction(const PairInput& in, const HertzMindlinCoefficients
   }
   else
   {
-    hx = hy = hz = 0;
+    if (hx != 0 || hy != 0 || hz != 0)
+      hx = hy = hz = 0;
     out.fc = {};
   }
   if constexpr (Lubricated)

@@ -1,0 +1,100 @@
+#include "dem/dem_parameters.h"
+
+#include "dem/contact/restitution.h"
+
+#include <stdexcept>
+
+namespace viscol::dem
+{
+void DemParameters::declare(Parameters& prm, const std::string& s)
+{
+  prm.declare(s + "/damping_from", "restitution", Pattern::choice({"restitution", "alpha"}), "",
+              "Tsuji damping from material/restitution (alpha(e) solved from the collision ODE) "
+              "or from dem/alpha");
+  prm.declare(s + "/alpha", "0.9", Pattern::real(0, 100), "-",
+              "Tsuji damping coefficient eta = alpha sqrt(m_eff k) when damping_from = alpha");
+  prm.declare(s + "/clip_attractive", "false", Pattern::boolean(), "",
+              "End of contact: clip the attractive part of the damped normal force (max(F_n,0))");
+  prm.declare(s + "/gap_min", "0.1", Pattern::real(1e-4, 1), "mean diameters",
+              "Lubrication: smallest gap (roughness); gaps below and overlaps use it");
+  prm.declare(s + "/gap_max", "1.0", Pattern::real(1e-3, 5), "mean diameters",
+              "Lubrication: rupture distance; no lubrication beyond it");
+  prm.declare(s + "/use_G_f", "true", Pattern::boolean(), "",
+              "Lubrication: reduction factor G_f of paper Eq. 2.5 (false: G_f = 1)");
+  prm.declare(s + "/theta_c", "0.5", Pattern::real(0, 3.14159), "rad",
+              "Lubrication: contact angle in the effective volume V of Eq. 2.5");
+  prm.declare(s + "/drag", "false", Pattern::boolean(), "",
+              "Stokes drag 3 pi d eta_f (u_f - v) against the scene's fluid profile");
+  prm.declare(s + "/time_step", "2e-7", Pattern::real(1e-12, 1), "s", "DEM time step");
+  prm.declare(s + "/time_step_safety", "0.2", Pattern::real(1e-3, 1), "-",
+              "Stable step = safety x min(Rayleigh time, Hertz time / 10, lubrication time)");
+  prm.declare(s + "/impact_speed", "0.5", Pattern::real(1e-6, 1e3), "m/s",
+              "Largest expected impact speed (sets the Hertz contact time of the stable step)");
+  prm.declare(s + "/allow_unstable_time_step", "false", Pattern::boolean(), "",
+              "Warn instead of refusing a time step above the stable one");
+  prm.declare(s + "/skin", "0.1", Pattern::real(1e-3, 2), "smallest diameters",
+              "Verlet skin; the list is rebuilt when a grain has moved half of it");
+  prm.declare(s + "/max_overlap_fraction", "0.2", Pattern::real(1e-3, 1), "-",
+              "Blow-up detection: stop when an overlap exceeds this fraction of the smaller radius");
+  prm.add_check([s](const Parameters& p) {
+    const DemParameters d = parse(p, s);
+    if (!(d.gap_max > d.gap_min))
+      throw InputError(s + "/gap_max: must be > " + s + "/gap_min");
+  });
+}
+
+DemParameters DemParameters::parse(const Parameters& prm, const std::string& s)
+{
+  DemParameters d;
+  d.damping_from_restitution = prm.get(s + "/damping_from") == "restitution";
+  d.alpha = prm.get_double(s + "/alpha");
+  d.clip_attractive = prm.get_bool(s + "/clip_attractive");
+  d.gap_min = prm.get_double(s + "/gap_min");
+  d.gap_max = prm.get_double(s + "/gap_max");
+  d.use_G_f = prm.get_bool(s + "/use_G_f");
+  d.theta_c = prm.get_double(s + "/theta_c");
+  d.drag = prm.get_bool(s + "/drag");
+  d.time_step = prm.get_double(s + "/time_step");
+  d.time_step_safety = prm.get_double(s + "/time_step_safety");
+  d.impact_speed = prm.get_double(s + "/impact_speed");
+  d.allow_unstable_time_step = prm.get_bool(s + "/allow_unstable_time_step");
+  d.skin = prm.get_double(s + "/skin");
+  d.max_overlap_fraction = prm.get_double(s + "/max_overlap_fraction");
+  return d;
+}
+
+SimulationSettings make_settings(const Material& m, const DemParameters& d)
+{
+  SimulationSettings s;
+  s.contact.youngs_modulus = m.youngs_modulus;
+  s.contact.poisson_ratio = m.poisson_ratio;
+  s.contact.mu_p = m.mu_p;
+  s.contact.clip_attractive = d.clip_attractive;
+  try
+  {
+    s.contact.alpha = d.damping_from_restitution ? alpha_from_restitution(m.restitution,
+                                                                          d.clip_attractive)
+                                                 : d.alpha;
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw InputError(std::string("material/restitution: ") + e.what());
+  }
+  const double d_mean = m.d_mean();
+  s.lubrication.eta_f = m.eta_f;
+  s.lubrication.gap_min = d.gap_min * d_mean;
+  s.lubrication.gap_max = d.gap_max * d_mean;
+  s.lubrication.use_G_f = d.use_G_f;
+  s.lubrication.theta_c = d.theta_c;
+  s.drag.enabled = d.drag;
+  s.drag.eta_f = m.eta_f;
+  s.dt = d.time_step;
+  s.time_step_safety = d.time_step_safety;
+  s.impact_speed = d.impact_speed;
+  s.allow_unstable_time_step = d.allow_unstable_time_step;
+  s.skin = d.skin * m.d_min;
+  s.max_overlap_fraction = d.max_overlap_fraction;
+  return s;
+}
+
+}  // namespace viscol::dem

@@ -1,0 +1,39 @@
+#pragma once
+// The DEM model's own parameters (section `dem`, declared once here): damping (restitution or
+// alpha, end-of-contact rule), lubrication regularisation, time step and its checks, skin.
+// Combined with the shared `material` section (coupling/common/material.h) into the settings of
+// a Simulation by make_settings().
+
+#include "coupling/common/material.h"
+#include "coupling/common/parameters.h"
+#include "dem/simulation.h"
+
+namespace viscol::dem
+{
+struct DemParameters
+{
+  bool damping_from_restitution = true;  // false: use `alpha` as given
+  double alpha = 0.9;                    // -, Tsuji alpha when damping_from_restitution is false
+  bool clip_attractive = false;          // end-of-contact rule (restitution.h)
+  double gap_min = 0.1;                  // mean diameters
+  double gap_max = 1.0;                  // mean diameters
+  bool use_G_f = true;
+  double theta_c = 0.5;                  // rad
+  bool drag = false;                     // Stokes drag against the imposed fluid profile
+  double time_step = 2e-7;               // s
+  double time_step_safety = 0.2;         // -
+  double impact_speed = 0.5;             // m/s
+  bool allow_unstable_time_step = false;
+  double skin = 0.1;                     // smallest diameters
+  double max_overlap_fraction = 0.2;     // -
+
+  static void declare(Parameters& prm, const std::string& section = "dem");
+  static DemParameters parse(const Parameters& prm, const std::string& section = "dem");
+};
+
+/// Settings for grains of `material` under this model: alpha(e) derived here (once), gaps in
+/// metres from the mean diameter, lubrication on when material.eta_f > 0. Domain, gravity and
+/// drag profile are the scene's.
+SimulationSettings make_settings(const Material& material, const DemParameters& dem);
+
+}  // namespace viscol::dem

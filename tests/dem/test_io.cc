@@ -1,0 +1,129 @@
+// Checkpoint/restart bit for bit, rigid servo group, VTK output (tests/dem).
+
+#include "dem/io/hdf5.h"
+#include "dem/io/vtk.h"
+#include "helpers.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+using namespace viscol::dem;
+using namespace viscol::dem::test;
+
+namespace
+{
+/// A small shear-cell-like scene: periodic in y and z, a rough wall of glued grains at each x
+/// end (one moving in z, one servo in x under a normal force), lubricated, under gravity.
+Simulation scene()
+{
+  SimulationSettings s = two_sphere_settings(0.9, 1e-7);
+  s.domain.lo = {0, 0, 0};
+  s.domain.hi = {0.02, 0.014, 0.014};
+  s.domain.periodic = {false, true, true};
+  s.lubrication.eta_f = 0.05;
+  s.lubrication.gap_min = 2e-4;
+  s.lubrication.gap_max = 2e-3;
+  s.gravity = {0, 0, -9.81};
+  Simulation sim(s);
+  auto& p = sim.particles();
+  std::vector<std::size_t> left, right;
+  for (int j = 0; j < 7; ++j)
+    for (int k = 0; k < 7; ++k)
+    {
+      left.push_back(p.add({0.001, 0.001 + 0.002 * j, 0.001 + 0.002 * k}, 1e-3, rho_grain));
+      right.push_back(p.add({0.019, 0.001 + 0.002 * j, 0.001 + 0.002 * k}, 1e-3, rho_grain));
+    }
+  std::mt19937_64 gen(5);
+  std::uniform_real_distribution<double> U(-0.3, 0.3);
+  for (int i = 0; i < 7; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 5; ++k)
+        p.add({0.0035 + 0.0022 * i, 0.0014 + 0.0028 * j, 0.0014 + 0.0028 * k},
+              0.8e-3 + 0.2e-3 * (U(gen) + 0.3), rho_grain, 3.0 * Vec3{U(gen), U(gen), U(gen)});
+  RigidGroup moving;
+  moving.velocity = {0, 0, 1.0};
+  sim.add_rigid_group(left, moving);
+  RigidGroup servo;
+  servo.force_controlled = {true, false, false};
+  servo.external_force = {-0.05, 0, 0};
+  servo.damping = 1e-3;
+  sim.add_rigid_group(right, servo);
+  FlatWall floor;  // a flat wall too (normal along y, crossing nothing: behind the grains)
+  floor.point = {0, -0.5, 0};
+  floor.normal = {0, 1, 0};
+  sim.add_flat_wall(floor);
+  return sim;
+}
+}  // namespace
+
+TEST(Checkpoint, RestartIsBitForBit)
+{
+  const std::string file = (std::filesystem::temp_directory_path() / "viscol_dem_ckpt.h5").string();
+  Simulation a = scene();
+  a.run(1500);
+  write_checkpoint(a, file);
+  a.run(1500);
+  Simulation b = scene();
+  read_checkpoint(b, file);
+  EXPECT_EQ(b.step_count(), 1500);
+  b.run(1500);
+  ASSERT_GT(a.neighbour_list().n_builds(), 2u);
+  const auto& pa = a.particles();
+  const auto& pb = b.particles();
+  for (std::size_t i = 0; i < pa.size(); ++i)
+  {
+    ASSERT_EQ(pa.x[i], pb.x[i]) << i;
+    ASSERT_EQ(pa.vz[i], pb.vz[i]) << i;
+    ASSERT_EQ(pa.wx[i], pb.wx[i]) << i;
+    ASSERT_EQ(pa.fy[i], pb.fy[i]) << i;
+  }
+  EXPECT_EQ(a.rigid_group(1).velocity.x, b.rigid_group(1).velocity.x);
+  EXPECT_EQ(a.time(), b.time());
+  std::filesystem::remove(file);
+}
+
+TEST(RigidGroup, ImposedVelocityAndServoForceBalance)
+{
+  Simulation sim = scene();
+  sim.run(3000);
+  const RigidGroup& moving = sim.rigid_group(0);
+  EXPECT_NEAR(moving.displacement.z, 1.0 * sim.time(), 1e-12);
+  EXPECT_EQ(moving.displacement.x, 0);
+  // Glued grains move with their group.
+  const std::size_t first = moving.members.front();
+  EXPECT_EQ(sim.particles().vz[first], 1.0);
+  // The servo wall responds to the force of the grains plus its load: M dV = (F + F_ext - cV) dt.
+  const RigidGroup& servo = sim.rigid_group(1);
+  EXPECT_NE(servo.velocity.x, 0);
+  EXPECT_EQ(servo.velocity.y, 0);
+  double m = 0;
+  for (std::size_t i : servo.members)
+    m += sim.particles().mass[i];
+  const double v0 = servo.velocity.x;
+  const Vec3 F = servo.total_force() + servo.external_force;
+  sim.step();
+  const double v_expected =
+      v0 + 0.5 * sim.settings().dt * (F.x - servo.damping * v0) / m;  // first half kick
+  EXPECT_NEAR(servo.velocity.x, v_expected, std::abs(sim.settings().dt * 1e3 * F.x / m) + 1e-12);
+}
+
+TEST(Vtk, WritesParticlesContactsAndSeries)
+{
+  const auto dir = std::filesystem::temp_directory_path() / "viscol_dem_vtk";
+  std::filesystem::create_directories(dir);
+  Simulation sim = scene();
+  VtkSeries series(dir.string(), "grains", true);
+  series.write(sim.initialised() ? sim : (sim.initialise(), sim));
+  sim.run(100);
+  series.write(sim);
+  EXPECT_EQ(series.n_frames(), 2u);
+  std::ifstream pvd(dir / "grains.pvd");
+  std::string text((std::istreambuf_iterator<char>(pvd)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("grains_00001.vtp"), std::string::npos);
+  EXPECT_GT(std::filesystem::file_size(dir / "grains_00001.vtp"), 1000u);
+  EXPECT_TRUE(std::filesystem::exists(dir / "grains_contacts_00001.vtp"));
+  std::filesystem::remove_all(dir);
+}
