@@ -4,7 +4,6 @@ file(GLOB_RECURSE COUPLING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 add_library(viscol_coupling STATIC ${COUPLING_SOURCES})
 add_dependencies(viscol_coupling viscol_revision)
 target_include_directories(viscol_coupling PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_compile_definitions(viscol_coupling PRIVATE VISCOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(viscol_coupling PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_link_libraries(viscol_coupling PRIVATE viscol_dealii)
 viscol_target_defaults(viscol_coupling)
@@ -12,5 +11,5 @@ viscol_target_defaults(viscol_coupling)
 include(GNUInstallDirs)
 target_compile_definitions(viscol_coupling PRIVATE VISCOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   VISCOL_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/viscol")
-install(FILES ${CMAKE_SOURCE_DIR}/scripts/plots/calibration_plots.py
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/scripts/plots/ FILES_MATCHING PATTERN "*.py"
   DESTINATION ${CMAKE_INSTALL_DATADIR}/viscol/scripts/plots)
