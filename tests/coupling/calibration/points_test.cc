@@ -208,3 +208,14 @@ TEST(CalibrationPoints, FreePhiMOfTheStressPartitionFindsTheDivergence)
   EXPECT_LT(se, 0.002);
   EXPECT_LT(fv["rmse"].get<double>(), held.json["laws"]["eq3_5_fv"]["rmse"].get<double>());
 }
+
+TEST(CalibrationPoints, FitAllOnAnEmptyTableReportsEveryLawAsNotIdentifiable)
+{
+  const FitReport rep = fit_all({});
+  EXPECT_FALSE(rep.chosen_ok);
+  for (LawId id : all_laws())
+    EXPECT_EQ(rep.json["laws"][law_info(id).name]["status"], "not identifiable") << law_info(id).name;
+  EXPECT_EQ(rep.json["data_range"]["n_points"], 0);
+  EXPECT_TRUE(rep.json["curves"].empty());
+  EXPECT_NO_THROW(rep.json.dump());
+}
