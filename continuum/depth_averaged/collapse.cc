@@ -51,8 +51,9 @@ std::string vtu_name(int counter)
 
 void DepthAveragedSettings::declare(Parameters& prm, const std::string& s)
 {
-  prm.declare(s + "/n_cells", "200", Pattern::integer(2, 1000000), "-",
-              "Cells of the initial uniform mesh over the channel (the benchmark picks the default)");
+  prm.declare(s + "/n_cells", "100", Pattern::integer(2, 1000000), "-",
+              "Cells of the initial uniform mesh over the channel (default: the cheapest within 1 % of "
+              "the converged runout, docs/depth_averaged.md)");
   prm.declare(s + "/mesh_file", "", Pattern::text(), "",
               "A 1-D channel mesh read with deal.II GridIn (e.g. meshes/channel_1d.msh); empty: uniform");
   prm.declare(s + "/reconstruction", "muscl", Pattern::choice({"muscl", "first_order"}), "",

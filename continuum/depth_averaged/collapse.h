@@ -16,7 +16,7 @@ namespace viscol::depth_averaged
 {
 struct DepthAveragedSettings
 {
-  int n_cells = 200;
+  int n_cells = 100;
   std::string mesh_file;
   SchemeSettings scheme;
   Friction friction = Friction::full;

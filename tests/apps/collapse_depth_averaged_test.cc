@@ -30,11 +30,12 @@ TEST(CollapseDepthAveraged, DefaultRunWritesSummaryAndFields)
   const auto& r = j["results"];
   EXPECT_EQ(r["model"], "depth-averaged");
   const auto& m = r["metrics"];
-  // Measured with the defaults (200 cells): runout 0.1060 m, (L - L0)/L0 = 1.65, H_inf 0.0264 m,
-  // repose 14.6 deg (the law's static angle atan(0.265) = 14.84 deg bounds it).
-  EXPECT_NEAR(m["runout_m"].get<double>(), 0.106, 0.003);
+  // Measured with the defaults (100 cells): runout 0.10654 m, (L - L0)/L0 = 1.663, H_inf 0.0263 m,
+  // repose 14.72 deg (the law's static angle atan(0.265) = 14.84 deg bounds it); the converged
+  // runout (3200 cells) is 0.10620 m.
+  EXPECT_NEAR(m["runout_m"].get<double>(), 0.1062, 0.001);
   EXPECT_NEAR(m["relative_runout"].get<double>(), (m["runout_m"].get<double>() - 0.04) / 0.04, 1e-12);
-  EXPECT_NEAR(m["final_height_m"].get<double>(), 0.0264, 0.001);
+  EXPECT_NEAR(m["final_height_m"].get<double>(), 0.0263, 0.0005);
   EXPECT_GT(m["repose_angle_deg"].get<double>(), 13.0);
   EXPECT_LT(m["repose_angle_deg"].get<double>(), 14.84);
   EXPECT_LT(m["max_volume_error"].get<double>(), 1e-12);
