@@ -11,5 +11,5 @@ viscol_target_defaults(viscol_coupling)
 include(GNUInstallDirs)
 target_compile_definitions(viscol_coupling PRIVATE VISCOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   VISCOL_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/viscol")
-install(DIRECTORY ${CMAKE_SOURCE_DIR}/scripts/plots/ FILES_MATCHING PATTERN "*.py"
-  DESTINATION ${CMAKE_INSTALL_DATADIR}/viscol/scripts/plots)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/scripts/plots/
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/viscol/scripts/plots FILES_MATCHING PATTERN "*.py")

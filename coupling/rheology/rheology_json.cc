@@ -81,7 +81,7 @@ RheologyRecord rheology_from_json(const nlohmann::json& j, const std::string& or
   if (!j.is_object())
     throw InputError(origin + ": must be a JSON object");
   for (auto it = j.begin(); it != j.end(); ++it)
-    if (!std::set<std::string>{"schema", "law", "parameters", "errors", "validity", "source"}.count(it.key()))
+    if (!std::set<std::string>{"schema", "law", "parameters", "errors", "validity", "source", "other_laws"}.count(it.key()))
       throw InputError(origin + ": " + it.key() + ": unknown key");
   if (!j.contains("schema") || j["schema"] != schema_name)
     throw InputError(origin + ": schema: must be \"" + std::string(schema_name) + "\"");

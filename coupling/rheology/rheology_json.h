@@ -6,7 +6,8 @@
 //    "parameters": {"mu_1c", "mu_2c", "I_c0", "mu_3v", "I_v0", "phi_m", "beta_c", "beta_v"},
 //    "errors": {same keys, one standard deviation; optional},
 //    "validity": {"Ic_min", "Ic_max", "Iv_min", "Iv_max"} (optional; default: unbounded),
-//    "source": "free text (optional)"}
+//    "source": "free text (optional)",
+//    "other_laws": {name: fit summary} (optional, informational: every other fitted law)}
 // The parameters the law uses are required (Eq. 3.1a: mu_1c, mu_2c, I_c0, mu_3v, I_v0;
 // Eq. 3.1b: mu_1c, mu_2c, I_c0, phi_m; coulomb: mu_1c); absent phi parameters of Eq. 3.2 take the
 // paper's values. Unknown keys are errors (they are usually typos).
