@@ -167,6 +167,8 @@ void Simulation::set_contact_model(const ContactModel& c)
   c.validate();
   s.contact = c;
   hm = HertzMindlinCoefficients::from(s.contact);
+  if (ready)
+    update_pair_constants();
 }
 
 void Simulation::set_time_step(double dt)
@@ -193,6 +195,7 @@ void Simulation::resume()
         wall_near[w].push_back(i);
     }
   }
+  update_pair_constants();
   ready = true;  // forces and histories are restored, not recomputed
 }
 
@@ -207,6 +210,7 @@ void Simulation::rebuild()
         c[i] = s.domain.wrap(k, c[i]);
     }
   list.build(p, s.domain, range, s.skin);
+  update_pair_constants();
   for (std::size_t i = 0; i < n; ++i)
   {
     ref_x[3 * i] = p.x[i];

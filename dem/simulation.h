@@ -124,6 +124,7 @@ private:
   void check_blow_up() const;
   void allocate_buffers();
   void check_time_step() const;
+  void update_pair_constants();
   [[noreturn]] void blow_up(const std::string& what, std::size_t i) const;
 
   SimulationSettings s;
@@ -143,6 +144,7 @@ private:
   std::vector<std::vector<std::uint32_t>> wall_near;  // per wall: grains within reach
   std::vector<Vec3> wall_ref;
   std::vector<double> group_mass;
+  std::vector<double> pair_kn, pair_eta_n, pair_r_eff;  // per list entry (Table 2 constants)
 
   // Per-thread force buffers: 9 arrays (f, torque, lubrication force) of n each; thread 0
   // writes f and torque directly into the particle arrays.

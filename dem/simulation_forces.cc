@@ -20,8 +20,9 @@ struct PairInput
 {
   Vec3 d;            // x_i - x_j (image)
   double r2;
-  double ri, rj, inv_mi, inv_mj;
+  double ri, rj;
   Vec3 vi, vj, wi, wj;
+  double k_n, eta_n, R_eff;  // per-pair constants (cached at rebuild)
 };
 
 struct PairOutput
@@ -45,12 +46,11 @@ template <bool Lubricated>
   const Vec3 v = in.vi - in.vj - cross(out.ai * in.wi + out.aj * in.wj, n);
   const double vn = dot(v, n);
   const Vec3 vt = v - vn * n;
-  const double R_eff = in.ri * in.rj / rs;
+  const double R_eff = in.R_eff;
   Vec3 ft;
   if (overlap > 0)
   {
-    const double m_eff = 1.0 / (in.inv_mi + in.inv_mj);
-    const HertzMindlinPair pc = hertz_mindlin_pair(hm, R_eff, m_eff);
+    const HertzMindlinPair pc = hertz_mindlin_pair_from(hm, in.k_n, in.eta_n);
     const double sd = std::sqrt(overlap);
     const double fn = hertz_tsuji_normal(pc, overlap, sd, -vn, hm.clip);
     Vec3 xi{hx, hy, hz};
@@ -85,7 +85,9 @@ void Simulation::pair_forces()
   const double* vx = p.vx.data(); const double* vy = p.vy.data(); const double* vz = p.vz.data();
   const double* wx = p.wx.data(); const double* wy = p.wy.data(); const double* wz = p.wz.data();
   const double* rad = p.radius.data();
-  const double* im = p.inv_mass.data();
+  const double* pk = pair_kn.data();
+  const double* pe = pair_eta_n.data();
+  const double* pr = pair_r_eff.data();
   const std::uint32_t* off = list.offset.data();
   const std::uint32_t* nb = list.neighbour.data();
   const std::uint8_t* img = list.image.data();
@@ -134,9 +136,9 @@ void Simulation::pair_forces()
             hx[e] = hy[e] = hz[e] = 0;
           continue;
         }
-        PairInput in{{dx, dy, dz}, r2, ri, rj, im[i], im[j],
+        PairInput in{{dx, dy, dz}, r2, ri, rj,
                      {vx[i], vy[i], vz[i]}, {vx[j], vy[j], vz[j]},
-                     {wx[i], wy[i], wz[i]}, {wx[j], wy[j], wz[j]}};
+                     {wx[i], wy[i], wz[i]}, {wx[j], wy[j], wz[j]}, pk[e], pe[e], pr[e]};
         PairOutput o;
         pair_interaction<Lubricated>(in, hmc, lub, V, dt, hx[e], hy[e], hz[e], o);
         if (o.overlap > frac * std::min(ri, rj) && o.overlap > flag.ratio * std::min(ri, rj))
@@ -172,29 +174,32 @@ void Simulation::reduce_and_sum_groups()
   const bool lub = s.lubrication.active();
   const int T = n_threads;
   double* l0 = buffers[0].data() + 6 * n;
-#pragma omp parallel for schedule(static) if (n_threads > 1) num_threads(n_threads)
-  for (std::size_t i = 0; i < n; ++i)
+  if (T > 1 || lub)  // one thread and dry: the forces are already in place
   {
-    double f[6] = {p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i], p.tz[i]};
-    double l[3] = {0, 0, 0};
-    for (int t = 1; t < T; ++t)
+#pragma omp parallel for schedule(static) if (n_threads > 1) num_threads(n_threads)
+    for (std::size_t i = 0; i < n; ++i)
     {
-      const double* b = buffers[t].data();
-      for (int c = 0; c < 6; ++c)
-        f[c] += b[c * n + i];
-    }
-    if (lub)
-      for (int t = 0; t < T; ++t)
+      double f[6] = {p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i], p.tz[i]};
+      double l[3] = {0, 0, 0};
+      for (int t = 1; t < T; ++t)
       {
-        const double* b = buffers[t].data() + 6 * n;
-        for (int c = 0; c < 3; ++c)
-          l[c] += b[c * n + i];
+        const double* b = buffers[t].data();
+        for (int c = 0; c < 6; ++c)
+          f[c] += b[c * n + i];
       }
-    p.fx[i] = f[0] + l[0]; p.fy[i] = f[1] + l[1]; p.fz[i] = f[2] + l[2];
-    p.tx[i] = f[3]; p.ty[i] = f[4]; p.tz[i] = f[5];
-    if (lub)
-    {
-      l0[i] = l[0]; l0[n + i] = l[1]; l0[2 * n + i] = l[2];
+      if (lub)
+        for (int t = 0; t < T; ++t)
+        {
+          const double* b = buffers[t].data() + 6 * n;
+          for (int c = 0; c < 3; ++c)
+            l[c] += b[c * n + i];
+        }
+      p.fx[i] = f[0] + l[0]; p.fy[i] = f[1] + l[1]; p.fz[i] = f[2] + l[2];
+      p.tx[i] = f[3]; p.ty[i] = f[4]; p.tz[i] = f[5];
+      if (lub)
+      {
+        l0[i] = l[0]; l0[n + i] = l[1]; l0[2 * n + i] = l[2];
+      }
     }
   }
   for (auto& g : groups)
@@ -268,6 +273,25 @@ void Simulation::body_forces()
   }
 }
 
+void Simulation::update_pair_constants()
+{
+  const std::size_t n_e = list.n_entries();
+  pair_kn.resize(n_e);
+  pair_eta_n.resize(n_e);
+  pair_r_eff.resize(n_e);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
+    {
+      const std::uint32_t j = list.neighbour[e];
+      const double R_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+      const double m_eff = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
+      const HertzMindlinPair pc = hertz_mindlin_pair(hm, R_eff, m_eff);
+      pair_kn[e] = pc.k_n;
+      pair_eta_n[e] = pc.eta_n;
+      pair_r_eff[e] = R_eff;
+    }
+}
+
 template void Simulation::pair_forces<false>();
 template void Simulation::pair_forces<true>();
 template void Simulation::body_forces<false>();
@@ -307,8 +331,9 @@ std::vector<PairRecord> Simulation::pairs() const
       const double reach = p.radius[i] + p.radius[j] + reach_extra;
       if (norm2(d) >= reach * reach)
         continue;
-      PairInput in{d, norm2(d), p.radius[i], p.radius[j], p.inv_mass[i], p.inv_mass[j],
-                   p.velocity(i), p.velocity(j), p.omega(i), p.omega(j)};
+      PairInput in{d, norm2(d), p.radius[i], p.radius[j],
+                   p.velocity(i), p.velocity(j), p.omega(i), p.omega(j),
+                   pair_kn[e], pair_eta_n[e], pair_r_eff[e]};
       // The history is advanced by one step inside the kernel; use a copy rolled back by v_t dt
       // being negligible for output. Forces are those of a kernel call on the stored history.
       double hx = list.hx[e], hy = list.hy[e], hz = list.hz[e];

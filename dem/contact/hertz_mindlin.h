@@ -43,6 +43,7 @@ struct HertzMindlinCoefficients
 {
   double kn_factor = 0;   // 4/3 E_eff: k_n = kn_factor sqrt(R_eff)
   double kt_over_kn = 0;  // k_t / k_n = 6 G_eff / E_eff
+  double sqrt_kt_over_kn = 0;  // eta_t / eta_n
   double alpha = 0;
   double mu_p = 0;
   bool clip = false;
@@ -55,6 +56,7 @@ struct HertzMindlinCoefficients
     const double G_eff = effective_shear_modulus(m.youngs_modulus, m.poisson_ratio);
     c.kn_factor = 4.0 / 3.0 * E_eff;
     c.kt_over_kn = 8.0 * G_eff / c.kn_factor;
+    c.sqrt_kt_over_kn = std::sqrt(c.kt_over_kn);
     c.alpha = m.alpha;
     c.mu_p = m.mu_p;
     c.clip = m.clip_attractive;
@@ -74,8 +76,15 @@ inline HertzMindlinPair hertz_mindlin_pair(const HertzMindlinCoefficients& c, do
   p.k_n = c.kn_factor * std::sqrt(R_eff);
   p.k_t = c.kt_over_kn * p.k_n;
   p.eta_n = c.alpha * std::sqrt(m_eff * p.k_n);
-  p.eta_t = p.eta_n * std::sqrt(c.kt_over_kn);
+  p.eta_t = p.eta_n * c.sqrt_kt_over_kn;
   return p;
+}
+
+/// The same from the two per-pair constants k_n and eta_n (cached per neighbour-list entry).
+inline HertzMindlinPair hertz_mindlin_pair_from(const HertzMindlinCoefficients& c, double k_n,
+                                                double eta_n)
+{
+  return {k_n, c.kt_over_kn * k_n, eta_n, eta_n * c.sqrt_kt_over_kn};
 }
 
 /// Normal force magnitude (positive: repulsive) for overlap d > 0, d_dot > 0 approaching;
