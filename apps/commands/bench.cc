@@ -70,6 +70,7 @@ void run_dem_bench(RunContext& ctx)
   spec.gravity = prm.get_double("bench/gravity_g") * 9.81;
   spec.wall_mu = material.mu_p;
   spec.lateral_size = prm.get_double("bench/lateral_size");
+  spec.lateral_diameters = prm.get_double("bench/lateral_diameters");
   const long steps = prm.get_integer("bench/steps");
   const double eta_lub = prm.get_double("bench/eta_f_lubricated");
   const std::vector<int> threads = parse_threads(prm.get("bench/threads"));
@@ -104,6 +105,9 @@ void run_dem_bench(RunContext& ctx)
                       {"d_min_m", spec.d_min},
                       {"d_max_m", spec.d_max},
                       {"box_m", {bed.domain.length(0), bed.domain.length(1), bed.top - bed.bottom}},
+                      {"lateral_size_m", bed.domain.length(0)},
+                      {"solid_fraction", bed.solid_fraction},
+                      {"contacts_per_grain", bed.mean_contacts},
                       {"gravity_m_s2", spec.gravity},
                       {"alpha", dry.contact.alpha},
                       {"time_step_s", dry.dt},
@@ -182,6 +186,8 @@ Command bench_command()
                 "Gravity compacting the bed, in units of 9.81 m/s^2");
     prm.declare("bench/initial_csv", "", Pattern::text(), "",
                 "Load the bed from a CSV x,y,z,radius (SI) instead of preparing it");
+    prm.declare("bench/lateral_diameters", "16", Pattern::real(3, 1000), "mean diameters",
+                "Periodic box size in x and y of a prepared bed (rounded to the FCC lattice)");
     prm.declare("bench/lateral_size", "0", Pattern::real(0, 100), "m",
                 "Periodic box size in x and y for a CSV bed (0: from the particle extents)");
     Material::declare(prm);
