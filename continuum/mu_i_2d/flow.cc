@@ -155,10 +155,11 @@ StepInfo TwoPhaseSolver::step(double dt)
     const auto t2 = std::chrono::steady_clock::now();
     time_spent.assemble += std::chrono::duration<double>(t1 - t0).count();
     time_spent.solve += std::chrono::duration<double>(t2 - t1).count();
+    // Norms on owned (non-ghosted) copies: Trilinos refuses them on ghosted vectors.
     TrilinosWrappers::MPI::Vector diff(flow_owned, comm);
     diff = solution;
+    const double norm = diff.l2_norm();
     diff -= previous;
-    const double norm = solution.l2_norm();
     if (!std::isfinite(norm))
       throw std::runtime_error("mu_i_2d: the flow solve produced NaN/Inf (time step too large, "
                                "or a setting the model cannot represent)");
@@ -171,7 +172,7 @@ StepInfo TwoPhaseSolver::step(double dt)
     for (unsigned int k = 0; k < cfg.reinit_steps; ++k)
       reinitialise_phase();
     time_spent.phase += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!std::isfinite(phase.l2_norm()))
+    if (!finite())
       throw std::runtime_error("mu_i_2d: the phase field became NaN/Inf");
   }
   info.max_speed = max_granular_speed();

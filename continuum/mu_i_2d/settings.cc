@@ -4,7 +4,7 @@ namespace viscol::mu_i_2d
 {
 void Settings::declare(Parameters& prm, const std::string& s)
 {
-  prm.declare(s + "/cells_per_height", "32", Pattern::integer(4, 1024), "-",
+  prm.declare(s + "/cells_per_height", "16", Pattern::integer(4, 1024), "-",
               "Finest cells across the column height H0 (the interface and flowing layer get them)");
   prm.declare(s + "/adaptive_levels", "2", Pattern::integer(0, 6), "-",
               "Refinement levels between the coarse mesh (deposit at rest, ambient) and the finest");

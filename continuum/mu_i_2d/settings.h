@@ -10,7 +10,7 @@ namespace viscol::mu_i_2d
 {
 struct Settings
 {
-  unsigned int cells_per_height = 32;  // finest cells across the column height H0
+  unsigned int cells_per_height = 16;  // finest cells across the column height H0
   unsigned int adaptive_levels = 2;    // levels between the coarse mesh and the finest cells
   double domain_height_factor = 1.25;  // domain height / H0 (the ambient phase fills the rest)
   double viscosity_cap = 1e4;          // Pa s, eta_max

@@ -262,7 +262,10 @@ double TwoPhaseSolver::max_granular_speed() const
 
 bool TwoPhaseSolver::finite() const
 {
-  return std::isfinite(solution.l2_norm()) && std::isfinite(phase.l2_norm());
+  TrilinosWrappers::MPI::Vector u(flow_owned, comm), c(phase_owned, comm);
+  u = solution;
+  c = phase;
+  return std::isfinite(u.l2_norm()) && std::isfinite(c.l2_norm());
 }
 
 SurfaceProfile TwoPhaseSolver::surface_profile(unsigned int n, double time) const
