@@ -52,3 +52,21 @@ TEST(MuI2dCollapse, DefaultColumnKeepsItsVolume)
       std::printf("  t %.3f front %.4f\n", p.time, front(p, 1e-3));
   EXPECT_LT(r.max_phase_volume_error, 5e-3);
 }
+
+TEST(MuI2dCollapse, SettingsThatCannotWorkAreRefused)
+{
+  ColumnGeometry column;
+  Material material;
+  Settings s;
+  s.cfl = 1.5;
+  EXPECT_THROW(validate(s, column, material), InputError);
+  s = Settings();
+  s.cells_per_height = 1000;  // 40 um cells for 1 mm grains
+  EXPECT_THROW(validate(s, column, material), InputError);
+  s = Settings();
+  s.adaptive_levels = 6;
+  s.cells_per_height = 8;  // coarse cells larger than the domain
+  EXPECT_THROW(validate(s, column, material), InputError);
+  column.channel_length = 0.03;  // shorter than the column
+  EXPECT_THROW(validate(Settings(), column, material), InputError);
+}
