@@ -7,6 +7,7 @@
 #include "coupling/common/material.h"
 #include "coupling/common/progress.h"
 #include "coupling/common/summary.h"
+#include "coupling/rheology/rheology_json.h"
 
 #include <iostream>
 #include <sstream>
@@ -23,10 +24,10 @@ void run_collapse_mu_i_2d(RunContext& ctx)
   const ColumnGeometry column = ColumnGeometry::parse(ctx.prm);
   const MetricsSettings metrics_settings = MetricsSettings::parse(ctx.prm, material.d_mean());
   const mu_i_2d::Settings settings = mu_i_2d::Settings::parse(ctx.prm);
-  if (!ctx.prm.get("collapse/rheology").empty())
-    throw InputError("collapse/rheology: the mu-i-2d model reads only the paper's law so far "
-                     "(leave it empty); rheology.json input is not wired in yet");
-  const rheology::RheologyLaw law = rheology::RheologyLaw::paper_default();
+  const std::string rheology_file = ctx.prm.get("collapse/rheology");
+  const rheology::RheologyLaw law = rheology_file.empty()
+                                        ? rheology::RheologyLaw::paper_default()
+                                        : rheology::read_rheology_file(rheology_file).law;
   mu_i_2d::validate(settings, column, material);
 
   Progress progress("collapse mu-i-2d", false);

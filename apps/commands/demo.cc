@@ -27,9 +27,18 @@ struct Stage
 std::vector<std::string> size_sets(const std::string& size, const std::string& stage)
 {
   static const std::map<std::string, std::map<std::string, std::vector<std::string>>> table = {
-      {"quick", {}},
-      {"default", {}},
-      {"full", {}},
+      {"quick",
+       {{"collapse-mu-i-2d",
+         {"mu_i_2d/cells_per_height=6", "mu_i_2d/adaptive_levels=0", "mu_i_2d/end_time=0.3",
+          "mu_i_2d/vtu_interval=0"}},
+        {"collapse-depth-averaged", {"depth_averaged/vtu=false"}}}},
+      {"default",
+       {{"collapse-mu-i-2d",
+         {"mu_i_2d/cells_per_height=8", "mu_i_2d/adaptive_levels=1", "mu_i_2d/end_time=0.6"}}}},
+      {"full",
+       {{"collapse-mu-i-2d",
+         {"mu_i_2d/cells_per_height=16", "mu_i_2d/adaptive_levels=2", "mu_i_2d/end_time=1.5"}},
+        {"collapse-depth-averaged", {"depth_averaged/n_cells=800"}}}},
   };
   const auto& by_stage = table.at(size);
   const auto it = by_stage.find(stage);
