@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -18,6 +19,7 @@ using namespace viscol::app;
 
 struct Invocation
 {
+  std::vector<std::string> positional;
   std::string parameter_file, output;
   std::vector<std::string> sets;
   int threads = 0;
@@ -37,6 +39,22 @@ int run_command(const Command& cmd, Invocation& inv, const std::string& command_
 {
   Parameters prm;
   cmd.declare(prm);
+  std::string folders;
+  for (const auto& arg : inv.positional)
+  {
+    if (!cmd.folder_arguments_path.empty() && std::filesystem::is_directory(arg))
+      folders += (folders.empty() ? "" : ",") + arg;
+    else if (!std::filesystem::is_regular_file(arg))
+      throw InputError(arg + ": no such parameter file" +
+                       (cmd.folder_arguments_path.empty() ? "" : " or run folder"));
+    else if (!inv.parameter_file.empty())
+      throw InputError(arg + ": only one parameter file is allowed (already given: " +
+                       inv.parameter_file + ")");
+    else
+      inv.parameter_file = arg;
+  }
+  if (!folders.empty())
+    prm.set(cmd.folder_arguments_path, folders, "command line");
   if (!inv.parameter_file.empty())
     prm.parse_file(inv.parameter_file);
   for (std::size_t i = 0; i < cmd.shortcuts.size(); ++i)
@@ -44,36 +62,19 @@ int run_command(const Command& cmd, Invocation& inv, const std::string& command_
       prm.set(cmd.shortcuts[i].path, inv.shortcut_values[i], cmd.shortcuts[i].flag);
   for (const auto& s : inv.sets)
     prm.set_assignment(s);
-  prm.check();
-  if (inv.print_parameters)
+  if (inv.print_parameters)  // values are checked one by one; cross-field checks wait for a run
   {
     prm.print(std::cout, "viscol " + cmd.name + " parameters (viscol " + git_revision() +
                              ")\nEach entry: documentation, unit, allowed values, default.");
     return 0;
   }
+  prm.check();
   if (inv.threads > 0)
     omp_set_num_threads(inv.threads);
-  const int threads = omp_get_max_threads();
-  RunOutput out(inv.output.empty() ? "viscol-" + cmd.name : inv.output, command_line);
-  {
-    std::ostringstream used;
-    prm.print(used, "Parameters used by: " + command_line + "\nviscol revision " + git_revision() +
-                        ", " + utc_timestamp());
-    out.write("used_parameters.prm", used.str());
-  }
-  RunContext ctx{prm, out, threads};
-  cmd.run(ctx);
+  execute_command(cmd, prm, inv.output.empty() ? "viscol-" + cmd.name : inv.output, command_line);
   return 0;
 }
 }  // namespace
-
-namespace viscol::app
-{
-void not_built_yet(const std::string& what, const std::string& issue)
-{
-  throw NotBuiltYet(what + " is not built yet (" + issue + ")");
-}
-}  // namespace viscol::app
 
 int main(int argc, char** argv)
 {
@@ -89,9 +90,10 @@ int main(int argc, char** argv)
     auto& inv = invocations[c];
     auto* sub = app.add_subcommand(cmd.name, cmd.summary);
     sub->footer(cmd.description);
-    sub->add_option("parameter_file", inv.parameter_file,
-                    "parameter file (.prm, or .json); defaults are embedded")
-        ->check(CLI::ExistingFile);
+    sub->add_option("parameter_file", inv.positional,
+                    cmd.folder_arguments_path.empty()
+                        ? "parameter file (.prm, or .json); defaults are embedded"
+                        : "run folders to compare, and optionally one parameter file");
     sub->add_option("--set", inv.sets, "override one parameter: section/key=value (repeatable)")
         ->allow_extra_args(false);
     sub->add_option("--output", inv.output, "output folder (default: ./viscol-" + cmd.name + ")");
