@@ -1,5 +1,10 @@
 #include "apps/command.h"
 #include "coupling/common/material.h"
+#include "coupling/common/progress.h"
+#include "coupling/common/summary.h"
+#include "dem/scenes/shear_cell.h"
+
+#include <iostream>
 
 namespace viscol::app
 {
@@ -8,9 +13,32 @@ Command shear_cell_command()
   Command c;
   c.name = "shear-cell";
   c.summary = "Stress-controlled DEM shear cell: mu_eff, phi_s, I_c, I_v in steady state";
-  c.description = "Runs the paper's plane shear cell (section 2.3) to a detected steady state.";
-  c.declare = [](Parameters& prm) { Material::declare(prm); };
-  c.run = [](RunContext&) { not_built_yet("the DEM shear cell", "issue #4"); };
+  c.description =
+      "Runs the paper's plane shear cell (section 2.3) to a detected steady state; writes "
+      "summary.json (every measured quantity with its standard error), time_series.csv, "
+      "profiles.csv and, on request, VTK frames of grains and the strong force network.";
+  c.declare = [](Parameters& prm) {
+    Material::declare(prm);
+    dem::ShearCellSettings::declare(prm);
+  };
+  c.run = [](RunContext& ctx) {
+    const Material material = Material::parse(ctx.prm);
+    const dem::ShearCellSettings settings = dem::ShearCellSettings::parse(ctx.prm);
+    Progress progress("shear-cell");
+    dem::ShearCellHooks hooks;
+    hooks.output = &ctx.out;
+    hooks.log = [&](const std::string& line) {
+      ctx.out.log(line);
+      if (!progress.enabled())
+        std::cout << line << std::endl;
+    };
+    hooks.progress = [&](double fraction, double strain) {
+      progress.update(fraction, -1, strain, "strain");
+    };
+    const dem::ShearCellResult r = dem::run_shear_cell(settings, material, hooks);
+    progress.finish();
+    write_summary(ctx.out, "shear-cell", ctx.prm, r.to_json());
+  };
   return c;
 }
 }  // namespace viscol::app

@@ -1,0 +1,41 @@
+#pragma once
+// Contact fabric of a sheared cell: coordination number Z_c, non-rattler fraction phi_NR (number
+// fraction of grains with >= 2 contacts), and the strong force network (contacts whose force
+// magnitude is at least the mean contact force, Radjai et al. PRL 80 (1998)) as VTK PolyData.
+
+#include "dem/domain.h"
+#include "dem/particles.h"
+#include "dem/simulation.h"
+
+#include <string>
+#include <vector>
+
+namespace viscol::dem::measure
+{
+struct Coordination
+{
+  double Z_c = 0;     // -, mean contacts per grain
+  double phi_NR = 0;  // -, fraction of grains with >= 2 contacts
+  std::size_t n = 0;  // grains counted
+};
+
+/// Over free grains centred in [lo, hi) along x; `contacts[i]` from Simulation::contact_counts().
+Coordination coordination(const ParticleSet& p, const std::vector<int>& contacts, double lo,
+                          double hi);
+
+struct ForceChain
+{
+  Vec3 a, b;      // m, centres (b = a - branch: the image of j next to i)
+  double force;   // N, |contact force|
+};
+
+/// Contacts (overlap > 0) with |F_c| >= mean |F_c| over all contacts; `mean_force` returned.
+std::vector<ForceChain> strong_network(const ParticleSet& p, const std::vector<PairRecord>& pairs,
+                                       double& mean_force);
+
+/// ASCII VTK PolyData (.vtp): one line per chain with cell data "force" (N).
+std::string force_network_vtp(const std::vector<ForceChain>& chains);
+/// ASCII VTK PolyData (.vtp): one vertex per grain with point data radius, velocity, group.
+std::string particles_vtp(const ParticleSet& p);
+
+}  // namespace viscol::dem::measure

@@ -1,0 +1,452 @@
+// The shear cell: packing and walls, the sampled run with steady-state detection, and results.
+
+#include "dem/scenes/shear_cell.h"
+
+#include "coupling/common/output.h"
+#include "dem/contact/restitution.h"
+#include "dem/measure/fabric.h"
+#include "dem/measure/profiles.h"
+#include "dem/measure/steady_state.h"
+#include "dem/measure/wall_stress.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace viscol::dem
+{
+namespace
+{
+constexpr double lattice_clearance = 1.01;  // spacing / (sum of radii) when placing grains
+constexpr double wall_jitter = 0.25;        // wall grain offsets along x, in smallest diameters
+constexpr double expected_phi = 0.6;        // for the expected gap (dimensionless control)
+
+/// Mean volume of a sphere with diameter uniform in [a, b]: pi/6 <d^3>, <d^3> = (b^4-a^4)/(4(b-a)).
+double mean_sphere_volume(double a, double b)
+{
+  const double d3 = b > a ? (b * b * b * b - a * a * a * a) / (4 * (b - a)) : a * a * a;
+  return pi / 6.0 * d3;
+}
+
+struct Cell
+{
+  double L = 0, area = 0;      // m, periodic size in y and z; m^2
+  double x_top0 = 0;           // m, initial top wall plane (the bottom plane is x = 0)
+  std::size_t bottom = 0, top = 0;  // rigid group indices
+  std::size_t n_wall = 0;
+  double top_mass = 0;         // kg, mass of the top wall's grains
+};
+
+/// Grains in columns on a square lattice (offset by half a spacing from the wall grains),
+/// stacked along x with a small clearance: no overlap at all. Walls: one square layer of grains
+/// each, jittered along x by up to wall_jitter d_min. Returns the particle set and geometry.
+Cell build_cell(const ShearCellSettings& cs, const Material& m, double U_w, ParticleSet& p,
+                std::vector<std::size_t>& bottom_ids, std::vector<std::size_t>& top_ids)
+{
+  std::mt19937_64 rng(cs.seed);
+  std::uniform_real_distribution<double> diam(m.d_min, m.d_max), unit(-1.0, 1.0);
+  const double s = lattice_clearance * m.d_max;
+  const int n_w = std::max(3, static_cast<int>(std::lround(cs.lateral_size * m.d_mean() / s)));
+  Cell c;
+  c.L = n_w * s;
+  c.area = c.L * c.L;
+  const double x0 = wall_jitter * m.d_min + 0.5 * m.d_max + 0.5 * s;
+  const std::size_t n_col = static_cast<std::size_t>(n_w) * n_w;
+  std::vector<double> top_surface(n_col, 0.0);
+  struct Grain { double x, y, z, r; };
+  std::vector<Grain> free;
+  free.reserve(cs.n_particles);
+  for (std::size_t col = 0; col < n_col; ++col)
+  {
+    const std::size_t n_here = cs.n_particles / n_col + (col < cs.n_particles % n_col ? 1 : 0);
+    const double y = (static_cast<double>(col % n_w) + 0.5) * s;
+    const double z = (static_cast<double>(col / n_w) + 0.5) * s;
+    double x = x0, r_prev = 0;
+    for (std::size_t k = 0; k < n_here; ++k)
+    {
+      const double r = 0.5 * diam(rng);
+      x += k == 0 ? 0.0 : lattice_clearance * (r_prev + r);
+      free.push_back({x, y, z, r});
+      r_prev = r;
+    }
+    top_surface[col] = x + r_prev;
+  }
+  c.x_top0 = *std::max_element(top_surface.begin(), top_surface.end()) + x0;
+  const double rho = m.rho_p;
+  // Wall grains first (ids 0 .. n_wall-1: bottom then top), free grains after.
+  for (int w = 0; w < 2; ++w)
+    for (int i = 0; i < n_w; ++i)
+      for (int k = 0; k < n_w; ++k)
+      {
+        const double r = 0.5 * diam(rng);
+        const double xw = (w == 0 ? 0.0 : c.x_top0) + wall_jitter * m.d_min * unit(rng);
+        const Vec3 v = w == 0 ? Vec3{0, 0, U_w} : Vec3{};
+        const std::size_t idx = p.add({xw, i * s, k * s}, r, rho, v);
+        (w == 0 ? bottom_ids : top_ids).push_back(static_cast<std::size_t>(p.id[idx]));
+        if (w == 1)
+          c.top_mass += p.mass[idx];
+      }
+  c.n_wall = p.size();
+  // Linear profile with the wall already moving (BRIEF section 3).
+  for (const auto& g : free)
+    p.add({g.x, g.y, g.z}, g.r, rho, {0, 0, U_w * std::max(0.0, 1.0 - g.x / c.x_top0)});
+  return c;
+}
+
+SimulationSettings make_cell_settings(const ShearCellSettings& cs, const Material& m, double E,
+                                      double eta_f, double U_w, double h, double L, double x_top)
+{
+  SimulationSettings s;
+  s.contact.youngs_modulus = E;
+  s.contact.poisson_ratio = m.poisson_ratio;
+  s.contact.mu_p = m.mu_p;
+  s.contact.clip_attractive = false;
+  s.contact.alpha = alpha_from_restitution(m.restitution, false);
+  if (eta_f > 0)
+  {
+    s.lubrication.eta_f = eta_f;
+    s.lubrication.gap_min = cs.gap_min * m.d_mean();
+    s.lubrication.gap_max = cs.gap_max * m.d_mean();
+  }
+  if (cs.drag && eta_f > 0)
+  {
+    // u_f,z(x) = U_w (1 - x / h): U_w at the bottom wall plane x = 0, 0 at the top plane.
+    s.drag.enabled = true;
+    s.drag.eta_f = eta_f;
+    s.drag.u0 = {0, 0, U_w};
+    s.drag.grad_row[2] = {-U_w / h, 0, 0};
+  }
+  s.domain.lo = {-2 * m.d_max, 0, 0};
+  s.domain.hi = {x_top + 2 * m.d_max, L, L};
+  s.domain.periodic = {false, true, true};
+  s.time_step_safety = cs.time_step_safety;
+  return s;
+}
+
+/// One sample of the cell (wall stresses averaged over the steps since the previous sample).
+struct Series
+{
+  std::vector<double> t, strain, h, sigma, tau, tau_c, tau_v, sigma_v, tau_top, tau_bottom, mu,
+      phi, shear_rate, Z_c, phi_NR, T_g;
+  std::vector<measure::Profile> profiles;
+};
+
+std::string series_csv(const Series& s)
+{
+  std::ostringstream o;
+  o << std::setprecision(10);
+  o << "# units: t s, strain -, h m, sigma/tau* Pa, shear_rate 1/s, T_g Pa\n"
+       "t,strain,h,sigma,tau,tau_c,tau_v,sigma_v,tau_top,tau_bottom,mu,phi,shear_rate,Z_c,"
+       "phi_NR,T_g\n";
+  for (std::size_t k = 0; k < s.t.size(); ++k)
+    o << s.t[k] << ',' << s.strain[k] << ',' << s.h[k] << ',' << s.sigma[k] << ',' << s.tau[k]
+      << ',' << s.tau_c[k] << ',' << s.tau_v[k] << ',' << s.sigma_v[k] << ',' << s.tau_top[k]
+      << ',' << s.tau_bottom[k] << ',' << s.mu[k] << ',' << s.phi[k] << ',' << s.shear_rate[k]
+      << ',' << s.Z_c[k] << ',' << s.phi_NR[k] << ',' << s.T_g[k] << '\n';
+  return o.str();
+}
+
+Measured measured(const std::vector<double>& x, std::size_t begin)
+{
+  const measure::MeanError e = measure::block_average(x, begin, x.size());
+  return {e.mean, e.error};
+}
+}  // namespace
+
+ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
+                               const ShearCellHooks& hooks)
+{
+  cs.validate();
+  m.validate();
+  const auto wall_start = std::chrono::steady_clock::now();
+  auto log = [&](const std::string& line) {
+    if (hooks.log)
+      hooks.log(line);
+  };
+  ShearCellResult res;
+  const double d = m.d_mean(), rho = m.rho_p, sigma = cs.sigma;
+  const double v_inertial = std::sqrt(sigma / rho);  // m/s
+  const double t_inertial = d / v_inertial;          // s
+  // Controls.
+  const double L_guess = cs.lateral_size * d;
+  const double h_expected =
+      cs.n_particles * mean_sphere_volume(m.d_min, m.d_max) / (expected_phi * L_guess * L_guess) +
+      d;
+  double U_w = cs.wall_velocity, eta_f = m.eta_f;
+  if (cs.control == ShearCellSettings::Control::dimensionless)
+  {
+    const double gamma_dot = cs.inertial_number / t_inertial;
+    U_w = gamma_dot * h_expected;
+    eta_f = cs.viscous_number * sigma / gamma_dot;
+  }
+  const double E = std::min(m.youngs_modulus, sigma * std::pow(cs.stiffness_number, 1.5));
+  res.stiffness_number = std::pow(E / sigma, 2.0 / 3.0);
+  if (res.stiffness_number < cs.min_stiffness_number * (1 - 1e-9))
+    throw InputError("shear_cell/stiffness_number: the material's modulus gives kappa = " +
+                     std::to_string(res.stiffness_number) + " below min_stiffness_number");
+  res.sigma = sigma;
+  res.wall_velocity = U_w;
+  res.eta_f = eta_f;
+  res.youngs_modulus = E;
+
+  ParticleSet p;
+  std::vector<std::size_t> bottom_ids, top_ids;
+  const Cell cell = build_cell(cs, m, U_w, p, bottom_ids, top_ids);
+  res.n_particles = cs.n_particles;
+  res.n_wall_particles = cell.n_wall;
+  res.lateral_size = cell.L;
+
+  Simulation sim(make_cell_settings(cs, m, E, eta_f, U_w, h_expected, cell.L, cell.x_top0));
+  sim.particles() = std::move(p);
+  sim.sort_spatially();
+  // Members by stable id (wall grains carry ids 0 .. n_wall-1: bottom first).
+  std::vector<std::size_t> bottom, top;
+  const ParticleSet& ps = sim.particles();
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.id[i] < static_cast<std::int64_t>(bottom_ids.size()))
+      bottom.push_back(i);
+    else if (ps.id[i] < static_cast<std::int64_t>(cell.n_wall))
+      top.push_back(i);
+  RigidGroup gb;
+  gb.velocity = {0, 0, U_w};
+  RigidGroup gt;
+  gt.force_controlled = {true, false, false};
+  gt.external_force = {-sigma * cell.area, 0, 0};
+  gt.mass = cs.servo_mass * cell.top_mass;
+  gt.damping = gt.mass / (cs.servo_response_time * t_inertial);
+  const std::size_t ib = sim.add_rigid_group(bottom, gb);
+  const std::size_t it = sim.add_rigid_group(top, gt);
+
+  const double gamma_nominal = U_w / h_expected;
+  sim.mutable_settings().impact_speed =
+      std::max(2 * v_inertial, 2 * gamma_nominal * m.d_max);
+  const TimeStepEstimate est = sim.time_step_estimate();
+  sim.mutable_settings().dt = est.stable;
+  res.time_step = est.stable;
+  sim.initialise();
+  {
+    std::ostringstream o;
+    o << "shear cell: " << cs.n_particles << " grains + " << cell.n_wall << " wall grains, L = "
+      << cell.L << " m, h0 = " << cell.x_top0 << " m, U_w = " << U_w << " m/s, eta_f = " << eta_f
+      << " Pa s, E = " << E << " Pa (kappa " << res.stiffness_number << "), dt = " << est.stable
+      << " s (" << est.limited_by << ")";
+    log(o.str());
+  }
+
+  // Sampling: every `per_sample` steps; wall forces averaged over every step in between.
+  const double h_scale = h_expected;
+  const long per_sample =
+      std::max(1L, static_cast<long>(std::lround(cs.sample_strain * h_scale / (U_w * est.stable))));
+  const long samples_per_check =
+      std::max(1L, static_cast<long>(std::lround(cs.check_strain / cs.sample_strain)));
+  const std::size_t min_steady_samples =
+      static_cast<std::size_t>(std::ceil(cs.min_steady_strain / cs.sample_strain));
+  const double excl = cs.bulk_exclusion * d;
+  Series S;
+  double strain = 0;
+  long vtk_frame = 0;
+  double next_vtk = cs.vtk_every_strain > 0 ? 0.0 : -1.0;
+  std::ostringstream pvd_p, pvd_n;
+  measure::SteadyWindow window;
+  const RigidGroup& bot = sim.rigid_group(ib);
+  const RigidGroup& tp = sim.rigid_group(it);
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  };
+  for (;;)
+  {
+    RigidGroup acc_b, acc_t;  // sums of the wall forces over the sample interval
+    for (long k = 0; k < per_sample; ++k)
+    {
+      sim.step();
+      acc_b.contact_force += bot.contact_force;
+      acc_b.lubrication_force += bot.lubrication_force;
+      acc_t.contact_force += tp.contact_force;
+      acc_t.lubrication_force += tp.lubrication_force;
+    }
+    const double inv = 1.0 / static_cast<double>(per_sample);
+    acc_b.contact_force *= inv; acc_b.lubrication_force *= inv;
+    acc_t.contact_force *= inv; acc_t.lubrication_force *= inv;
+    const measure::WallStress w = measure::wall_stress(acc_b, acc_t, cell.area);
+    const double h = cell.x_top0 + tp.displacement.x;
+    strain += U_w * per_sample * est.stable / h;
+    const ParticleSet& P = sim.particles();
+    const double lo = excl, hi = h - excl;
+    const std::size_t n_bins = std::max<std::size_t>(4, static_cast<std::size_t>(2 * h / d));
+    measure::Profile prof = measure::slab_profile(P, 0.0, h, n_bins, cell.area);
+    const measure::LineFit fit = measure::velocity_gradient(P, lo, hi, 2);
+    const measure::Coordination co = measure::coordination(P, sim.contact_counts(), lo, hi);
+    S.t.push_back(sim.time());
+    S.strain.push_back(strain);
+    S.h.push_back(h);
+    S.sigma.push_back(w.sigma);
+    S.tau.push_back(w.tau);
+    S.tau_c.push_back(w.tau_c);
+    S.tau_v.push_back(w.tau_v);
+    S.sigma_v.push_back(w.sigma_v);
+    S.tau_top.push_back(w.tau_top);
+    S.tau_bottom.push_back(w.tau_bottom);
+    S.mu.push_back(w.sigma > 0 ? w.tau / w.sigma : 0.0);
+    S.phi.push_back(hi > lo ? measure::slab_solid_fraction(P, lo, hi, cell.area) : 0.0);
+    S.shear_rate.push_back(-fit.slope);  // u_z decreases from the moving bottom wall upwards
+    S.Z_c.push_back(co.Z_c);
+    S.phi_NR.push_back(co.phi_NR);
+    S.T_g.push_back(measure::granular_temperature(P, prof, lo, hi, rho));
+    S.profiles.push_back(std::move(prof));
+
+    if (hooks.output && next_vtk >= 0 && strain >= next_vtk)
+    {
+      const std::string pn = "vtk/particles_" + std::to_string(vtk_frame) + ".vtp";
+      const std::string nn = "vtk/network_" + std::to_string(vtk_frame) + ".vtp";
+      if (vtk_frame == 0)
+        std::filesystem::create_directories(hooks.output->path("vtk"));
+      double f_mean = 0;
+      const auto chains = measure::strong_network(P, sim.pairs(), f_mean);
+      hooks.output->write(pn, measure::particles_vtp(P));
+      hooks.output->write(nn, measure::force_network_vtp(chains));
+      pvd_p << "<DataSet timestep=\"" << strain << "\" file=\"" << pn.substr(4) << "\"/>\n";
+      pvd_n << "<DataSet timestep=\"" << strain << "\" file=\"" << nn.substr(4) << "\"/>\n";
+      ++vtk_frame;
+      next_vtk += cs.vtk_every_strain;
+    }
+    if (hooks.progress)
+      hooks.progress(std::min(1.0, strain / cs.strain_budget), strain);
+
+    const bool budget_spent = strain >= cs.strain_budget;
+    const bool out_of_time = cs.max_wall_time > 0 && elapsed() > cs.max_wall_time;
+    if (static_cast<long>(S.t.size()) % samples_per_check == 0 || budget_spent || out_of_time)
+    {
+      window = measure::detect_steady({&S.mu, &S.phi}, min_steady_samples);
+      const Measured mu = measured(S.mu, window.start), phi = measured(S.phi, window.start);
+      std::ostringstream o;
+      o << std::setprecision(4) << "strain " << strain << ": mu " << mu.value << " +- "
+        << mu.error << ", phi " << phi.value << " +- " << phi.error << ", window from strain "
+        << S.strain[window.start] << (window.steady ? " steady" : " not steady") << " (z "
+        << window.max_z << ")";
+      log(o.str());
+      if (window.steady && mu.error <= cs.tolerance_mu && phi.error <= cs.tolerance_phi)
+      {
+        res.converged = true;
+        res.stop_reason = "standard errors below tolerance";
+        break;
+      }
+      if (budget_spent)
+      {
+        res.stop_reason = "strain budget spent";
+        break;
+      }
+      if (out_of_time)
+      {
+        res.stop_reason = "wall-time limit";
+        break;
+      }
+    }
+  }
+
+  // Results over the steady window (the MSER window when the run stopped unsteady).
+  const std::size_t b = window.start;
+  res.steady = window.steady;
+  res.total_strain = strain;
+  res.steady_start_strain = S.strain[b];
+  res.steps = sim.step_count();
+  res.n_samples = S.t.size();
+  res.n_steady_samples = S.t.size() - b;
+  res.mu_eff = measured(S.mu, b);
+  res.phi_s = measured(S.phi, b);
+  res.tau = measured(S.tau, b);
+  res.tau_c = measured(S.tau_c, b);
+  res.tau_v = measured(S.tau_v, b);
+  res.sigma_wall = measured(S.sigma, b);
+  res.Z_c = measured(S.Z_c, b);
+  res.phi_NR = measured(S.phi_NR, b);
+  res.T_g = measured(S.T_g, b);
+  res.shear_rate = measured(S.shear_rate, b);
+  const Measured hm = measured(S.h, b);
+  res.gap = hm.value;
+  res.nominal_shear_rate = U_w / hm.value;
+  const Measured ttop = measured(S.tau_top, b), tbot = measured(S.tau_bottom, b);
+  res.wall_disagreement = res.tau.value != 0 ? (ttop.value - tbot.value) / res.tau.value : 0;
+  const double g = res.shear_rate.value, eg = res.shear_rate.error;
+  const double sg = res.sigma_wall.value, es = res.sigma_wall.error;
+  res.I_c.value = g * d / std::sqrt(sg / rho);
+  res.I_c.error = res.I_c.value * std::hypot(eg / g, 0.5 * es / sg);
+  res.I_v.value = eta_f * g / sg;
+  res.I_v.error = res.I_v.value * std::hypot(eg / g, es / sg);
+  // St = I_c^2 / I_v = rho_p d^2 gamma_dot / eta_f (infinite when dry: null in JSON).
+  res.St.value = eta_f > 0 ? rho * d * d * g / eta_f : std::numeric_limits<double>::infinity();
+  res.St.error = eta_f > 0 ? res.St.value * eg / g : std::numeric_limits<double>::infinity();
+  res.G.value = ge_G(res.I_c.value, res.I_v.value);
+  res.A.value = ge_A(res.I_c.value, res.I_v.value);
+  {
+    const double dGc = ge_G(res.I_c.value + res.I_c.error, res.I_v.value) - res.G.value;
+    const double dGv = ge_G(res.I_c.value, res.I_v.value + res.I_v.error) - res.G.value;
+    res.G.error = std::hypot(dGc, dGv);
+    const double dAc = ge_A(res.I_c.value + res.I_c.error, res.I_v.value) - res.A.value;
+    const double dAv = ge_A(res.I_c.value, res.I_v.value + res.I_v.error) - res.A.value;
+    res.A.error = std::hypot(dAc, dAv);
+  }
+  // Time-averaged profiles over the window (bins follow the current gap: average by bin index
+  // over samples of the most common bin count).
+  if (!S.profiles.empty())
+  {
+    const std::size_t nb = S.profiles.back().size();
+    std::vector<double> x(nb, 0.0), ph(nb, 0.0), uz(nb, 0.0);
+    double n = 0;
+    for (std::size_t k = b; k < S.profiles.size(); ++k)
+      if (S.profiles[k].size() == nb)
+      {
+        for (std::size_t j = 0; j < nb; ++j)
+        {
+          x[j] += S.profiles[k].centre(j);
+          ph[j] += S.profiles[k].phi[j];
+          uz[j] += S.profiles[k].uz[j];
+        }
+        n += 1;
+      }
+    for (std::size_t j = 0; j < nb; ++j)
+    {
+      x[j] /= n;
+      ph[j] /= n;
+      uz[j] /= n;
+    }
+    res.profile_x = x;
+    res.profile_phi = ph;
+    res.profile_uz = uz;
+  }
+  res.wall_time = elapsed();
+  if (hooks.output)
+  {
+    hooks.output->write("time_series.csv", series_csv(S));
+    std::ostringstream o;
+    o << std::setprecision(10) << "# units: x m (from the bottom wall plane), phi -, u_z m/s\nx,phi,u_z\n";
+    for (std::size_t j = 0; j < res.profile_x.size(); ++j)
+      o << res.profile_x[j] << ',' << res.profile_phi[j] << ',' << res.profile_uz[j] << '\n';
+    hooks.output->write("profiles.csv", o.str());
+    if (vtk_frame > 0)
+    {
+      auto pvd = [](const std::string& body) {
+        return "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
+               "<Collection>\n" + body + "</Collection>\n</VTKFile>\n";
+      };
+      hooks.output->write("vtk/particles.pvd", pvd(pvd_p.str()));
+      hooks.output->write("vtk/network.pvd", pvd(pvd_n.str()));
+    }
+  }
+  {
+    std::ostringstream o;
+    o << std::setprecision(4) << "shear cell done (" << res.stop_reason << "): mu_eff "
+      << res.mu_eff.value << " +- " << res.mu_eff.error << ", phi_s " << res.phi_s.value
+      << " +- " << res.phi_s.error << ", I_c " << res.I_c.value << ", I_v " << res.I_v.value
+      << ", " << res.steps << " steps, " << res.wall_time << " s";
+    log(o.str());
+  }
+  return res;
+}
+
+}  // namespace viscol::dem

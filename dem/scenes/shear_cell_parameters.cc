@@ -1,0 +1,172 @@
+// Parameters (section `shear_cell`), the result's JSON form and Ge's dimensionless groups.
+
+#include "dem/scenes/shear_cell.h"
+
+#include <cmath>
+#include <limits>
+
+namespace viscol::dem
+{
+void ShearCellSettings::validate() const
+{
+  if (stiffness_number < min_stiffness_number)
+    throw InputError("shear_cell/stiffness_number: " + std::to_string(stiffness_number) +
+                     " is below shear_cell/min_stiffness_number (" +
+                     std::to_string(min_stiffness_number) + "); lower that bound explicitly");
+  if (gap_max <= gap_min)
+    throw InputError("shear_cell/gap_max: must be larger than shear_cell/gap_min");
+  if (min_steady_strain >= strain_budget)
+    throw InputError("shear_cell/min_steady_strain: must be below shear_cell/strain_budget");
+  if (sample_strain * 20 > min_steady_strain)
+    throw InputError("shear_cell/sample_strain: the steady window needs >= 20 samples "
+                     "(sample_strain <= min_steady_strain / 20)");
+  if (control == Control::dimensional && !(wall_velocity > 0))
+    throw InputError("shear_cell/wall_velocity: must be > 0");
+}
+
+void ShearCellSettings::declare(Parameters& prm, const std::string& s)
+{
+  prm.declare(s + "/control", "dimensionless", Pattern::choice({"dimensional", "dimensionless"}),
+              "-", "dimensional: sigma, wall_velocity and material/eta_f; dimensionless: "
+              "sigma, inertial_number and viscous_number choose U_w and eta_f");
+  prm.declare(s + "/sigma", "100", Pattern::real(1, 1e7), "Pa", "Normal stress on the servo wall");
+  prm.declare(s + "/wall_velocity", "0.1", Pattern::real(0, 100), "m/s",
+              "Speed U_w of the moving wall (control = dimensional)");
+  prm.declare(s + "/inertial_number", "0.1", Pattern::real(1e-5, 5), "-",
+              "Target I_c = gamma_dot d / sqrt(sigma/rho_p), gamma_dot = U_w/h (dimensionless)");
+  prm.declare(s + "/viscous_number", "0", Pattern::real(0, 100), "-",
+              "Target I_v = eta_f gamma_dot / sigma (dimensionless; 0: dry)");
+  prm.declare(s + "/n_particles", "2500", Pattern::integer(50, 1000000), "-", "Free grains");
+  prm.declare(s + "/lateral_size", "10", Pattern::real(4, 100), "mean diameters",
+              "Periodic box size in y and z");
+  prm.declare(s + "/stiffness_number", "1e4", Pattern::real(10, 1e9), "-",
+              "kappa = (E/sigma)^(2/3): E = min(material E, sigma kappa^1.5)");
+  prm.declare(s + "/min_stiffness_number", "1e4", Pattern::real(10, 1e9), "-",
+              "Smallest kappa accepted (guards against too soft grains)");
+  prm.declare(s + "/drag", "false", Pattern::boolean(), "-",
+              "Stokes drag 3 pi d eta_f (u_f - v) against the linear fluid profile (paper 4.2)");
+  prm.declare(s + "/gap_min", "0.1", Pattern::real(1e-4, 1), "mean diameters",
+              "Lubrication gap cut-off (roughness)");
+  prm.declare(s + "/gap_max", "1", Pattern::real(1e-3, 5), "mean diameters",
+              "Lubrication rupture distance");
+  prm.declare(s + "/strain_budget", "40", Pattern::real(0.1, 1e5), "-",
+              "Largest total strain U_w t / h before the run stops");
+  prm.declare(s + "/min_steady_strain", "3", Pattern::real(0.05, 1e5), "-",
+              "Shortest steady window over which averages are taken");
+  prm.declare(s + "/tolerance_mu", "0.01", Pattern::real(1e-5, 1), "-",
+              "Stop once the standard error of mu_eff is below this (and phi_s's below its own)");
+  prm.declare(s + "/tolerance_phi", "0.002", Pattern::real(1e-6, 1), "-",
+              "Target standard error of phi_s");
+  prm.declare(s + "/sample_strain", "0.02", Pattern::real(1e-4, 1), "-",
+              "Strain between samples (wall stresses are averaged over every step in between)");
+  prm.declare(s + "/check_strain", "1", Pattern::real(1e-3, 100), "-",
+              "Strain between steady-state checks");
+  prm.declare(s + "/servo_mass", "1", Pattern::real(1e-3, 1e3), "-",
+              "Servo wall inertia in units of the mass of its glued grains");
+  prm.declare(s + "/servo_response_time", "0.5", Pattern::real(1e-3, 1e3), "inertial times",
+              "t_r in units of d sqrt(rho_p/sigma); servo damping c = M / t_r");
+  prm.declare(s + "/bulk_exclusion", "3", Pattern::real(0, 20), "mean diameters",
+              "Layer next to each wall left out of bulk phi_s, shear rate, Z_c, T_g");
+  prm.declare(s + "/time_step_safety", "0.2", Pattern::real(0.01, 1), "-",
+              "Fraction of the stable step used (dem/timestep.h)");
+  prm.declare(s + "/max_wall_time", "0", Pattern::real(0, 1e7), "s",
+              "Stop after this wall-clock time (0: unlimited)");
+  prm.declare(s + "/seed", "1", Pattern::integer(0, 1000000000), "-", "Packing random seed");
+  prm.declare(s + "/vtk_every_strain", "0", Pattern::real(0, 1e3), "-",
+              "Strain between VTK frames of grains and strong force network (0: none)");
+  prm.add_check([s](const Parameters& p) { parse(p, s).validate(); });
+}
+
+ShearCellSettings ShearCellSettings::parse(const Parameters& prm, const std::string& s)
+{
+  ShearCellSettings c;
+  c.control = prm.get(s + "/control") == "dimensional" ? Control::dimensional
+                                                         : Control::dimensionless;
+  c.sigma = prm.get_double(s + "/sigma");
+  c.wall_velocity = prm.get_double(s + "/wall_velocity");
+  c.inertial_number = prm.get_double(s + "/inertial_number");
+  c.viscous_number = prm.get_double(s + "/viscous_number");
+  c.n_particles = static_cast<std::size_t>(prm.get_integer(s + "/n_particles"));
+  c.lateral_size = prm.get_double(s + "/lateral_size");
+  c.stiffness_number = prm.get_double(s + "/stiffness_number");
+  c.min_stiffness_number = prm.get_double(s + "/min_stiffness_number");
+  c.drag = prm.get_bool(s + "/drag");
+  c.gap_min = prm.get_double(s + "/gap_min");
+  c.gap_max = prm.get_double(s + "/gap_max");
+  c.strain_budget = prm.get_double(s + "/strain_budget");
+  c.min_steady_strain = prm.get_double(s + "/min_steady_strain");
+  c.tolerance_mu = prm.get_double(s + "/tolerance_mu");
+  c.tolerance_phi = prm.get_double(s + "/tolerance_phi");
+  c.sample_strain = prm.get_double(s + "/sample_strain");
+  c.check_strain = prm.get_double(s + "/check_strain");
+  c.servo_mass = prm.get_double(s + "/servo_mass");
+  c.servo_response_time = prm.get_double(s + "/servo_response_time");
+  c.bulk_exclusion = prm.get_double(s + "/bulk_exclusion");
+  c.time_step_safety = prm.get_double(s + "/time_step_safety");
+  c.max_wall_time = prm.get_double(s + "/max_wall_time");
+  c.seed = static_cast<unsigned>(prm.get_integer(s + "/seed"));
+  c.vtk_every_strain = prm.get_double(s + "/vtk_every_strain");
+  return c;
+}
+
+double ge_lambda(double St)
+{
+  if (!(St < 1e12))
+    return 1.0 / 9.0;
+  const double q = -std::expm1(-18.0 / St);  // 1 - exp(-18/St)
+  // For large St the denominator 18 - St q loses digits: series 162/St - 1944/St^2 + ...
+  const double x = 18.0 / St;
+  const double den = x < 1e-3 ? 18.0 * (x / 2 - x * x / 6 + x * x * x / 24) : 18.0 - St * q;
+  return q / den;
+}
+
+double ge_G(double I_c, double I_v)
+{
+  if (I_v <= 0)
+    return 12.0 * I_c * I_c / 9.0;
+  return 12.0 * (I_v + ge_lambda(I_c * I_c / I_v) * I_c * I_c);
+}
+
+double ge_A(double I_c, double I_v)
+{
+  constexpr double a_v = 4, da = 3, c = 41;  // Ge et al. (2023), paper Eq. 2.7
+  return a_v - da / (1.0 + c * I_v / I_c);
+}
+
+namespace
+{
+nlohmann::ordered_json mj(const Measured& m)
+{
+  auto finite = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr; };
+  return {{"value", finite(m.value)}, {"error", finite(m.error)}};
+}
+}  // namespace
+
+nlohmann::ordered_json ShearCellResult::to_json() const
+{
+  nlohmann::ordered_json j;
+  j["controls"] = {{"sigma", sigma}, {"U_w", wall_velocity}, {"eta_f", eta_f}};
+  j["model"] = {{"youngs_modulus", youngs_modulus}, {"stiffness_number", stiffness_number},
+                {"time_step", time_step}, {"n_particles", n_particles},
+                {"n_wall_particles", n_wall_particles}, {"lateral_size", lateral_size},
+                {"gap", gap}};
+  j["measured"] = {{"I_c", mj(I_c)}, {"I_v", mj(I_v)}, {"mu_eff", mj(mu_eff)},
+                   {"phi_s", mj(phi_s)}, {"St", mj(St)}, {"G", mj(G)}, {"A", mj(A)},
+                   {"tau", mj(tau)}, {"tau_c", mj(tau_c)}, {"tau_v", mj(tau_v)},
+                   {"sigma_wall", mj(sigma_wall)}, {"Z_c", mj(Z_c)}, {"phi_NR", mj(phi_NR)},
+                   {"T_g", mj(T_g)}, {"shear_rate", mj(shear_rate)},
+                   {"nominal_shear_rate", nominal_shear_rate},
+                   {"wall_disagreement", wall_disagreement}};
+  j["run"] = {{"steady", steady}, {"converged", converged}, {"stop_reason", stop_reason},
+              {"total_strain", total_strain}, {"steady_start_strain", steady_start_strain},
+              {"steps", steps}, {"n_samples", n_samples}, {"n_steady_samples", n_steady_samples},
+              {"wall_time", wall_time}};
+  j["profiles"] = {{"x", profile_x}, {"phi", profile_phi}, {"u_z", profile_uz}};
+  j["units"] = {{"sigma", "Pa"}, {"U_w", "m/s"}, {"eta_f", "Pa s"}, {"tau", "Pa"},
+                {"T_g", "Pa"}, {"shear_rate", "1/s"}, {"gap", "m"}, {"time_step", "s"},
+                {"wall_time", "s"}, {"profiles.x", "m (from the bottom wall plane)"},
+                {"profiles.u_z", "m/s"}};
+  return j;
+}
+
+}  // namespace viscol::dem
