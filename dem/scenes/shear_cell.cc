@@ -26,6 +26,10 @@ namespace
 constexpr double lattice_clearance = 1.01;  // spacing / (sum of radii) when placing grains
 constexpr double wall_jitter = 0.25;        // wall grain offsets along x, in smallest diameters
 constexpr double expected_phi = 0.6;        // for the expected gap (dimensionless control)
+// Deposit column lattice. A denser lattice (0.85 d_max, jittered) was tried: the round-robin
+// deposit then stair-cases on its neighbours and reaches only phi 0.27; columns that never touch
+// laterally (spacing >= 1.01 d_max) stack to phi ~0.37.
+constexpr double column_jitter = 0.0;       // lateral jitter of a grain, in column spacings
 
 /// Mean volume of a sphere with diameter uniform in [a, b]: pi/6 <d^3>, <d^3> = (b^4-a^4)/(4(b-a)).
 double mean_sphere_volume(double a, double b)
@@ -41,6 +45,8 @@ struct Cell
   std::size_t bottom = 0, top = 0;  // rigid group indices
   std::size_t n_wall = 0;
   double top_mass = 0;         // kg, mass of the top wall's grains
+  double phi_deposit = 0, phi_initial = 0;
+  double max_overlap = -1e300;  // -, largest overlap / smaller radius in the built packing  // -, bed solid fraction of the deposit, as started
 };
 
 /// Grains in columns on a square lattice (offset by half a spacing from the wall grains),
@@ -57,27 +63,71 @@ Cell build_cell(const ShearCellSettings& cs, const Material& m, double U_w, Part
   c.L = n_w * s;
   c.area = c.L * c.L;
   const double x0 = wall_jitter * m.d_min + 0.5 * m.d_max + 0.5 * s;
-  const std::size_t n_col = static_cast<std::size_t>(n_w) * n_w;
-  std::vector<double> top_surface(n_col, 0.0);
+  // Deposit: columns on a square lattice (offset by half a spacing from the wall grains),
+  // filled round-robin in random order; each grain sits at the lowest x that clears every grain
+  // already placed in its own and the 8 neighbouring columns (periodic) by lattice_clearance.
+  const int n_c = std::max(1, static_cast<int>(std::floor(c.L / s + 1e-9)));
+  const double sc = c.L / n_c;
+  const std::size_t n_col = static_cast<std::size_t>(n_c) * n_c;
   struct Grain { double x, y, z, r; };
   std::vector<Grain> free;
   free.reserve(cs.n_particles);
-  for (std::size_t col = 0; col < n_col; ++col)
+  std::vector<std::vector<std::size_t>> column(n_col);
+  std::vector<std::size_t> order(n_col);
+  for (std::size_t k = 0; k < n_col; ++k)
+    order[k] = k;
+  auto periodic = [&](double dl) { return dl - c.L * std::round(dl / c.L); };
+  for (std::size_t k = 0; k < cs.n_particles; ++k)
   {
-    const std::size_t n_here = cs.n_particles / n_col + (col < cs.n_particles % n_col ? 1 : 0);
-    const double y = (static_cast<double>(col % n_w) + 0.5) * s;
-    const double z = (static_cast<double>(col / n_w) + 0.5) * s;
-    double x = x0, r_prev = 0;
-    for (std::size_t k = 0; k < n_here; ++k)
-    {
-      const double r = 0.5 * diam(rng);
-      x += k == 0 ? 0.0 : lattice_clearance * (r_prev + r);
-      free.push_back({x, y, z, r});
-      r_prev = r;
-    }
-    top_surface[col] = x + r_prev;
+    if (k % n_col == 0)
+      std::shuffle(order.begin(), order.end(), rng);
+    const std::size_t col = order[k % n_col];
+    const int ci = static_cast<int>(col % n_c), ck = static_cast<int>(col / n_c);
+    const double r = 0.5 * diam(rng);
+    const double y = (ci + 0.5 + column_jitter * unit(rng)) * sc;
+    const double z = (ck + 0.5 + column_jitter * unit(rng)) * sc;
+    double x = x0;
+    for (int di = -1; di <= 1; ++di)
+      for (int dk = -1; dk <= 1; ++dk)
+      {
+        const std::size_t nb = static_cast<std::size_t>((ci + di + n_c) % n_c) +
+                               static_cast<std::size_t>((ck + dk + n_c) % n_c) * n_c;
+        for (std::size_t j : column[nb])
+        {
+          const Grain& g = free[j];
+          const double dy = periodic(y - g.y), dz = periodic(z - g.z);
+          const double need = lattice_clearance * (r + g.r);
+          const double rho2 = dy * dy + dz * dz;
+          if (rho2 < need * need)
+            x = std::max(x, g.x + std::sqrt(need * need - rho2));
+        }
+      }
+    column[col].push_back(free.size());
+    free.push_back({x, y, z, r});
   }
-  c.x_top0 = *std::max_element(top_surface.begin(), top_surface.end()) + x0;
+  // Stretch along x (creates no overlap) towards the target initial solid fraction.
+  double lo = free.front().x - free.front().r, hi = lo, x_min = free.front().x, x_max = x_min;
+  double volume = 0;
+  for (const auto& g : free)
+  {
+    lo = std::min(lo, g.x - g.r);
+    hi = std::max(hi, g.x + g.r);
+    x_min = std::min(x_min, g.x);
+    x_max = std::max(x_max, g.x);
+    volume += 4.0 / 3.0 * pi * g.r * g.r * g.r;
+  }
+  const double span = x_max - x_min;
+  const double phi_deposit = volume / (c.area * (hi - lo));
+  if (cs.initial_solid_fraction < phi_deposit && span > 0)
+  {
+    const double f = (volume / (c.area * cs.initial_solid_fraction) - (hi - lo - span)) / span;
+    for (auto& g : free)
+      g.x = x_min + f * (g.x - x_min);
+    hi = lo + (hi - lo - span) + f * span;
+  }
+  c.phi_initial = volume / (c.area * (hi - lo));
+  c.phi_deposit = phi_deposit;
+  c.x_top0 = hi + wall_jitter * m.d_min + (0.5 + 0.01) * m.d_max;
   const double rho = m.rho_p;
   // Wall grains first (ids 0 .. n_wall-1: bottom then top), free grains after.
   for (int w = 0; w < 2; ++w)
@@ -93,6 +143,22 @@ Cell build_cell(const ShearCellSettings& cs, const Material& m, double U_w, Part
           c.top_mass += p.mass[idx];
       }
   c.n_wall = p.size();
+  // Largest overlap of the built packing (free grains among themselves and with wall grains),
+  // relative to the smaller radius: brute force, periodic in y and z.
+  std::vector<Grain> all(free);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    all.push_back({p.x[i], p.y[i], p.z[i], p.radius[i]});
+  for (std::size_t i = 0; i < free.size(); ++i)
+    for (std::size_t j = i + 1; j < all.size(); ++j)
+    {
+      const double dx = all[i].x - all[j].x;
+      const double rs = all[i].r + all[j].r;
+      if (std::abs(dx) >= rs)
+        continue;
+      const double dy = periodic(all[i].y - all[j].y), dz = periodic(all[i].z - all[j].z);
+      const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+      c.max_overlap = std::max(c.max_overlap, (rs - dist) / std::min(all[i].r, all[j].r));
+    }
   // Linear profile with the wall already moving (BRIEF section 3).
   for (const auto& g : free)
     p.add({g.x, g.y, g.z}, g.r, rho, {0, 0, U_w * std::max(0.0, 1.0 - g.x / c.x_top0)});
@@ -132,7 +198,7 @@ SimulationSettings make_cell_settings(const ShearCellSettings& cs, const Materia
 /// One sample of the cell (wall stresses averaged over the steps since the previous sample).
 struct Series
 {
-  std::vector<double> t, strain, h, sigma, tau, tau_c, tau_v, sigma_v, tau_top, tau_bottom, mu,
+  std::vector<double> t, strain, h, sigma, tau, tau_c, tau_v, sigma_v, sigma_top, tau_top, tau_bottom, mu,
       phi, shear_rate, Z_c, phi_NR, T_g;
   std::vector<measure::Profile> profiles;
 };
@@ -142,11 +208,11 @@ std::string series_csv(const Series& s)
   std::ostringstream o;
   o << std::setprecision(10);
   o << "# units: t s, strain -, h m, sigma/tau* Pa, shear_rate 1/s, T_g Pa\n"
-       "t,strain,h,sigma,tau,tau_c,tau_v,sigma_v,tau_top,tau_bottom,mu,phi,shear_rate,Z_c,"
+       "t,strain,h,sigma,tau,tau_c,tau_v,sigma_v,sigma_top,tau_top,tau_bottom,mu,phi,shear_rate,Z_c,"
        "phi_NR,T_g\n";
   for (std::size_t k = 0; k < s.t.size(); ++k)
     o << s.t[k] << ',' << s.strain[k] << ',' << s.h[k] << ',' << s.sigma[k] << ',' << s.tau[k]
-      << ',' << s.tau_c[k] << ',' << s.tau_v[k] << ',' << s.sigma_v[k] << ',' << s.tau_top[k]
+      << ',' << s.tau_c[k] << ',' << s.tau_v[k] << ',' << s.sigma_v[k] << ',' << s.sigma_top[k] << ',' << s.tau_top[k]
       << ',' << s.tau_bottom[k] << ',' << s.mu[k] << ',' << s.phi[k] << ',' << s.shear_rate[k]
       << ',' << s.Z_c[k] << ',' << s.phi_NR[k] << ',' << s.T_g[k] << '\n';
   return o.str();
@@ -201,6 +267,8 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   res.n_particles = cs.n_particles;
   res.n_wall_particles = cell.n_wall;
   res.lateral_size = cell.L;
+  res.initial_solid_fraction = cell.phi_initial;
+  res.initial_max_overlap = cell.max_overlap;
 
   Simulation sim(make_cell_settings(cs, m, E, eta_f, U_w, h_expected, cell.L, cell.x_top0));
   sim.particles() = std::move(p);
@@ -235,7 +303,8 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
     o << "shear cell: " << cs.n_particles << " grains + " << cell.n_wall << " wall grains, L = "
       << cell.L << " m, h0 = " << cell.x_top0 << " m, U_w = " << U_w << " m/s, eta_f = " << eta_f
       << " Pa s, E = " << E << " Pa (kappa " << res.stiffness_number << "), dt = " << est.stable
-      << " s (" << est.limited_by << ")";
+      << " s (" << est.limited_by << "), deposit phi " << cell.phi_deposit << ", start phi "
+      << cell.phi_initial;
     log(o.str());
   }
 
@@ -290,6 +359,7 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
     S.tau_c.push_back(w.tau_c);
     S.tau_v.push_back(w.tau_v);
     S.sigma_v.push_back(w.sigma_v);
+    S.sigma_top.push_back(w.sigma_top);
     S.tau_top.push_back(w.tau_top);
     S.tau_bottom.push_back(w.tau_bottom);
     S.mu.push_back(w.sigma > 0 ? w.tau / w.sigma : 0.0);
@@ -363,6 +433,7 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   res.tau_c = measured(S.tau_c, b);
   res.tau_v = measured(S.tau_v, b);
   res.sigma_wall = measured(S.sigma, b);
+  res.sigma_servo = measured(S.sigma_top, b);
   res.Z_c = measured(S.Z_c, b);
   res.phi_NR = measured(S.phi_NR, b);
   res.T_g = measured(S.T_g, b);

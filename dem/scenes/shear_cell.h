@@ -36,6 +36,7 @@ struct ShearCellSettings
   double viscous_number = 0;       // -, target I_v (dimensionless control; 0: dry)
   std::size_t n_particles = 2500;  // free grains
   double lateral_size = 10;        // mean diameters, periodic box size in y and z
+  double initial_solid_fraction = 0.35;  // -, target of the deposit (stretched along x if denser)
   double stiffness_number = 1e4;   // -, kappa = (E/sigma)^(2/3); E = min(material E, sigma kappa^1.5)
   double min_stiffness_number = 1e4;  // -, lower bound accepted for kappa
   bool drag = false;               // Stokes drag against the linear fluid profile (paper 4.2)
@@ -73,8 +74,10 @@ struct ShearCellResult
   double time_step = 0;                             // s
   std::size_t n_particles = 0, n_wall_particles = 0;
   double lateral_size = 0, gap = 0;                 // m; gap: mean wall-plane distance h
+  double initial_solid_fraction = 0;                // -, of the generated packing
+  double initial_max_overlap = 0;                   // -, largest overlap / radius (< 0: none)
   // Measured over the steady window.
-  Measured I_c, I_v, mu_eff, phi_s, St, G, A, tau, tau_c, tau_v, sigma_wall, Z_c, phi_NR, T_g;
+  Measured I_c, I_v, mu_eff, phi_s, St, G, A, tau, tau_c, tau_v, sigma_wall, sigma_servo, Z_c, phi_NR, T_g;
   Measured shear_rate;                              // 1/s, bulk fit of u_z(x)
   double nominal_shear_rate = 0;                    // 1/s, U_w / h
   double wall_disagreement = 0;                     // -, (tau_top - tau_bottom) / tau

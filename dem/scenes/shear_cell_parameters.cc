@@ -39,6 +39,9 @@ void ShearCellSettings::declare(Parameters& prm, const std::string& s)
   prm.declare(s + "/n_particles", "2500", Pattern::integer(50, 1000000), "-", "Free grains");
   prm.declare(s + "/lateral_size", "10", Pattern::real(4, 100), "mean diameters",
               "Periodic box size in y and z");
+  prm.declare(s + "/initial_solid_fraction", "0.35", Pattern::real(0.1, 0.64), "-",
+              "Target solid fraction of the generated packing (reached when the deposit is "
+              "denser; the deposit's own value otherwise, see log)");
   prm.declare(s + "/stiffness_number", "1e4", Pattern::real(10, 1e9), "-",
               "kappa = (E/sigma)^(2/3): E = min(material E, sigma kappa^1.5)");
   prm.declare(s + "/min_stiffness_number", "1e4", Pattern::real(10, 1e9), "-",
@@ -88,6 +91,7 @@ ShearCellSettings ShearCellSettings::parse(const Parameters& prm, const std::str
   c.viscous_number = prm.get_double(s + "/viscous_number");
   c.n_particles = static_cast<std::size_t>(prm.get_integer(s + "/n_particles"));
   c.lateral_size = prm.get_double(s + "/lateral_size");
+  c.initial_solid_fraction = prm.get_double(s + "/initial_solid_fraction");
   c.stiffness_number = prm.get_double(s + "/stiffness_number");
   c.min_stiffness_number = prm.get_double(s + "/min_stiffness_number");
   c.drag = prm.get_bool(s + "/drag");
@@ -149,11 +153,13 @@ nlohmann::ordered_json ShearCellResult::to_json() const
   j["model"] = {{"youngs_modulus", youngs_modulus}, {"stiffness_number", stiffness_number},
                 {"time_step", time_step}, {"n_particles", n_particles},
                 {"n_wall_particles", n_wall_particles}, {"lateral_size", lateral_size},
-                {"gap", gap}};
+                {"gap", gap}, {"initial_solid_fraction", initial_solid_fraction},
+                {"initial_max_overlap", initial_max_overlap}};
   j["measured"] = {{"I_c", mj(I_c)}, {"I_v", mj(I_v)}, {"mu_eff", mj(mu_eff)},
                    {"phi_s", mj(phi_s)}, {"St", mj(St)}, {"G", mj(G)}, {"A", mj(A)},
                    {"tau", mj(tau)}, {"tau_c", mj(tau_c)}, {"tau_v", mj(tau_v)},
-                   {"sigma_wall", mj(sigma_wall)}, {"Z_c", mj(Z_c)}, {"phi_NR", mj(phi_NR)},
+                   {"sigma_wall", mj(sigma_wall)},
+                   {"sigma_servo", mj(sigma_servo)}, {"Z_c", mj(Z_c)}, {"phi_NR", mj(phi_NR)},
                    {"T_g", mj(T_g)}, {"shear_rate", mj(shear_rate)},
                    {"nominal_shear_rate", nominal_shear_rate},
                    {"wall_disagreement", wall_disagreement}};

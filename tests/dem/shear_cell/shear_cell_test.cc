@@ -1,0 +1,91 @@
+// A tiny shear cell (a couple of hundred grains) run end to end: finite steady mu_eff in a
+// plausible band, the servo holds sigma, tau = tau_c + tau_v, lubrication adds a viscous part.
+
+#include "dem/scenes/shear_cell.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace viscol;
+using namespace viscol::dem;
+
+namespace
+{
+Material paper_material()
+{
+  Material m;
+  m.d_min = 2e-3;
+  m.d_max = 3e-3;
+  m.mu_p = 0.1;
+  m.restitution = 0.2;
+  m.eta_f = 0;
+  return m;
+}
+
+ShearCellSettings tiny(double I_c, double I_v)
+{
+  ShearCellSettings s;
+  s.n_particles = 250;
+  s.lateral_size = 6;
+  s.inertial_number = I_c;
+  s.viscous_number = I_v;
+  s.strain_budget = 3;
+  s.min_steady_strain = 1;
+  s.tolerance_mu = 0.02;
+  s.tolerance_phi = 0.005;
+  s.check_strain = 0.5;
+  s.bulk_exclusion = 1.5;  // a gap of about 6 diameters: keep a bulk slab of 3
+  return s;
+}
+}  // namespace
+
+TEST(ShearCell, TinyDryCellIsSteadyAndServoHolds)
+{
+  const ShearCellResult r = run_shear_cell(tiny(0.1, 0), paper_material());
+  EXPECT_TRUE(std::isfinite(r.mu_eff.value));
+  EXPECT_GT(r.mu_eff.value, 0.2);
+  EXPECT_LT(r.mu_eff.value, 0.55);
+  EXPECT_GT(r.phi_s.value, 0.5);
+  EXPECT_LT(r.phi_s.value, 0.66);
+  EXPECT_NEAR(r.sigma_servo.value, 100, 2.0);  // servo wall: within 2 %
+  EXPECT_NEAR(r.sigma_wall.value, 100, 5.0);   // mean of both walls
+  EXPECT_NEAR(r.tau.value, r.tau_c.value + r.tau_v.value, 1e-9 * std::abs(r.tau.value));
+  EXPECT_EQ(r.tau_v.value, 0.0);
+  EXPECT_GT(r.Z_c.value, 1.0);
+  EXPECT_GT(r.phi_NR.value, 0.3);
+  EXPECT_GT(r.T_g.value, 0.0);
+  EXPECT_GT(r.I_c.value, 0.03);
+  EXPECT_LT(r.I_c.value, 0.3);
+  EXPECT_GT(r.n_steady_samples, 20u);
+  EXPECT_LT(r.initial_max_overlap, 0.0);  // the generated packing has no overlap at all
+  EXPECT_NEAR(r.initial_solid_fraction, 0.35, 0.01);
+  const auto j = r.to_json();
+  EXPECT_TRUE(j["measured"]["St"]["value"].is_null());  // dry: St infinite
+}
+
+TEST(ShearCell, LubricatedCellSplitsTheWallStress)
+{
+  // Not run to steady state (strain 1): the split and the controls are what is checked.
+  ShearCellSettings s = tiny(0.2, 0.05);
+  s.lateral_size = 8;  // the periodic box must hold 3 lubrication cut-offs (d_max + gap_max)
+  s.n_particles = 500;
+  s.strain_budget = 1;
+  s.min_steady_strain = 0.5;
+  const ShearCellResult r = run_shear_cell(s, paper_material());
+  EXPECT_GT(r.eta_f, 0);
+  EXPECT_GT(r.tau_v.value, 0);
+  EXPECT_NEAR(r.tau.value, r.tau_c.value + r.tau_v.value, 1e-9 * std::abs(r.tau.value));
+  EXPECT_NEAR(r.eta_f, 0.05 * 100 / (0.2 / (2.5e-3 / std::sqrt(100 / 2650.0))), 1e-9);
+  EXPECT_GT(r.I_v.value, 0.01);
+  EXPECT_LT(r.I_v.value, 0.2);
+  EXPECT_TRUE(std::isfinite(r.St.value));
+  EXPECT_NEAR(r.St.value, r.I_c.value * r.I_c.value / r.I_v.value, 1e-9 * r.St.value);
+}
+
+TEST(ShearCell, RejectsTooSoftGrains)
+{
+  ShearCellSettings s = tiny(0.1, 0);
+  s.stiffness_number = 1e3;
+  EXPECT_THROW(run_shear_cell(s, paper_material()), InputError);
+}
