@@ -1,7 +1,94 @@
+// viscol collapse --model dem: the direct DEM column collapse (dem/scenes/column_collapse.h).
+// Wiring only: parameters -> scene -> run -> files and summary.json.
+
 #include "apps/commands/collapse_models.h"
+#include "coupling/collapse/column.h"
+#include "coupling/collapse/metrics.h"
+#include "coupling/common/material.h"
+#include "coupling/common/progress.h"
+#include "coupling/common/summary.h"
+#include "dem/dem_parameters.h"
+#include "dem/io/vtk.h"
+#include "dem/scenes/collapse_output.h"
+#include "dem/scenes/column_collapse.h"
+
+#include <chrono>
+#include <iostream>
+#include <omp.h>
+#include <sstream>
 
 namespace viscol::app
 {
-void declare_collapse_dem(Parameters&) {}
-void run_collapse_dem(RunContext&) { not_built_yet("the dem collapse", "issue #8"); }
+void declare_collapse_dem(Parameters& prm)
+{
+  dem::DemParameters::declare(prm);
+  dem::ColumnCollapseSpec::declare(prm);
+}
+
+void run_collapse_dem(RunContext& ctx)
+{
+  const auto start = std::chrono::steady_clock::now();
+  const Material material = Material::parse(ctx.prm);
+  const ColumnGeometry column = ColumnGeometry::parse(ctx.prm);
+  const MetricsSettings metrics = MetricsSettings::parse(ctx.prm, material.d_mean());
+  const dem::ColumnCollapseSpec spec = dem::ColumnCollapseSpec::parse(ctx.prm);
+  const dem::SimulationSettings model =
+      dem::make_settings(material, dem::DemParameters::parse(ctx.prm));
+
+  Progress progress("dem collapse");
+  dem::CollapseHooks hooks;
+  hooks.log = [&](const std::string& line) { ctx.out.log(line); };
+  hooks.progress = [&](const std::string& stage, double t, double fraction) {
+    // Deposition counts for the first third of the bar.
+    progress.update(stage == "deposition" ? fraction / 3 : 1.0 / 3 + 2.0 / 3 * fraction, t, -1, "");
+  };
+  const dem::CollapseScene scene = dem::prepare_column(column, spec, model, material.d_min,
+                                                       material.d_max, material.rho_p, metrics, hooks);
+  dem::CollapseWriter writer(ctx.out, scene.base_level, 0.5 * scene.width);
+  dem::VtkSeries particles(ctx.out.directory(), "particles");
+  hooks.output = [&](const dem::Simulation& sim, const SurfaceProfile& s, int k) {
+    writer.surface(s);
+    if (k == 0 || (spec.vtk_every > 0 && k % spec.vtk_every == 0))
+      particles.write(sim);
+  };
+  const dem::CollapseResult r = dem::run_collapse(scene, column, spec, model, metrics, hooks);
+  progress.finish();
+  writer.finish(r.profiles);
+  if (spec.vtk_every == 0)
+    ctx.out.log("particles: initial state only (dem_collapse/vtk_every = 0)");
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  Json results;
+  results["metrics"] = r.metrics.to_json();
+  results["wall_time"] = wall;
+  results["at_rest"] = r.at_rest;
+  results["collapse_time_s"] = r.collapse_time;
+  results["collapse_steps"] = r.collapse_steps;
+  results["deposition_time_s"] = scene.deposition_time;
+  results["deposition_steps"] = scene.deposition_steps;
+  results["time_step_s"] = r.time_step;
+  results["time_step_limited_by"] = r.time_step_limited_by;
+  results["youngs_modulus_pa"] = spec.youngs_modulus > 0 ? spec.youngs_modulus : material.youngs_modulus;
+  results["kappa"] = r.kappa;
+  results["n_particles"] = r.n_free;
+  results["n_base_particles"] = r.n_base;
+  results["n_gate_particles"] = r.n_gate;
+  results["slice_width_m"] = scene.width;
+  results["base_level_m"] = scene.base_level;
+  results["solid_fraction"] = r.solid_fraction_bulk;
+  results["solid_fraction_envelope"] = r.solid_fraction_envelope;
+  results["initial_solid_fraction"] = scene.initial_solid_fraction;
+  results["max_front_speed_m_s"] = r.max_speed_front;
+  results["kinetic_energy_j"] = r.kinetic_energy;
+  results["threads"] = omp_get_max_threads();
+  write_summary(ctx.out, "collapse", ctx.prm, results);
+
+  std::ostringstream line;
+  line << "dem collapse: runout " << r.metrics.runout << " m ((L-L0)/L0 = "
+       << r.metrics.relative_runout << "), H_inf " << r.metrics.final_height << " m, repose "
+       << r.metrics.repose_angle_deg << " deg, " << (r.at_rest ? "at rest" : "NOT at rest")
+       << " after " << r.collapse_time << " s, wall time " << wall << " s";
+  ctx.out.log(line.str());
+  std::cout << line.str() << "\n";
+}
 }  // namespace viscol::app

@@ -1,0 +1,471 @@
+#include "dem/scenes/column_collapse.h"
+
+#include "dem/measure/surface_profile.h"
+#include "dem/scenes/random_packing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace viscol::dem
+{
+namespace
+{
+constexpr double standard_gravity = 9.81;  // m/s^2
+constexpr double pi = 3.14159265358979323846;
+/// Solid fraction expected after the dry deposition (sets how much to deposit; the trimming to
+/// H0 makes the result independent of it as long as enough grains are deposited).
+constexpr double expected_packed_fraction = 0.6;
+/// Gap between the lifted gate's lowest grains and the top of the base grains (d_min units):
+/// smaller than a grain, so nothing leaks under the gate while it is closed.
+constexpr double gate_clearance = 0.05;
+/// The deposition counts as settled at this multiple of the collapse's rest threshold: the
+/// packing is trimmed and released at once, so grains still creeping at a fraction of a mm/s
+/// change nothing but cost time.
+constexpr double deposition_rest_factor = 100;
+
+std::string fmt(double v)
+{
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+/// Everything of one stage's simulation besides the particles: walls and groups.
+struct Layout
+{
+  double channel = 0, width = 0, L0 = 0, top = 0;
+  bool periodic = true;
+  double floor_mu = 0.3, wall_mu = 0.3, side_mu = 0.3;
+};
+
+Domain make_domain(const Layout& l, double d_max)
+{
+  Domain d;
+  d.lo = {-d_max, 0, -d_max};
+  d.hi = {l.channel + d_max, l.width, l.top};
+  if (!l.periodic)
+  {
+    d.lo.y = -d_max;
+    d.hi.y = l.width + d_max;
+  }
+  d.periodic = {false, l.periodic, false};
+  return d;
+}
+
+FlatWall wall(const Vec3& point, const Vec3& normal, double mu)
+{
+  FlatWall w;
+  w.point = point;
+  w.normal = normal;
+  w.mu = mu;
+  return w;
+}
+
+void add_channel_walls(Simulation& sim, const Layout& l)
+{
+  sim.add_flat_wall(wall({0, 0, 0}, {0, 0, 1}, l.floor_mu));             // floor z = 0
+  sim.add_flat_wall(wall({0, 0, 0}, {1, 0, 0}, l.wall_mu));             // back wall x = 0
+  sim.add_flat_wall(wall({l.channel, 0, 0}, {-1, 0, 0}, l.wall_mu));     // end wall
+  if (!l.periodic)
+  {
+    sim.add_flat_wall(wall({0, 0, 0}, {0, 1, 0}, l.side_mu));
+    sim.add_flat_wall(wall({0, l.width, 0}, {0, -1, 0}, l.side_mu));
+  }
+}
+
+/// Indices whose stable id lies in [lo, hi) (after sort_spatially reordered the set).
+std::vector<std::size_t> members_by_id(const ParticleSet& p, std::int64_t lo, std::int64_t hi)
+{
+  std::vector<std::size_t> m;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.id[i] >= lo && p.id[i] < hi)
+      m.push_back(i);
+  return m;
+}
+
+/// A simulation of `scene`-style particles: [0, n_free) free, then n_base base, then n_gate gate.
+/// Returns the gate group index (or -1).
+long assemble(Simulation& sim, std::size_t n_free, std::size_t n_base, std::size_t n_gate)
+{
+  sim.sort_spatially();
+  const auto nf = static_cast<std::int64_t>(n_free), nb = static_cast<std::int64_t>(n_base),
+             ng = static_cast<std::int64_t>(n_gate);
+  if (n_base > 0)
+    sim.add_rigid_group(members_by_id(sim.particles(), nf, nf + nb), RigidGroup{});
+  if (n_gate == 0)
+    return -1;
+  return static_cast<long>(
+      sim.add_rigid_group(members_by_id(sim.particles(), nf + nb, nf + nb + ng), RigidGroup{}));
+}
+
+double total_mass(const ParticleSet& p)
+{
+  double m = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.group[i] == free_particle)
+      m += p.mass[i];
+  return m;
+}
+
+void check_periodic_width(const Layout& l, const SimulationSettings& s, double d_max, double d_mean)
+{
+  if (!l.periodic)
+    return;
+  const double range = s.lubrication.active() ? s.lubrication.gap_max : 0;
+  const double cell = d_max + range + s.skin;
+  if (l.width < 3 * cell)
+    throw InputError("dem_collapse/width: a periodic slice needs at least 3 neighbour cells (" +
+                     fmt(3 * cell / d_mean) + " mean diameters with these grains and gap_max); got " +
+                     fmt(l.width / d_mean));
+}
+}  // namespace
+
+void ColumnCollapseSpec::declare(Parameters& prm, const std::string& s)
+{
+  prm.declare(s + "/width", "8", Pattern::real(1, 1000), "d_mean",
+              "Slice width across the channel (periodic slices need >= 3 neighbour cells)");
+  prm.declare(s + "/sides", "periodic", Pattern::choice({"periodic", "walls"}), "",
+              "Across the channel: periodic slice or flat frictional side walls");
+  prm.declare(s + "/side_wall_mu", "0.3", Pattern::real(0, 10), "-", "Friction of the side walls");
+  prm.declare(s + "/base", "rough", Pattern::choice({"rough", "flat"}), "",
+              "Channel bed: rough (one random layer of glued grains) or flat frictional floor");
+  prm.declare(s + "/base_mu", "0.3", Pattern::real(0, 10), "-", "Friction of the flat floor");
+  prm.declare(s + "/gate", "instant", Pattern::choice({"instant", "lift"}), "",
+              "Gate removal: instant, or a rough plate of glued grains lifted at gate_speed");
+  prm.declare(s + "/gate_speed", "0.5", Pattern::real(1e-3, 100), "m/s", "Lift speed of the gate");
+  prm.declare(s + "/youngs_modulus", "5e6", Pattern::real(0, 1e13), "Pa",
+              "Softened DEM modulus (0: material/youngs_modulus); kappa = (E/(rho g H0))^(2/3) "
+              "is reported");
+  prm.declare(s + "/auto_time_step", "true", Pattern::boolean(), "",
+              "Use the stable step estimate (dem time-step safety) instead of a fixed step");
+  prm.declare(s + "/fill_fraction", "0.32", Pattern::real(0.05, 0.4), "-",
+              "Solid fraction of the random loose fill that is settled into the column");
+  prm.declare(s + "/fill_margin", "0.12", Pattern::real(0, 2), "-",
+              "Extra volume deposited above H0 and trimmed away after settling");
+  prm.declare(s + "/rest_energy", "1e-6", Pattern::real(1e-12, 1), "-",
+              "At rest when the kinetic energy E_k < rest_energy M g d_mean (M: grain mass)");
+  prm.declare(s + "/min_time", "2", Pattern::real(0, 1e3), "sqrt(H0/g)",
+              "The collapse runs at least this long before rest is tested");
+  prm.declare(s + "/max_time", "3", Pattern::real(1e-3, 1e3), "s",
+              "Safety stop of the collapse (the summary then says at_rest = false)");
+  prm.declare(s + "/max_deposition_time", "1", Pattern::real(1e-3, 1e3), "s",
+              "Safety stop of the deposition (an error: the column did not settle)");
+  prm.declare(s + "/output_interval", "0.01", Pattern::real(1e-6, 10), "s",
+              "Interval of the surface profile, front and energy samples");
+  prm.declare(s + "/bin_width", "1", Pattern::real(0.1, 100), "d_mean",
+              "Surface profile bin width along the channel");
+  prm.declare(s + "/connect_gap", "0.5", Pattern::real(0, 100), "d_mean",
+              "Surface: a grain farther than this above the pile below it is not part of it");
+  prm.declare(s + "/vtk_every", "5", Pattern::integer(0, 1000000), "",
+              "Particles (.vtp) every n-th output (0: initial and final state only)");
+  prm.declare(s + "/seed", "1", Pattern::integer(0, 2147483647), "", "Random seed of the packing");
+  prm.add_check([s](const Parameters& p) {
+    if (p.get_double(s + "/min_time") * std::sqrt(p.get_double("column/height") / standard_gravity) >=
+        p.get_double(s + "/max_time"))
+      throw InputError(s + "/max_time: must exceed min_time sqrt(H0/g)");
+  });
+}
+
+ColumnCollapseSpec ColumnCollapseSpec::parse(const Parameters& prm, const std::string& s)
+{
+  ColumnCollapseSpec c;
+  c.width_diameters = prm.get_double(s + "/width");
+  c.sides = prm.get(s + "/sides") == "walls" ? Sides::walls : Sides::periodic;
+  c.side_wall_mu = prm.get_double(s + "/side_wall_mu");
+  c.base = prm.get(s + "/base") == "flat" ? Base::flat : Base::rough;
+  c.base_mu = prm.get_double(s + "/base_mu");
+  c.gate = prm.get(s + "/gate") == "lift" ? Gate::lift : Gate::instant;
+  c.gate_speed = prm.get_double(s + "/gate_speed");
+  c.youngs_modulus = prm.get_double(s + "/youngs_modulus");
+  c.auto_time_step = prm.get_bool(s + "/auto_time_step");
+  c.fill_fraction = prm.get_double(s + "/fill_fraction");
+  c.fill_margin = prm.get_double(s + "/fill_margin");
+  c.rest_energy = prm.get_double(s + "/rest_energy");
+  c.min_time = prm.get_double(s + "/min_time");
+  c.max_time = prm.get_double(s + "/max_time");
+  c.max_deposition_time = prm.get_double(s + "/max_deposition_time");
+  c.output_interval = prm.get_double(s + "/output_interval");
+  c.bin_width = prm.get_double(s + "/bin_width");
+  c.connect_gap = prm.get_double(s + "/connect_gap");
+  c.vtk_every = static_cast<int>(prm.get_integer(s + "/vtk_every"));
+  c.seed = static_cast<unsigned>(prm.get_integer(s + "/seed"));
+  return c;
+}
+
+double stiffness_number(double E, double rho, double g, double H0)
+{
+  return std::pow(E / (rho * g * H0), 2.0 / 3.0);
+}
+
+SimulationSettings collapse_settings(const SimulationSettings& model,
+                                     const ColumnCollapseSpec& spec, double d_min, double rho)
+{
+  SimulationSettings s = model;
+  if (spec.youngs_modulus > 0)
+    s.contact.youngs_modulus = spec.youngs_modulus;
+  s.gravity = {0, 0, -standard_gravity};
+  if (s.skin <= 0)
+    s.skin = 0.1 * d_min;
+  if (spec.auto_time_step)
+    s.dt = estimate_time_step(s.contact, s.lubrication, 0.5 * d_min, rho, s.impact_speed,
+                              s.time_step_safety)
+               .stable;
+  return s;
+}
+
+CollapseScene prepare_column(const ColumnGeometry& column, const ColumnCollapseSpec& spec,
+                             const SimulationSettings& model, double d_min, double d_max,
+                             double rho, const MetricsSettings&, const CollapseHooks& hooks)
+{
+  if (std::abs(column.slope_deg) > 0)
+    throw InputError("column/slope: the DEM collapse runs on a horizontal channel (slope 0)");
+  CollapseScene sc;
+  sc.d_min = d_min;
+  sc.d_max = d_max;
+  sc.d_mean = 0.5 * (d_min + d_max);
+  sc.rho = rho;
+  sc.width = spec.width_diameters * sc.d_mean;
+  const SimulationSettings full = collapse_settings(model, spec, d_min, rho);
+  SimulationSettings dry = full;
+  dry.lubrication.eta_f = 0;
+  dry.drag.enabled = false;
+
+  Layout l;
+  l.channel = column.channel_length;
+  l.width = sc.width;
+  l.L0 = column.length;
+  l.periodic = spec.sides == ColumnCollapseSpec::Sides::periodic;
+  l.floor_mu = spec.base_mu;
+  l.wall_mu = model.contact.mu_p;
+  l.side_mu = spec.side_wall_mu;
+  check_periodic_width(l, full, d_max, sc.d_mean);
+
+  RandomPacker packer(spec.seed, d_min, d_max, sc.width, l.periodic);
+  // Rough base: one random layer of grains resting on the floor over the whole channel.
+  ParticleSet base;
+  if (spec.base == ColumnCollapseSpec::Base::rough)
+  {
+    base = packer.base_layer(l.channel, rho);
+    double tops = 0;
+    for (std::size_t i = 0; i < base.size(); ++i)
+      tops += base.z[i] + base.radius[i];
+    sc.base_level = tops / base.size();
+  }
+  const double fill_bottom = spec.base == ColumnCollapseSpec::Base::rough ? d_max : 0;
+  const double target_volume = expected_packed_fraction * column.length * sc.width *
+                               column.height * (1 + spec.fill_margin);
+  const double fill_height = target_volume / (spec.fill_fraction * column.length * sc.width);
+  ParticleSet fill = packer.loose_fill(column.length, fill_bottom, fill_height, target_volume, rho);
+  double fill_top = 0;
+  for (std::size_t i = 0; i < fill.size(); ++i)
+    fill_top = std::max(fill_top, fill.z[i] + fill.radius[i]);
+  l.top = fill_top + 2 * d_max;
+
+  // Lifted gate: a square lattice of touching d_min grains in the plane x = L0 + r_g.
+  ParticleSet gate;
+  if (spec.gate == ColumnCollapseSpec::Gate::lift)
+    gate = gate_plate(column.length, sc.width, fill_bottom + gate_clearance * d_min, fill_top,
+                      d_min, rho, l.periodic);
+
+  // Stage 1: dry deposition behind the gate.
+  if (hooks.log)
+    hooks.log("deposition: " + std::to_string(fill.size()) + " grains, " +
+              std::to_string(base.size()) + " base grains, fill height " + fmt(fill_top) + " m");
+  Simulation sim(dry);
+  sim.mutable_settings().domain = make_domain(l, d_max);
+  for (const ParticleSet* s : {&fill, &base, &gate})
+    for (std::size_t i = 0; i < s->size(); ++i)
+      sim.particles().add(s->position(i), s->radius[i], rho);
+  assemble(sim, fill.size(), base.size(), gate.size());
+  add_channel_walls(sim, l);
+  if (spec.gate == ColumnCollapseSpec::Gate::instant)
+    sim.add_flat_wall(wall({column.length, 0, 0}, {-1, 0, 0}, model.contact.mu_p));
+  sim.initialise();
+
+  const long every = std::max(1L, std::lround(spec.output_interval / sim.settings().dt));
+  const double M = total_mass(sim.particles());
+  const double e_rest = deposition_rest_factor * spec.rest_energy * M * standard_gravity * sc.d_mean;
+  const double t_fall = std::sqrt(2 * fill_top / standard_gravity);
+  while (true)
+  {
+    sim.run(every);
+    const double ek = sim.particles().kinetic_energy();
+    if (hooks.progress)
+      hooks.progress("deposition", sim.time(), std::min(0.99, sim.time() / (1.5 * t_fall)));
+    if (sim.time() > t_fall && ek < e_rest)
+      break;
+    if (sim.time() > spec.max_deposition_time)
+      throw std::runtime_error("dem_collapse: the deposition did not settle within " +
+                               fmt(spec.max_deposition_time) + " s (E_k/(M g d) = " +
+                               fmt(ek / (M * standard_gravity * sc.d_mean)) +
+                               "); raise dem_collapse/max_deposition_time or rest_energy");
+  }
+  sc.deposition_time = sim.time();
+  sc.deposition_steps = sim.step_count();
+
+  // Trim to H0: keep free grains inside the column whose top lies below base_level + H0.
+  const ParticleSet& p = sim.particles();
+  const double z_cut = sc.base_level + column.height;
+  double highest = 0;
+  ParticleSet kept;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.group[i] == free_particle)
+    {
+      highest = std::max(highest, p.z[i] + p.radius[i]);
+      if (p.z[i] + p.radius[i] <= z_cut && p.x[i] < column.length)
+        kept.add(p.position(i), p.radius[i], rho);
+    }
+  if (highest < z_cut + d_max)
+    throw std::runtime_error("dem_collapse: the settled column (" + fmt(highest - sc.base_level) +
+                             " m) is not higher than column/height + d_max; raise "
+                             "dem_collapse/fill_margin");
+  sc.n_free = kept.size();
+  sc.n_base = base.size();
+  sc.n_gate = gate.size();
+  sc.particles = std::move(kept);
+  for (const ParticleSet* s : {&base, &gate})
+    for (std::size_t i = 0; i < s->size(); ++i)
+      sc.particles.add(s->position(i), s->radius[i], rho);
+  // The lifted gate travels until its lowest grain clears the column top; the box holds it.
+  const double gate_travel = z_cut + d_max - (fill_bottom + gate_clearance * d_min);
+  l.top = spec.gate == ColumnCollapseSpec::Gate::lift ? fill_top + gate_travel + 2 * d_max
+                                                      : z_cut + 4 * d_max;
+  sc.domain = make_domain(l, d_max);
+
+  // Bulk solid fraction of the trimmed column.
+  SurfaceBinning b;
+  b.x_min = 0;
+  b.x_max = column.length;
+  b.bin_width = spec.bin_width * sc.d_mean;
+  b.base_level = sc.base_level;
+  b.connect_gap = spec.connect_gap * sc.d_mean;
+  // Glued grains are not marked in the plain set: measure on the free ones only.
+  ParticleSet free_only;
+  for (std::size_t i = 0; i < sc.n_free; ++i)
+    free_only.add(sc.particles.position(i), sc.particles.radius[i], rho);
+  sc.initial_solid_fraction = deposit_solid_fraction(free_only, surface_profile(free_only, b, 0), b,
+                                                     sc.width, sc.d_mean)
+                                  .bulk;
+  if (hooks.log)
+    hooks.log("deposition settled after " + fmt(sc.deposition_time) + " s (" +
+              std::to_string(sc.deposition_steps) + " steps); column of " +
+              std::to_string(sc.n_free) + " grains, bulk solid fraction " +
+              fmt(sc.initial_solid_fraction));
+  return sc;
+}
+
+}  // namespace viscol::dem
+
+namespace viscol::dem
+{
+CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& column,
+                            const ColumnCollapseSpec& spec, const SimulationSettings& model,
+                            const MetricsSettings& metrics, const CollapseHooks& hooks)
+{
+  CollapseResult res;
+  SimulationSettings s = collapse_settings(model, spec, sc.d_min, sc.rho);
+  s.domain = sc.domain;
+  Layout l;
+  l.channel = column.channel_length;
+  l.width = sc.width;
+  l.L0 = column.length;
+  l.periodic = spec.sides == ColumnCollapseSpec::Sides::periodic;
+  l.floor_mu = spec.base_mu;
+  l.wall_mu = model.contact.mu_p;
+  l.side_mu = spec.side_wall_mu;
+  check_periodic_width(l, s, sc.d_max, sc.d_mean);
+
+  Simulation sim(s);
+  for (std::size_t i = 0; i < sc.particles.size(); ++i)
+    sim.particles().add(sc.particles.position(i), sc.particles.radius[i], sc.rho);
+  const long gate = assemble(sim, sc.n_free, sc.n_base, sc.n_gate);
+  add_channel_walls(sim, l);
+  // Instant gate: the column prepared behind it starts without it. Lifted gate: it moves up
+  // from t = 0 and stops once its lowest grain is d_max above the column top.
+  double gate_stop_time = 0;
+  if (gate >= 0)
+  {
+    double lowest = 1e300;
+    for (std::size_t i : sim.rigid_group(gate).members)
+      lowest = std::min(lowest, sim.particles().z[i] - sim.particles().radius[i]);
+    gate_stop_time = (sc.base_level + column.height + sc.d_max - lowest) / spec.gate_speed;
+    sim.rigid_group(gate).velocity = {0, 0, spec.gate_speed};
+  }
+  sim.initialise();
+  const TimeStepEstimate est = sim.time_step_estimate();
+  res.time_step = sim.settings().dt;
+  res.time_step_limited_by = est.limited_by;
+  res.kappa = stiffness_number(s.contact.youngs_modulus, sc.rho, standard_gravity, column.height);
+  res.n_free = sc.n_free;
+  res.n_base = sc.n_base;
+  res.n_gate = sc.n_gate;
+  if (hooks.log)
+    hooks.log("collapse: " + std::to_string(sc.n_free) + " grains, E = " +
+              fmt(s.contact.youngs_modulus) + " Pa (kappa " + fmt(res.kappa) + "), dt = " +
+              fmt(res.time_step) + " s (stable " + fmt(est.stable) + " s, " + est.limited_by +
+              "), eta_f = " + fmt(s.lubrication.eta_f) + " Pa s");
+
+  SurfaceBinning b;
+  b.x_min = 0;
+  b.x_max = column.channel_length;
+  b.bin_width = spec.bin_width * sc.d_mean;
+  b.base_level = sc.base_level;
+  b.connect_gap = spec.connect_gap * sc.d_mean;
+
+  const double M = total_mass(sim.particles());
+  const double e_rest = spec.rest_energy * M * standard_gravity * sc.d_mean;
+  const double t_min = spec.min_time * std::sqrt(column.height / standard_gravity);
+  const long every = std::max(1L, std::lround(spec.output_interval / s.dt));
+  auto sample = [&](int k) {
+    res.profiles.push_back(surface_profile(sim.particles(), b, sim.time()));
+    res.kinetic_energy.push_back(sim.particles().kinetic_energy());
+    if (hooks.output)
+      hooks.output(sim, res.profiles.back(), k);
+  };
+  sample(0);
+  int k = 0;
+  while (true)
+  {
+    long n = every;
+    const bool gate_moving = gate >= 0 && sim.rigid_group(gate).velocity.z != 0;
+    if (gate_moving)
+      n = std::clamp(std::lround((gate_stop_time - sim.time()) / s.dt), 1L, every);
+    sim.run(n);
+    if (gate_moving && sim.time() >= gate_stop_time - 0.5 * s.dt)
+      sim.rigid_group(gate).velocity = {};
+    if (n < every && gate_moving)
+      continue;  // finish the output interval after the gate stopped
+    sample(++k);
+    const double ek = res.kinetic_energy.back();
+    if (hooks.progress)
+      hooks.progress("collapse", sim.time(), std::min(0.99, sim.time() / (3 * t_min)));
+    if (sim.time() >= t_min && ek < e_rest && !(gate >= 0 && sim.rigid_group(gate).velocity.z != 0))
+    {
+      res.at_rest = true;
+      break;
+    }
+    if (sim.time() >= spec.max_time)
+    {
+      if (hooks.log)
+        hooks.log("warning: not at rest at dem_collapse/max_time = " + fmt(spec.max_time) +
+                  " s (E_k/(M g d) = " + fmt(ek / (M * standard_gravity * sc.d_mean)) + ")");
+      break;
+    }
+  }
+  res.collapse_time = sim.time();
+  res.collapse_steps = sim.step_count();
+  res.metrics = measure_collapse(column, res.profiles, metrics);
+  const DepositSolidFraction f =
+      deposit_solid_fraction(sim.particles(), res.profiles.back(), b, sc.width, sc.d_mean);
+  res.solid_fraction_bulk = f.bulk;
+  res.solid_fraction_envelope = f.envelope;
+  for (std::size_t i = 1; i < res.metrics.front.size(); ++i)
+    res.max_speed_front = std::max(res.max_speed_front,
+                                   (res.metrics.front[i] - res.metrics.front[i - 1]) /
+                                       (res.metrics.times[i] - res.metrics.times[i - 1]));
+  return res;
+}
+
+}  // namespace viscol::dem

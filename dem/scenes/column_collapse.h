@@ -1,0 +1,117 @@
+#pragma once
+// The DEM column collapse (issue #8; paper section 4.3, the FAM column): a column of polydisperse
+// grains of length L0 and height H0 against the back wall x = 0 of a horizontal channel, in a
+// quasi-2-D slice (periodic across the channel, or between flat side walls), on a rough base of
+// glued grains (or a flat frictional floor). Packed by deposition under gravity behind a gate at
+// x = L0, trimmed to H0, then released: the gate vanishes (instant) or is lifted at a speed.
+// The run stops when the deposit is at rest (kinetic energy below a threshold), not at a time.
+//
+// Axes: x along the channel (flow towards +x), y across it (the slice), z up (gravity -z).
+// Stages: (1) deposition, dry (lubrication only slows the settling, the packing it gives is the
+// same within its scatter) with the contact model of the run; (2) collapse with the full model.
+
+#include "coupling/collapse/column.h"
+#include "coupling/collapse/metrics.h"
+#include "coupling/common/parameters.h"
+#include "dem/simulation.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace viscol::dem
+{
+/// The scene's own parameters (section `dem_collapse`). Lengths in mean diameters are converted
+/// with the material's d_mean by the scene.
+struct ColumnCollapseSpec
+{
+  enum class Sides { periodic, walls };
+  enum class Base { rough, flat };
+  enum class Gate { instant, lift };
+
+  double width_diameters = 8;       // d_mean, slice width across the channel
+  Sides sides = Sides::periodic;
+  double side_wall_mu = 0.3;        // -, friction of flat side walls (sides = walls)
+  Base base = Base::rough;
+  double base_mu = 0.3;             // -, friction of the flat floor (also under a rough base)
+  Gate gate = Gate::instant;
+  double gate_speed = 0.5;          // m/s, lift speed (gate = lift)
+  double youngs_modulus = 5e6;      // Pa, softened DEM modulus (0: material/youngs_modulus)
+  bool auto_time_step = true;       // true: dt = the core's stable estimate
+  double fill_fraction = 0.32;      // -, solid fraction of the random loose fill before settling
+  double fill_margin = 0.12;        // -, extra grain volume deposited above H0 (trimmed away)
+  double rest_energy = 1e-6;        // -, at rest when E_kin / (M g d_mean) drops below this
+  double min_time = 2.0;            // sqrt(H0/g), the collapse runs at least this long
+  double max_time = 3.0;            // s, safety stop of the collapse (reported as not at rest)
+  double max_deposition_time = 1.0; // s, safety stop of the deposition
+  double output_interval = 0.01;    // s, profile/front sampling
+  double bin_width = 1.0;           // d_mean, surface-profile bin width
+  double connect_gap = 0.5;         // d_mean, vertical gap that detaches a grain from the pile
+  int vtk_every = 5;                // particles written every n-th output (0: final state only)
+  unsigned seed = 1;
+
+  static void declare(Parameters& prm, const std::string& section = "dem_collapse");
+  static ColumnCollapseSpec parse(const Parameters& prm, const std::string& section = "dem_collapse");
+};
+
+/// The prepared scene: the particle set, which of them are glued, and where things are.
+struct CollapseScene
+{
+  ParticleSet particles;           // free grains first, then base grains, then gate grains
+  std::size_t n_free = 0, n_base = 0, n_gate = 0;
+  Domain domain;
+  double width = 0;                // m, slice width
+  double base_level = 0;           // m, datum of h(x): mean top of the base grains (0 flat)
+  double d_mean = 0, d_min = 0, d_max = 0, rho = 0;
+  double deposition_time = 0;      // s, simulated
+  long deposition_steps = 0;
+  double initial_solid_fraction = 0;  // column bulk after trimming
+};
+
+/// Everything measured, for summary.json.
+struct CollapseResult
+{
+  CollapseMetrics metrics;
+  std::vector<SurfaceProfile> profiles;
+  std::vector<double> kinetic_energy;  // J, at each profile time
+  bool at_rest = false;
+  double collapse_time = 0;            // s, simulated, gate release to rest
+  long collapse_steps = 0;
+  double time_step = 0;                // s
+  std::string time_step_limited_by;
+  double kappa = 0;                    // (E / (rho g H0))^(2/3)
+  double solid_fraction_bulk = 0;      // deposit interior, at rest
+  double solid_fraction_envelope = 0;  // grain volume / (W integral h dx)
+  double max_speed_front = 0;          // m/s, largest dx_f/dt between outputs
+  std::size_t n_free = 0, n_base = 0, n_gate = 0;
+};
+
+/// Progress and output hooks of a run (all optional).
+struct CollapseHooks
+{
+  std::function<void(const std::string&)> log;
+  /// stage ("deposition" | "collapse"), simulated time in the stage, fraction estimate.
+  std::function<void(const std::string&, double, double)> progress;
+  /// Called at each output time of the collapse with the simulation and the new profile.
+  std::function<void(const Simulation&, const SurfaceProfile&, int)> output;
+};
+
+/// kappa = (E / (rho g H0))^(2/3): the stiffness number (overlap at the base ~ d / kappa).
+double stiffness_number(double youngs_modulus, double rho, double gravity, double height);
+
+/// The model settings with the scene's modulus and (when asked) the stable time step.
+SimulationSettings collapse_settings(const SimulationSettings& model,
+                                     const ColumnCollapseSpec& spec, double d_min, double rho);
+
+/// Stage 1: rough base, random loose fill behind the gate, dry settling, trimming to H0.
+CollapseScene prepare_column(const ColumnGeometry& column, const ColumnCollapseSpec& spec,
+                             const SimulationSettings& model, double d_min, double d_max,
+                             double rho, const MetricsSettings& metrics,
+                             const CollapseHooks& hooks = {});
+
+/// Stage 2: release and run to rest; measures with measure_collapse.
+CollapseResult run_collapse(const CollapseScene& scene, const ColumnGeometry& column,
+                            const ColumnCollapseSpec& spec, const SimulationSettings& model,
+                            const MetricsSettings& metrics, const CollapseHooks& hooks = {});
+
+}  // namespace viscol::dem
