@@ -27,7 +27,14 @@ struct Stage
 std::vector<std::string> size_sets(const std::string& size, const std::string& stage)
 {
   static const std::map<std::string, std::map<std::string, std::vector<std::string>>> table = {
-      {"quick", {}},
+      // quick: a tiny DEM column (about 250 grains, soft, stopped early) so that the chain runs
+      // in seconds; it is a smoke run, not a measurement (docs/dem_collapse.md).
+      {"quick",
+       {{"collapse-dem",
+         {"column/length=0.006", "column/height=0.006", "column/channel_length=0.03",
+          "dem_collapse/youngs_modulus=5e5", "dem_collapse/min_time=0.5",
+          "dem_collapse/max_time=0.03", "dem_collapse/max_deposition_time=0.3",
+          "dem_collapse/vtk_every=0"}}}},
       {"default", {}},
       {"full", {}},
   };
