@@ -27,14 +27,32 @@ struct Stage
 std::vector<std::string> size_sets(const std::string& size, const std::string& stage)
 {
   static const std::map<std::string, std::map<std::string, std::vector<std::string>>> table = {
+      // quick: a 6 mm column (about 250 grains in the DEM, soft, stopped early) so that the chain
+      // runs in seconds; a smoke run of every stage, not a measurement (docs/dem_collapse.md).
+      // default: a 12 mm column, DEM capped at 0.5 s. full: the 40 mm column of `column`.
+      // Every collapse stage of one size uses the same column, so compare compares like with like.
       {"quick",
        {{"collapse-mu-i-2d",
-         {"mu_i_2d/cells_per_height=6", "mu_i_2d/adaptive_levels=0", "mu_i_2d/end_time=0.3",
+         {"column/length=0.006", "column/height=0.006", "column/channel_length=0.03",
+          "mu_i_2d/cells_per_height=6", "mu_i_2d/adaptive_levels=0", "mu_i_2d/end_time=0.2",
           "mu_i_2d/vtu_interval=0"}},
-        {"collapse-depth-averaged", {"depth_averaged/vtu=false"}}}},
+        {"collapse-depth-averaged",
+         {"column/length=0.006", "column/height=0.006", "column/channel_length=0.03",
+          "depth_averaged/vtu=false"}},
+        {"collapse-dem",
+         {"column/length=0.006", "column/height=0.006", "column/channel_length=0.03",
+          "dem_collapse/youngs_modulus=5e5", "dem_collapse/min_time=0.5",
+          "dem_collapse/max_time=0.03", "dem_collapse/max_deposition_time=0.3",
+          "dem_collapse/vtk_every=0"}}}},
       {"default",
        {{"collapse-mu-i-2d",
-         {"mu_i_2d/cells_per_height=8", "mu_i_2d/adaptive_levels=1", "mu_i_2d/end_time=0.6"}}}},
+         {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
+          "mu_i_2d/cells_per_height=8", "mu_i_2d/adaptive_levels=1", "mu_i_2d/end_time=0.5"}},
+        {"collapse-depth-averaged",
+         {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05"}},
+        {"collapse-dem",
+         {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
+          "dem_collapse/youngs_modulus=2e6", "dem_collapse/max_time=0.5"}}}},
       {"full",
        {{"collapse-mu-i-2d",
          {"mu_i_2d/cells_per_height=16", "mu_i_2d/adaptive_levels=2", "mu_i_2d/end_time=1.5"}},
