@@ -15,7 +15,7 @@ echo "test.sh: release tests done after $(( $(date +%s) - start )) s"
 
 if [ "${SANITIZE:-1}" != "0" ]; then
   asan="$root/build-asan"
-  targets=(test_coupling test_coupling_collapse)
+  targets=(test_coupling test_coupling_collapse test_coupling_rheology)
   cmake -S "$root" -B "$asan" -DCMAKE_BUILD_TYPE=Sanitize -DVISCOL_TESTS_BUILD_BINARY=OFF \
     >"$asan.cmake.log" 2>&1 || { cat "$asan.cmake.log" >&2; exit 1; }
   cmake --build "$asan" -j "${JOBS:-$(nproc)}" --target "${targets[@]}" >"$asan.make.log" 2>&1 ||
