@@ -44,6 +44,19 @@ double number(const Json& j, const char* key)
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
 }
 
+// Wall time of a run: the models report it under different names.
+double wall_time(const Json& results)
+{
+  for (const char* k : {"wall_time", "wall_time_s"})
+    if (results.contains(k) && results[k].is_number())
+      return results[k].get<double>();
+  if (results.contains("solver"))
+    for (const char* k : {"wall_time_s", "wall_seconds"})
+      if (results["solver"].contains(k) && results["solver"][k].is_number())
+        return results["solver"][k].get<double>();
+  return std::nan("");
+}
+
 // h(x) of a final profile, with h = 0 beyond its last sample.
 double profile_at(const std::vector<double>& x, const std::vector<double>& h, double xi)
 {
@@ -97,8 +110,8 @@ Json compare_runs(const std::vector<CollapseRun>& runs, const ComparisonSettings
   const auto& rm = metrics_of(R);
   const auto& column = R.summary["parameters"]["column"];
   const double L0 = column["length"].get<double>(), H0 = column["height"].get<double>();
-  const auto rx = doubles(rm["final_profile"]["x"]), rh = doubles(rm["final_profile"]["h"]);
-  const auto rt = doubles(rm["times"]), rf = doubles(rm["front"]);
+  const auto rx = doubles(rm["final_profile"]["x_m"]), rh = doubles(rm["final_profile"]["h_m"]);
+  const auto rt = doubles(rm["front"]["time_s"]), rf = doubles(rm["front"]["x_f_m"]);
 
   Json out;
   out["reference"] = R.label;
@@ -111,19 +124,20 @@ Json compare_runs(const std::vector<CollapseRun>& runs, const ComparisonSettings
     Json row;
     row["label"] = run.label;
     row["model"] = run.model;
-    for (const char* k : {"runout", "relative_runout", "final_height", "repose_angle_deg",
-                          "max_volume_error"})
+    row["runout"] = number(m, "runout_m");
+    row["final_height"] = number(m, "final_height_m");
+    for (const char* k : {"relative_runout", "repose_angle_deg", "max_volume_error"})
       row[k] = number(m, k);
-    row["wall_time"] = number(run.summary["results"], "wall_time");
-    const double ref_runout = number(rm, "runout");
+    row["wall_time"] = wall_time(run.summary["results"]);
+    const double ref_runout = number(rm, "runout_m");
     row["runout_difference"] = (row["runout"].get<double>() - ref_runout) / ref_runout;
     row["final_height_difference"] =
-        (row["final_height"].get<double>() - number(rm, "final_height")) / number(rm, "final_height");
+        (row["final_height"].get<double>() - number(rm, "final_height_m")) / number(rm, "final_height_m");
     row["repose_angle_difference_deg"] =
         row["repose_angle_deg"].get<double>() - number(rm, "repose_angle_deg");
 
     // Deposit profile difference on a common grid.
-    const auto x = doubles(m["final_profile"]["x"]), h = doubles(m["final_profile"]["h"]);
+    const auto x = doubles(m["final_profile"]["x_m"]), h = doubles(m["final_profile"]["h_m"]);
     const double X = 1.1 * std::max(x.empty() ? 0.0 : x.back(), rx.empty() ? 0.0 : rx.back());
     const int n = 2000;
     double l1 = 0, mx = 0;
@@ -138,7 +152,7 @@ Json compare_runs(const std::vector<CollapseRun>& runs, const ComparisonSettings
     row["profile_max"] = mx / H0;
 
     // Front x_f(t) difference at the reference's times.
-    const auto t = doubles(m["times"]), f = doubles(m["front"]);
+    const auto t = doubles(m["front"]["time_s"]), f = doubles(m["front"]["x_f_m"]);
     double s2 = 0, fmax = 0;
     int count = 0;
     for (std::size_t i = 0; i < rt.size() && !t.empty(); ++i)

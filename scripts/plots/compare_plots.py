@@ -24,7 +24,7 @@ def main():
     for label, s in runs.items():
         m = s["results"]["metrics"]
         p = m["final_profile"]
-        ax.plot([1e3 * x for x in p["x"]], [1e3 * h for h in p["h"]],
+        ax.plot([1e3 * x for x in p["x_m"]], [1e3 * h for h in p["h_m"]],
                 label=f'{label} ({s["parameters"]["collapse"]["model"]})')
         col = s["parameters"]["column"]
     L0, H0 = 1e3 * col["length"], 1e3 * col["height"]
@@ -43,7 +43,7 @@ def main():
     fig, ax = plt.subplots(figsize=(6, 4))
     for label, s in runs.items():
         m = s["results"]["metrics"]
-        ax.plot(m["times"], [1e3 * x for x in m["front"]], label=label)
+        ax.plot(m["front"]["time_s"], [1e3 * x for x in m["front"]["x_f_m"]], label=label)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("front x_f [mm]")
     ax.set_title("Front position")
@@ -60,11 +60,13 @@ def main():
         if s["parameters"]["collapse"]["model"] == "dem":
             ref = label
             break
-    ref_runout = runs[ref]["results"]["metrics"]["runout"]
+    ref_runout = runs[ref]["results"]["metrics"]["runout_m"]
     fig, ax = plt.subplots(figsize=(6, 4))
     for label, s in runs.items():
-        wall = s["results"].get("wall_time", float("nan"))
-        err = abs(s["results"]["metrics"]["runout"] - ref_runout) / ref_runout
+        r = s["results"]
+        wall = r.get("wall_time", r.get("solver", {}).get("wall_time_s",
+                                                          r.get("solver", {}).get("wall_seconds", float("nan"))))
+        err = abs(r["metrics"]["runout_m"] - ref_runout) / ref_runout
         ax.scatter([wall], [max(err, 1e-4)], label=label)
     ax.set_xscale("log")
     ax.set_yscale("log")

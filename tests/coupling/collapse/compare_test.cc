@@ -17,9 +17,9 @@ viscol::CollapseRun make_run(const std::string& label, const std::string& model,
   r.label = label;
   r.model = model;
   Json m;
-  m["runout"] = R;
+  m["runout_m"] = R;
   m["relative_runout"] = (R - 0.04) / 0.04;
-  m["final_height"] = H;
+  m["final_height_m"] = H;
   m["repose_angle_deg"] = std::atan(H / (R - x1)) * 180 / M_PI;
   m["max_volume_error"] = 1e-13;
   std::vector<double> x, h, t, f;
@@ -34,9 +34,8 @@ viscol::CollapseRun make_run(const std::string& label, const std::string& model,
     t.push_back(0.05 * i);
     f.push_back(0.04 + (R - 0.04) * i / 10.0);
   }
-  m["final_profile"] = {{"x", x}, {"h", h}};
-  m["times"] = t;
-  m["front"] = f;
+  m["final_profile"] = {{"time_s", 0.5}, {"x_m", x}, {"h_m", h}};
+  m["front"] = {{"time_s", t}, {"x_f_m", f}};
   r.summary["results"]["metrics"] = m;
   r.summary["results"]["wall_time"] = wall;
   r.summary["parameters"]["column"] = {{"length", 0.04}, {"height", 0.04}};
