@@ -98,7 +98,9 @@ Command demo_command()
       const std::string dir = root + "/" + st.id;
       std::cout << "[" << st.id << "] viscol " << st.command << " ..." << std::flush;
       const auto r = run_stage(st.command, sets, dir, ctx.out.command_line());
-      std::cout << " " << r.status << " (" << std::fixed << std::setprecision(1) << r.wall_time
+      std::ostringstream seconds;  // formatted apart, so std::cout keeps its default format
+      seconds << std::fixed << std::setprecision(1) << r.wall_time;
+      std::cout << " " << r.status << " (" << seconds.str()
                 << " s)" << (r.message.empty() ? "" : ": " + r.message) << "\n";
       ctx.out.log(st.id + ": " + r.status + " " + r.message);
       stages.push_back(Json{{"stage", st.id},
