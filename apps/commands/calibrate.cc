@@ -6,6 +6,7 @@
 #include "apps/commands/calibration_sweep.h"
 #include "coupling/calibration/plots.h"
 #include "coupling/calibration/points.h"
+#include "coupling/calibration/points_hdf5.h"
 #include "coupling/calibration/rheology_record.h"
 #include "coupling/common/material.h"
 #include "coupling/common/summary.h"
@@ -23,42 +24,81 @@ Command calibrate_command()
                   "laws of the paper's Table 1 and Eqs. 3.1-3.5; writes rheology.json.";
   c.declare = [](Parameters& prm) {
     prm.declare("calibrate/points_file", "", Pattern::text(), "",
-                "CSV of measured points (columns as written by a sweep, see docs/calibration.md); "
-                "empty: run the sweep");
+                "CSV of measured points (columns as written by a sweep, see docs/calibration.md)");
+    prm.declare("calibrate/source", "auto", Pattern::choice({"auto", "sweep", "file", "both"}), "",
+                "Points to fit: auto = calibrate/points_file when set, else the sweep; both = the "
+                "file's points plus the sweep's");
     prm.declare("calibrate/law", "eq3_1a", Pattern::choice({"eq3_1a", "eq3_1b"}), "",
                 "mu_eff law written to rheology.json (phi_s is always Eq. 3.2)");
     prm.declare("calibrate/plots", "true", Pattern::boolean(), "",
                 "Write the paper's figures for the swept material (PNG, needs matplotlib)");
     Material::declare(prm);
     declare_calibration_sweep(prm);
+    prm.add_check([](const Parameters& p) {
+      const std::string source = p.get("calibrate/source");
+      if ((source == "file" || source == "both") && p.get("calibrate/points_file").empty())
+        throw InputError("calibrate/points_file: empty, but calibrate/source = " + source +
+                         " needs it; allowed: the path of a points CSV");
+      if (source == "sweep" || source == "both" || p.get("calibrate/points_file").empty())
+        check_calibration_sweep(p);
+    });
   };
   c.run = [](RunContext& ctx) {
     using namespace calibration;
     const std::string file = ctx.prm.get("calibrate/points_file");
+    std::string source_mode = ctx.prm.get("calibrate/source");
+    if (source_mode == "auto")
+      source_mode = file.empty() ? "sweep" : "file";
     std::vector<CalibrationPoint> points;
     std::string source;
-    if (!file.empty())
+    Json sweep_summary;
+    if (source_mode == "file" || source_mode == "both")
     {
       points = read_csv(file);
-      source = "fitted by viscol calibrate to " + file;
+      source = file;
     }
-    else
+    if (source_mode == "sweep" || source_mode == "both")
     {
-      points = run_calibration_sweep(ctx);
-      source = "fitted by viscol calibrate to its own DEM sweep";
+      SweepOutcome sweep = run_calibration_sweep(ctx);
+      if (!sweep.root)
+        return;  // MPI ranks other than 0: rank 0 fits and writes
+      points.insert(points.end(), sweep.points.begin(), sweep.points.end());
+      source += std::string(source.empty() ? "" : " and ") + "its own DEM sweep of " +
+                std::to_string(sweep.points.size()) + " shear cells";
+      sweep_summary = sweep.summary;
     }
-    std::cout << "calibrate: " << points.size() << " points\n";
+    source = "fitted by viscol calibrate to " + source;
+    // The whole table is kept; unsteady points are left out of the fits when asked.
+    std::vector<CalibrationPoint> fitted;
+    const bool require_steady = ctx.prm.get_bool("sweep/require_steady");
+    for (const auto& p : points)
+      if (!require_steady || !(p.steady == 0))
+        fitted.push_back(p);
+    if (fitted.size() < points.size())
+    {
+      const std::string line = "calibrate: " + std::to_string(points.size() - fitted.size()) +
+                               " point(s) did not reach a steady state and are not fitted "
+                               "(sweep/require_steady; see points.csv, column steady)";
+      std::cout << line << "\n";
+      ctx.out.log(line);
+    }
+    write_points_hdf5(ctx.out.path("points.h5"), points, source);
+    std::cout << "calibrate: " << points.size() << " points, " << fitted.size() << " fitted\n";
     ctx.out.write("points.csv", to_csv(points));
 
     FitAllOptions options;
     options.chosen_mu = ctx.prm.get("calibrate/law") == "eq3_1b" ? LawId::eq3_1b_mu : LawId::eq3_1a_mu;
-    const FitReport report = fit_all(points, options);
+    const FitReport report = fit_all(fitted, options);
     ctx.out.write("fit_report.json", report.json.dump(2) + "\n");
     const auto rheology = rheology_json_from_report(report, source + " (viscol " + git_revision() + ")");
     ctx.out.write("rheology.json", rheology.dump(2) + "\n");
 
     Json results;
     results["n_points"] = points.size();
+    results["n_fitted"] = fitted.size();
+    results["points_table"] = {{"csv", ctx.out.path("points.csv")}, {"hdf5", ctx.out.path("points.h5")}};
+    if (!sweep_summary.is_null())
+      results["sweep"] = sweep_summary;
     results["rheology"] = rheology;
     results["rheology_file"] = ctx.out.path("rheology.json");
     Json laws = Json::object();

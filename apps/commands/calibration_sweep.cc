@@ -1,17 +1,490 @@
 #include "apps/commands/calibration_sweep.h"
 
+#include "coupling/common/material.h"
+#include "dem/scenes/shear_cell.h"
+
+#include <mpi.h>
+#include <omp.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
 namespace viscol::app
 {
+using Json = nlohmann::ordered_json;
+
 void declare_calibration_sweep(Parameters& prm)
 {
-  prm.declare("sweep/targets", "0.01:0, 0.05:0, 0.2:0, 0.01:1e-3, 0.05:1e-2, 0.01:1e-2",
-              Pattern::text(), "-",
-              "Comma-separated I_c:I_v targets; each runs one shear cell at sweep/sigma");
-  prm.declare("sweep/sigma", "100", Pattern::real(1, 1e6), "Pa", "Normal stress of every point");
+  prm.declare("sweep/mode", "targets", Pattern::choice({"targets", "grid"}), "",
+              "targets: one shear cell per I_c:I_v pair of sweep/targets at shear_cell/sigma; "
+              "grid: one per (sigma, U_w, eta_f) of the sweep/grid_* lists");
+  prm.declare("sweep/targets",
+              "0.02:0, 0.06:0, 0.2:0, 0.02:0.002, 0.06:0.006, 0.02:0.02, 0.06:0.06", Pattern::text(),
+              "-",
+              "Comma-separated I_c:I_v targets (dry, visco-collisional and viscous regimes of the "
+              "collapse; BRIEF section 5)");
+  prm.declare("sweep/grid_sigma", "100", Pattern::text(), "Pa",
+              "Grid mode: comma-separated normal stresses");
+  prm.declare("sweep/grid_wall_velocity", "0.05, 0.2", Pattern::text(), "m/s",
+              "Grid mode: comma-separated wall velocities U_w");
+  prm.declare("sweep/grid_eta_f", "0, 0.01", Pattern::text(), "Pa s",
+              "Grid mode: comma-separated fluid viscosities");
+  prm.declare("sweep/parallel_points", "0", Pattern::integer(0, 4096), "-",
+              "Points run at once on this process (0: --threads); each gets --threads / this "
+              "OpenMP threads");
+  prm.declare("sweep/require_steady", "true", Pattern::boolean(), "",
+              "Fit only points whose steady state was detected (the others stay in the table)");
+  prm.declare("sweep/resume", "true", Pattern::boolean(), "",
+              "Keep finished points found in OUTPUT/points/ that have the same settings");
+  // The cells of a calibration: small and soft, so that the default sweep fits in minutes.
+  dem::ShearCellSettings::declare(prm);
+  prm.set_default("shear_cell/n_particles", "300");
+  prm.set_default("shear_cell/lateral_size", "6");
+  prm.set_default("shear_cell/stiffness_number", "1e3");
+  prm.set_default("shear_cell/min_stiffness_number", "1e3");
+  prm.set_default("shear_cell/strain_budget", "12");
+  prm.set_default("shear_cell/min_steady_strain", "2");
+  prm.set_default("shear_cell/tolerance_mu", "0.015");
+  prm.set_default("shear_cell/tolerance_phi", "0.003");
+  prm.set_default("shear_cell/check_strain", "0.5");
 }
 
-std::vector<calibration::CalibrationPoint> run_calibration_sweep(RunContext&)
+namespace
 {
-  not_built_yet("the shear-cell sweep (use calibrate/points_file to fit measured points)", "issue #4/#5");
+std::vector<double> number_list(const Parameters& prm, const std::string& path, double lo, double hi)
+{
+  std::vector<double> v;
+  std::stringstream ss(prm.get(path));
+  std::string cell;
+  while (std::getline(ss, cell, ','))
+  {
+    const auto b = cell.find_first_not_of(" \t");
+    if (b == std::string::npos)
+      continue;
+    char* end = nullptr;
+    const double x = std::strtod(cell.c_str() + b, &end);
+    if (end == cell.c_str() + b || cell.find_first_not_of(" \t", end - cell.c_str()) != std::string::npos ||
+        !std::isfinite(x) || x < lo || x > hi)
+      throw InputError(path + ": '" + printable(cell) + "' is not a number in [" + std::to_string(lo) +
+                       ", " + std::to_string(hi) + "]; allowed: comma-separated numbers [" +
+                       prm.unit(path) + "]");
+    v.push_back(x);
+  }
+  if (v.empty())
+    throw InputError(path + ": empty; allowed: comma-separated numbers [" + prm.unit(path) + "]");
+  return v;
+}
+
+std::string short_number(double x)
+{
+  std::ostringstream o;
+  o << std::setprecision(4) << x;
+  return o.str();
+}
+
+struct SweepPoint
+{
+  std::string label, key;
+  dem::ShearCellSettings cell;
+  Material material;
+};
+
+/// The points of the sweep, each with a label (its folder) and a key: every setting that
+/// changes its result, so that a resumed sweep never keeps a point run with other settings.
+std::vector<SweepPoint> sweep_points(const Parameters& prm)
+{
+  const Material material = Material::parse(prm);
+  const dem::ShearCellSettings base = dem::ShearCellSettings::parse(prm);
+  std::string common;
+  for (const auto& path : prm.paths())
+    if (path.rfind("material/", 0) == 0 ||
+        (path.rfind("shear_cell/", 0) == 0 && path != "shear_cell/max_wall_time" &&
+         path != "shear_cell/vtk_every_strain"))
+      common += path + "=" + prm.get(path) + ";";
+  std::vector<SweepPoint> points;
+  if (prm.get("sweep/mode") == "targets")
+  {
+    std::stringstream ss(prm.get("sweep/targets"));
+    std::string cell;
+    while (std::getline(ss, cell, ','))
+    {
+      const auto b = cell.find_first_not_of(" \t");
+      if (b == std::string::npos)
+        continue;
+      const auto colon = cell.find(':');
+      const auto bad = [&] {
+        throw InputError("sweep/targets: '" + printable(cell) +
+                         "' is not I_c:I_v; allowed: comma-separated pairs like 0.05:0.001 with "
+                         "I_c in [1e-5, 5] and I_v in [0, 100]");
+      };
+      if (colon == std::string::npos)
+        bad();
+      char* e1 = nullptr;
+      char* e2 = nullptr;
+      const double Ic = std::strtod(cell.c_str() + b, &e1);
+      const double Iv = std::strtod(cell.c_str() + colon + 1, &e2);
+      if (e1 != cell.c_str() + colon || e2 == cell.c_str() + colon + 1 ||
+          cell.find_first_not_of(" \t", e2 - cell.c_str()) != std::string::npos ||
+          !(Ic >= 1e-5 && Ic <= 5) || !(Iv >= 0 && Iv <= 100))
+        bad();
+      SweepPoint p{"Ic_" + short_number(Ic) + "_Iv_" + short_number(Iv), "", base, material};
+      p.cell.control = dem::ShearCellSettings::Control::dimensionless;
+      p.cell.inertial_number = Ic;
+      p.cell.viscous_number = Iv;
+      points.push_back(p);
+    }
+    if (points.empty())
+      throw InputError("sweep/targets: empty; allowed: comma-separated pairs like 0.05:0.001");
+  }
+  else
+  {
+    for (double sigma : number_list(prm, "sweep/grid_sigma", 1, 1e7))
+      for (double U : number_list(prm, "sweep/grid_wall_velocity", 1e-9, 100))
+        for (double eta : number_list(prm, "sweep/grid_eta_f", 0, 1e4))
+        {
+          SweepPoint p{"sigma_" + short_number(sigma) + "_Uw_" + short_number(U) + "_eta_" +
+                           short_number(eta),
+                       "", base, material};
+          p.cell.control = dem::ShearCellSettings::Control::dimensional;
+          p.cell.sigma = sigma;
+          p.cell.wall_velocity = U;
+          p.material.eta_f = eta;
+          points.push_back(p);
+        }
+  }
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    for (std::size_t j = 0; j < i; ++j)
+      if (points[j].label == points[i].label)
+        throw InputError("sweep/" + std::string(prm.get("sweep/mode") == "targets" ? "targets" : "grid_*") +
+                         ": point " + points[i].label + " is listed twice; allowed: distinct points");
+    points[i].key = common + "point=" + points[i].label;
+    points[i].cell.validate();
+    points[i].cell.validate_box(points[i].material,
+                                points[i].cell.control == dem::ShearCellSettings::Control::dimensionless
+                                    ? points[i].cell.viscous_number > 0
+                                    : points[i].material.eta_f > 0);
+  }
+  return points;
+}
+
+/// The result file of a finished point, if it exists and was run with the same key.
+bool read_finished(const std::string& file, const std::string& key, Json& result)
+{
+  std::ifstream in(file);
+  if (!in)
+    return false;
+  try
+  {
+    Json j = Json::parse(in);
+    if (j.value("key", "") != key || !j.contains("result"))
+      return false;
+    result = j["result"];
+    return true;
+  }
+  catch (const std::exception&)
+  {
+    return false;  // a damaged record is run again
+  }
+}
+
+/// MPI only when launched by mpirun (or already initialised): a plain `viscol calibrate` never
+/// touches MPI. Finalises only what it initialised.
+struct SweepMpi
+{
+  bool active = false, owns = false;
+  int rank = 0, size = 1;
+  SweepMpi()
+  {
+    int initialised = 0;
+    MPI_Initialized(&initialised);
+    const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") ||
+                          std::getenv("PMIX_RANK");
+    if (!initialised && launched)
+    {
+      int provided = 0;
+      MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+      owns = true;
+      initialised = 1;
+    }
+    if (initialised)
+    {
+      int finalized = 0;
+      MPI_Finalized(&finalized);
+      active = !finalized;
+    }
+    if (active)
+    {
+      MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+      MPI_Comm_size(MPI_COMM_WORLD, &size);
+    }
+  }
+  ~SweepMpi()
+  {
+    if (owns)
+      MPI_Finalize();
+  }
+  /// Rank 0's string to everyone.
+  std::string broadcast(std::string s) const
+  {
+    if (size == 1)
+      return s;
+    long n = static_cast<long>(s.size());
+    MPI_Bcast(&n, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+    s.resize(n);
+    MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, 0, MPI_COMM_WORLD);
+    return s;
+  }
+  /// Every rank's string, on rank 0 (empty elsewhere).
+  std::vector<std::string> gather(const std::string& s) const
+  {
+    if (size == 1)
+      return {s};
+    int n = static_cast<int>(s.size());
+    std::vector<int> counts(size), displs(size);
+    MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+    std::string all;
+    if (rank == 0)
+    {
+      int total = 0;
+      for (int r = 0; r < size; ++r)
+        displs[r] = total, total += counts[r];
+      all.resize(total);
+    }
+    MPI_Gatherv(s.data(), n, MPI_CHAR, all.data(), counts.data(), displs.data(), MPI_CHAR, 0,
+                MPI_COMM_WORLD);
+    std::vector<std::string> out;
+    if (rank == 0)
+      for (int r = 0; r < size; ++r)
+        out.push_back(all.substr(displs[r], counts[r]));
+    return out;
+  }
+};
+
+double value(const Json& m) { return m.is_number() ? m.get<double>() : calibration::missing; }
+calibration::Measured measured(const Json& j, const char* name)
+{
+  if (!j.contains(name))
+    return {};
+  const Json& m = j[name];
+  return {value(m.value("value", Json())), value(m.value("error", Json()))};
+}
+}  // namespace
+
+void check_calibration_sweep(const Parameters& prm) { sweep_points(prm); }
+
+calibration::CalibrationPoint point_from_shear_cell_json(const Json& r)
+{
+  calibration::CalibrationPoint p;
+  const Json& c = r.at("controls");
+  p.sigma = value(c.value("sigma", Json()));
+  p.U_w = value(c.value("U_w", Json()));
+  p.eta_f = value(c.value("eta_f", Json()));
+  const Json& m = r.at("measured");
+  p.I_c = measured(m, "I_c");
+  p.I_v = measured(m, "I_v");
+  p.mu_eff = measured(m, "mu_eff");
+  p.phi_s = measured(m, "phi_s");
+  p.St = measured(m, "St");
+  p.G = measured(m, "G");
+  p.A = measured(m, "A");
+  p.tau_c = measured(m, "tau_c");
+  p.tau_v = measured(m, "tau_v");
+  p.Z_c = measured(m, "Z_c");
+  p.phi_NR = measured(m, "phi_NR");
+  p.T_g = measured(m, "T_g");
+  p.tau = measured(m, "tau");
+  p.sigma_wall = measured(m, "sigma_wall");
+  p.shear_rate = measured(m, "shear_rate");
+  const Json& run = r.at("run");
+  p.steady = run.value("steady", false) ? 1 : 0;
+  p.strain = value(run.value("total_strain", Json()));
+  p.wall_time = value(run.value("wall_time", Json()));
+  return p;
+}
+
+SweepOutcome run_calibration_sweep(RunContext& ctx)
+{
+  const std::vector<SweepPoint> points = sweep_points(ctx.prm);
+  const bool resume = ctx.prm.get_bool("sweep/resume");
+  SweepMpi mpi;
+  const std::string folder = ctx.out.path("points");
+  std::filesystem::create_directories(folder);
+  const auto result_file = [&](std::size_t i) { return folder + "/" + points[i].label + "/result.json"; };
+
+  // Rank 0 decides what is already done; everyone runs its share of the rest.
+  std::vector<Json> results(points.size());
+  std::vector<bool> kept(points.size(), false);
+  std::string todo_list;
+  if (mpi.rank == 0)
+    for (std::size_t i = 0; i < points.size(); ++i)
+    {
+      if (resume && read_finished(result_file(i), points[i].key, results[i]))
+        kept[i] = true;
+      else
+        todo_list += std::to_string(i) + " ";
+    }
+  todo_list = mpi.broadcast(todo_list);
+  std::vector<std::size_t> todo, mine;
+  {
+    std::stringstream ss(todo_list);
+    for (std::size_t i; ss >> i;)
+      todo.push_back(i);
+  }
+  for (std::size_t k = 0; k < todo.size(); ++k)
+    if (static_cast<int>(k % mpi.size) == mpi.rank)
+      mine.push_back(todo[k]);
+
+  std::mutex io;
+  const auto say = [&](const std::string& line) {
+    std::lock_guard<std::mutex> lock(io);
+    if (mpi.rank == 0 || mpi.size == 1)
+      ctx.out.log(line);
+    std::cout << (mpi.size > 1 ? "[rank " + std::to_string(mpi.rank) + "] " : "") << line << std::endl;
+  };
+  if (mpi.rank == 0)
+  {
+    std::ostringstream o;
+    o << "sweep: " << points.size() << " points (" << points.size() - todo.size()
+      << " kept from an earlier run, " << todo.size() << " to run";
+    if (mpi.size > 1)
+      o << " over " << mpi.size << " ranks";
+    o << ")";
+    say(o.str());
+    for (std::size_t i = 0; i < points.size(); ++i)
+      if (kept[i])
+        say("sweep: " + points[i].label + " kept (" + result_file(i) + ")");
+  }
+
+  long parallel = ctx.prm.get_integer("sweep/parallel_points");
+  if (parallel == 0)
+    parallel = std::max(1, ctx.threads);
+  const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(parallel, mine.size()));
+  const int threads_per_point = std::max(1, ctx.threads / static_cast<int>(workers));
+  std::atomic<std::size_t> next{0}, finished{0};
+  std::vector<std::string> failures;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto work = [&] {
+    omp_set_num_threads(threads_per_point);
+    for (std::size_t k; (k = next++) < mine.size();)
+    {
+      const std::size_t i = mine[k];
+      const SweepPoint& p = points[i];
+      try
+      {
+        RunOutput out(folder + "/" + p.label, ctx.out.command_line());
+        dem::ShearCellHooks hooks;
+        hooks.output = &out;
+        hooks.log = [&out](const std::string& line) { out.log(line); };
+        const dem::ShearCellResult r = dem::run_shear_cell(p.cell, p.material, hooks);
+        Json record{{"key", p.key}, {"label", p.label}, {"revision", git_revision()},
+                    {"created", utc_timestamp()}, {"result", r.to_json()}};
+        out.write("result.json", record.dump(1) + "\n");
+        results[i] = record["result"];
+        std::ostringstream o;
+        o << std::setprecision(4) << "sweep: " << p.label << " done (" << ++finished << "/"
+          << mine.size() << (mpi.size > 1 ? " on this rank" : "") << ", " << r.wall_time
+          << " s): mu_eff " << r.mu_eff.value << " +- " << r.mu_eff.error << ", phi_s "
+          << r.phi_s.value << " +- " << r.phi_s.error << ", I_c " << r.I_c.value << ", I_v "
+          << r.I_v.value << (r.steady ? "" : "  NOT STEADY (" + r.stop_reason + ")");
+        say(o.str());
+      }
+      catch (const std::exception& e)
+      {
+        std::lock_guard<std::mutex> lock(io);
+        failures.push_back(p.label + ": " + e.what());
+      }
+    }
+  };
+  {
+    std::vector<std::thread> pool;
+    for (std::size_t w = 1; w < workers; ++w)
+      pool.emplace_back(work);
+    work();
+    for (auto& t : pool)
+      t.join();
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  // Results of the other ranks to rank 0 (which also files them, so that a resume on rank 0's
+  // disk keeps them even where the ranks do not share a file system).
+  std::string mine_json;
+  for (std::size_t i : mine)
+    if (!results[i].is_null())
+      mine_json += Json{{"index", i}, {"result", results[i]}}.dump() + "\n";
+  for (const auto& f : failures)
+    mine_json += Json{{"failure", f}}.dump() + "\n";
+  const std::vector<std::string> gathered = mpi.gather(mine_json);
+  SweepOutcome outcome;
+  outcome.root = mpi.rank == 0;
+  if (!outcome.root)
+    return outcome;
+  failures.clear();
+  for (const std::string& chunk : gathered)
+  {
+    std::stringstream ss(chunk);
+    for (std::string line; std::getline(ss, line);)
+    {
+      const Json j = Json::parse(line);
+      if (j.contains("failure"))
+      {
+        failures.push_back(j["failure"].get<std::string>());
+        continue;
+      }
+      const std::size_t i = j["index"].get<std::size_t>();
+      results[i] = j["result"];
+      Json dummy;
+      if (!read_finished(result_file(i), points[i].key, dummy))
+      {
+        std::filesystem::create_directories(folder + "/" + points[i].label);
+        write_file_atomically(result_file(i), Json{{"key", points[i].key}, {"label", points[i].label},
+                                                   {"revision", git_revision()},
+                                                   {"created", utc_timestamp()},
+                                                   {"result", results[i]}}.dump(1) + "\n");
+      }
+    }
+  }
+  if (!failures.empty())
+  {
+    std::string all;
+    for (const auto& f : failures)
+      all += (all.empty() ? "" : "; ") + f;
+    throw std::runtime_error("sweep: " + std::to_string(failures.size()) +
+                             " point(s) failed (the finished ones are kept for a rerun): " + all);
+  }
+  Json list = Json::array();
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    outcome.labels.push_back(points[i].label);
+    outcome.points.push_back(point_from_shear_cell_json(results[i]));
+    const Json& run = results[i]["run"];
+    list.push_back(Json{{"label", points[i].label},
+                        {"status", kept[i] ? "kept" : "run"},
+                        {"steady", run.value("steady", false)},
+                        {"converged", run.value("converged", false)},
+                        {"stop_reason", run.value("stop_reason", "")},
+                        {"total_strain", run.value("total_strain", 0.0)},
+                        {"steps", run.value("steps", 0L)},
+                        {"wall_time_s", run.value("wall_time", 0.0)},
+                        {"folder", folder + "/" + points[i].label}});
+  }
+  outcome.summary = Json{{"points", list},
+                         {"n_points", points.size()},
+                         {"n_kept", points.size() - todo.size()},
+                         {"n_run", todo.size()},
+                         {"ranks", mpi.size},
+                         {"parallel_points", workers},
+                         {"threads_per_point", threads_per_point},
+                         {"wall_time_s", wall}};
+  return outcome;
 }
 }  // namespace viscol::app

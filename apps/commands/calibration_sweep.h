@@ -1,12 +1,38 @@
 #pragma once
-// The sweep of shear cells behind viscol calibrate: a list of (I_c, I_v) targets run one shear
-// cell each (threads on one machine), finished points kept so an interrupted sweep resumes.
+// The sweep of shear cells behind `viscol calibrate`: a list of (I_c, I_v) targets at one normal
+// stress, or a grid over (sigma, U_w, eta_f), one shear cell each (dem/scenes/shear_cell.h).
+// Points run in parallel: `sweep/parallel_points` threads on one machine, and, under
+// `mpirun -np N`, round robin over the ranks. Each finished point leaves
+// OUTPUT/points/<label>/result.json (the cell's full result and the key of its settings), so
+// an interrupted sweep run again into the same folder keeps every finished point with the same
+// settings and runs only the others. See docs/calibration.md, "The sweep".
 
 #include "apps/command.h"
 #include "coupling/calibration/points.h"
 
+#include <string>
+#include <vector>
+
 namespace viscol::app
 {
+/// Declares `sweep/*` and the shear-cell section `shear_cell/*` with calibrate's defaults
+/// (small, soft cells: see docs/calibration.md for what they cost and buy).
 void declare_calibration_sweep(Parameters& prm);
-std::vector<calibration::CalibrationPoint> run_calibration_sweep(RunContext& ctx);
+
+/// Parses the target list or grid without running anything (InputError when malformed).
+void check_calibration_sweep(const Parameters& prm);
+
+struct SweepOutcome
+{
+  bool root = true;  // false on MPI ranks other than 0: they write nothing and return
+  std::vector<std::string> labels;                      // sweep order
+  std::vector<calibration::CalibrationPoint> points;    // sweep order (rank 0)
+  nlohmann::ordered_json summary;                       // per point: label, status, wall time
+};
+
+/// Runs (or resumes) the sweep. Throws InputError for a malformed target list or grid.
+SweepOutcome run_calibration_sweep(RunContext& ctx);
+
+/// The CalibrationPoint of one shear-cell result (the JSON of ShearCellResult::to_json()).
+calibration::CalibrationPoint point_from_shear_cell_json(const nlohmann::ordered_json& result);
 }  // namespace viscol::app

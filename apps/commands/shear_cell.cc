@@ -20,6 +20,13 @@ Command shear_cell_command()
   c.declare = [](Parameters& prm) {
     Material::declare(prm);
     dem::ShearCellSettings::declare(prm);
+    prm.add_check([](const Parameters& p) {
+      const auto cs = dem::ShearCellSettings::parse(p);
+      const auto m = Material::parse(p);
+      cs.validate_box(m, cs.control == dem::ShearCellSettings::Control::dimensionless
+                             ? cs.viscous_number > 0
+                             : m.eta_f > 0);
+    });
   };
   c.run = [](RunContext& ctx) {
     const Material material = Material::parse(ctx.prm);

@@ -27,7 +27,7 @@ struct MeasuredColumn
 const std::array<ControlColumn, 3> controls = {{{"sigma", "Pa", &CalibrationPoint::sigma},
                                                 {"U_w", "m/s", &CalibrationPoint::U_w},
                                                 {"eta_f", "Pa s", &CalibrationPoint::eta_f}}};
-const std::array<MeasuredColumn, 12> measured = {{{"I_c", "1", &CalibrationPoint::I_c},
+const std::array<MeasuredColumn, 15> measured = {{{"I_c", "1", &CalibrationPoint::I_c},
                                                   {"I_v", "1", &CalibrationPoint::I_v},
                                                   {"mu_eff", "1", &CalibrationPoint::mu_eff},
                                                   {"phi_s", "1", &CalibrationPoint::phi_s},
@@ -38,8 +38,13 @@ const std::array<MeasuredColumn, 12> measured = {{{"I_c", "1", &CalibrationPoint
                                                   {"tau_v", "Pa", &CalibrationPoint::tau_v},
                                                   {"Z_c", "1", &CalibrationPoint::Z_c},
                                                   {"phi_NR", "1", &CalibrationPoint::phi_NR},
-                                                  {"T_g", "Pa", &CalibrationPoint::T_g}}};
-const ControlColumn wall_time{"wall_time", "s", &CalibrationPoint::wall_time};
+                                                  {"T_g", "Pa", &CalibrationPoint::T_g},
+                                                  {"tau", "Pa", &CalibrationPoint::tau},
+                                                  {"sigma_wall", "Pa", &CalibrationPoint::sigma_wall},
+                                                  {"shear_rate", "1/s", &CalibrationPoint::shear_rate}}};
+const std::array<ControlColumn, 3> run_columns = {{{"steady", "1", &CalibrationPoint::steady},
+                                                   {"strain", "1", &CalibrationPoint::strain},
+                                                   {"wall_time", "s", &CalibrationPoint::wall_time}}};
 
 std::string format(double v)
 {
@@ -88,7 +93,9 @@ std::string csv_header()
     h += std::string(c.name) + "[" + c.unit + "],";
   for (const MeasuredColumn& m : measured)
     h += std::string(m.name) + "[" + m.unit + "]," + m.name + "_se[" + m.unit + "],";
-  h += std::string(wall_time.name) + "[" + wall_time.unit + "]";
+  for (const ControlColumn& c : run_columns)
+    h += std::string(c.name) + "[" + c.unit + "],";
+  h.pop_back();
   return h;
 }
 
@@ -101,9 +108,33 @@ std::string to_csv(const std::vector<CalibrationPoint>& points)
       out += format(p.*(c.member)) + ",";
     for (const MeasuredColumn& m : measured)
       out += format((p.*(m.member)).value) + "," + format((p.*(m.member)).se) + ",";
-    out += format(p.wall_time) + "\n";
+    for (const ControlColumn& c : run_columns)
+      out += format(p.*(c.member)) + ",";
+    out.back() = '\n';
   }
   return out;
+}
+
+std::vector<PointColumn> to_columns(const std::vector<CalibrationPoint>& points)
+{
+  std::vector<PointColumn> cols;
+  const auto add = [&](const char* name, const char* unit, auto get) {
+    PointColumn c{name, unit, {}};
+    for (const CalibrationPoint& p : points)
+      c.values.push_back(get(p));
+    cols.push_back(std::move(c));
+  };
+  for (const ControlColumn& c : controls)
+    add(c.name, c.unit, [&](const CalibrationPoint& p) { return p.*(c.member); });
+  for (const MeasuredColumn& m : measured)
+  {
+    add(m.name, m.unit, [&](const CalibrationPoint& p) { return (p.*(m.member)).value; });
+    add((std::string(m.name) + "_se").c_str(), m.unit,
+        [&](const CalibrationPoint& p) { return (p.*(m.member)).se; });
+  }
+  for (const ControlColumn& c : run_columns)
+    add(c.name, c.unit, [&](const CalibrationPoint& p) { return p.*(c.member); });
+  return cols;
 }
 
 void write_csv(const std::string& path, const std::vector<CalibrationPoint>& points)
@@ -157,8 +188,9 @@ std::vector<CalibrationPoint> from_csv(const std::string& text, const std::strin
         for (const ControlColumn& c : controls)
           if (key == c.name)
             target.control = c.member, expected = c.unit;
-        if (key == wall_time.name)
-          target.control = wall_time.member, expected = wall_time.unit;
+        for (const ControlColumn& c : run_columns)
+          if (key == c.name)
+            target.control = c.member, expected = c.unit;
         for (const MeasuredColumn& m : measured)
           if (key == m.name || key == std::string(m.name) + "_se")
             target.meas = m.member, target.is_se = key != m.name, expected = m.unit;

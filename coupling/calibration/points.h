@@ -37,8 +37,22 @@ struct CalibrationPoint
   Measured tau_c, tau_v;      // contact and lubrication parts of the wall shear stress [Pa]
   Measured Z_c, phi_NR;       // coordination number, non-rattler solid fraction
   Measured T_g;               // granular temperature rho_p <(u - <u>)^2> [Pa]
+  Measured tau, sigma_wall;   // wall shear and normal stress [Pa]
+  Measured shear_rate;        // bulk shear rate from the velocity-profile fit [1/s]
+  // run
+  double steady = missing;    // 1: steady state detected, 0: not (the point is then not fitted)
+  double strain = missing;    // total strain U_w t / h of the run
   double wall_time = missing; // wall-clock time of the run [s]
 };
+
+/// The table as named columns with units, in CSV order (value column, then "_se" column for
+/// measured quantities): what the HDF5 table and the CSV both hold.
+struct PointColumn
+{
+  std::string name, unit;
+  std::vector<double> values;
+};
+std::vector<PointColumn> to_columns(const std::vector<CalibrationPoint>& points);
 
 /// The CSV header: one column per control, value and standard error, as "name[unit]"
 /// (e.g. "sigma[Pa]", "I_c[1]", "I_c_se[1]"), dimensionless columns with unit "1".

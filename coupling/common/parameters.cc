@@ -66,6 +66,19 @@ std::unique_ptr<dealii::Patterns::PatternBase> to_dealii(const Pattern& p)
   return std::make_unique<Anything>();
 }
 
+
+// strtod-based strict number check: the whole string must be one finite number.
+bool parse_real(const std::string& s, double& v)
+{
+  const std::string t = trim(s);
+  if (t.empty())
+    return false;
+  char* end = nullptr;
+  v = std::strtod(t.c_str(), &end);
+  return end == t.c_str() + t.size() && std::isfinite(v);
+}
+}  // namespace
+
 // User text as it may appear in a one-line message: control characters escaped, long text cut.
 std::string printable(const std::string& s)
 {
@@ -83,18 +96,6 @@ std::string printable(const std::string& s)
   }
   return s.size() > 80 ? out + "..." : out;
 }
-
-// strtod-based strict number check: the whole string must be one finite number.
-bool parse_real(const std::string& s, double& v)
-{
-  const std::string t = trim(s);
-  if (t.empty())
-    return false;
-  char* end = nullptr;
-  v = std::strtod(t.c_str(), &end);
-  return end == t.c_str() + t.size() && std::isfinite(v);
-}
-}  // namespace
 
 Pattern Pattern::real(double lower, double upper)
 {
@@ -239,6 +240,17 @@ void Parameters::declare(const std::string& path, const std::string& default_val
   });
   impl->order.push_back(path);
   impl->entries[path] = Impl::Entry{default_value, pattern, unit, doc};
+}
+
+void Parameters::set_default(const std::string& path, const std::string& default_value)
+{
+  if (!impl->entries.count(path))
+    throw std::logic_error("set_default of an undeclared parameter: " + path);
+  auto& e = impl->entries[path];
+  if (!to_dealii(e.pattern)->match(default_value))
+    throw std::logic_error("new default of " + path + " does not match its pattern");
+  set(path, default_value, "");
+  e.default_value = default_value;
 }
 
 void Parameters::add_check(std::function<void(const Parameters&)> check)

@@ -38,6 +38,9 @@ struct Pattern
   static Pattern text();
 };
 
+/// User text as it may appear in a one-line message: control characters escaped, long text cut.
+std::string printable(const std::string& s);
+
 class Parameters
 {
 public:
@@ -49,6 +52,10 @@ public:
   /// Declares `path` once. Declaring a path twice is a programming error (std::logic_error).
   void declare(const std::string& path, const std::string& default_value, const Pattern& pattern,
                const std::string& unit, const std::string& doc);
+  /// A command that embeds another command's section with other defaults (calibrate's small
+  /// shear cells) changes the declared default here, before any input is read; the value must
+  /// match the declared pattern (std::logic_error otherwise). The entry stays declared once.
+  void set_default(const std::string& path, const std::string& default_value);
   /// A cross-field check, run by check(); it throws InputError("section/key: why").
   void add_check(std::function<void(const Parameters&)> check);
 

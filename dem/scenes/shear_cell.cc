@@ -179,6 +179,7 @@ SimulationSettings make_cell_settings(const ShearCellSettings& cs, const Materia
     s.lubrication.eta_f = eta_f;
     s.lubrication.gap_min = cs.gap_min * m.d_mean();
     s.lubrication.gap_max = cs.gap_max * m.d_mean();
+    s.lubrication.use_G_f = cs.use_G_f;
   }
   if (cs.drag && eta_f > 0)
   {

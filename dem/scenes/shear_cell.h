@@ -40,6 +40,7 @@ struct ShearCellSettings
   double stiffness_number = 1e4;   // -, kappa = (E/sigma)^(2/3); E = min(material E, sigma kappa^1.5)
   double min_stiffness_number = 1e4;  // -, lower bound accepted for kappa
   bool drag = false;               // Stokes drag against the linear fluid profile (paper 4.2)
+  bool use_G_f = true;             // gap-dependent lubrication factor G_f; false: G_f = 1
   double gap_min = 0.1, gap_max = 1.0;  // mean diameters, lubrication cut-offs (paper defaults)
   double strain_budget = 40;       // -, largest total strain U_w t / h
   double min_steady_strain = 3;    // -, shortest steady window
@@ -56,6 +57,10 @@ struct ShearCellSettings
   double vtk_every_strain = 0;     // -, strain between VTK frames (0: none)
 
   void validate() const;  // throws InputError("shear_cell/key: why")
+  /// The periodic box must hold 3 pair cut-offs (contact + lubrication range + skin) once
+  /// lateral_size is rounded to the wall lattice (1.01 d_max): throws InputError naming
+  /// shear_cell/lateral_size and the smallest value that works.
+  void validate_box(const Material& material, bool lubricated) const;
   static void declare(Parameters& prm, const std::string& section = "shear_cell");
   static ShearCellSettings parse(const Parameters& prm, const std::string& section = "shear_cell");
 };

@@ -2,6 +2,7 @@
 
 #include "dem/scenes/shear_cell.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -22,6 +23,26 @@ void ShearCellSettings::validate() const
                      "(sample_strain <= min_steady_strain / 20)");
   if (control == Control::dimensional && !(wall_velocity > 0))
     throw InputError("shear_cell/wall_velocity: must be > 0");
+}
+
+void ShearCellSettings::validate_box(const Material& m, bool lubricated) const
+{
+  // Same rounding as the cell builder (shear_cell.cc: wall lattice spacing 1.01 d_max) and the
+  // pair cut-off of the core (d_max + lubrication range + skin of 0.1 d_min).
+  const double spacing = 1.01 * m.d_max;
+  const auto box = [&](double lateral) {
+    return std::max(3.0, std::round(lateral * m.d_mean() / spacing)) * spacing;
+  };
+  const double cutoff = m.d_max + (lubricated ? gap_max * m.d_mean() : 0.0) + 0.1 * m.d_min;
+  if (box(lateral_size) >= 3 * cutoff * 1.001)
+    return;
+  double need = lateral_size;
+  while (box(need) < 3 * cutoff * 1.001)
+    need += 0.5;
+  throw InputError("shear_cell/lateral_size: " + std::to_string(lateral_size) +
+                   " mean diameters makes a periodic box below 3 pair cut-offs" +
+                   (lubricated ? " (lubrication range gap_max included)" : "") +
+                   "; allowed: >= " + std::to_string(need));
 }
 
 void ShearCellSettings::declare(Parameters& prm, const std::string& s)
@@ -48,6 +69,8 @@ void ShearCellSettings::declare(Parameters& prm, const std::string& s)
               "Smallest kappa accepted (guards against too soft grains)");
   prm.declare(s + "/drag", "false", Pattern::boolean(), "-",
               "Stokes drag 3 pi d eta_f (u_f - v) against the linear fluid profile (paper 4.2)");
+  prm.declare(s + "/use_G_f", "true", Pattern::boolean(), "-",
+              "Gap-dependent lubrication factor G_f (paper Eq. 2.2); false: G_f = 1 (Fig. 13 study)");
   prm.declare(s + "/gap_min", "0.1", Pattern::real(1e-4, 1), "mean diameters",
               "Lubrication gap cut-off (roughness)");
   prm.declare(s + "/gap_max", "1", Pattern::real(1e-3, 5), "mean diameters",
@@ -95,6 +118,7 @@ ShearCellSettings ShearCellSettings::parse(const Parameters& prm, const std::str
   c.stiffness_number = prm.get_double(s + "/stiffness_number");
   c.min_stiffness_number = prm.get_double(s + "/min_stiffness_number");
   c.drag = prm.get_bool(s + "/drag");
+  c.use_G_f = prm.get_bool(s + "/use_G_f");
   c.gap_min = prm.get_double(s + "/gap_min");
   c.gap_max = prm.get_double(s + "/gap_max");
   c.strain_budget = prm.get_double(s + "/strain_budget");

@@ -121,3 +121,17 @@ TEST(Parameters, CrossFieldChecks)
   p.set("cell/n", "5");
   EXPECT_THROW(p.check(), InputError);
 }
+
+TEST(Parameters, SetDefaultChangesTheDefaultThatPrintShows)
+{
+  auto p = make();
+  p.set_default("cell/n", "300");
+  EXPECT_EQ(p.get_integer("cell/n"), 300);
+  std::ostringstream out;
+  p.print(out);
+  EXPECT_NE(out.str().find("default: 300"), std::string::npos);
+  p.set("cell/n", "12");
+  EXPECT_EQ(p.get_integer("cell/n"), 12);
+  EXPECT_THROW(p.set_default("cell/n", "0"), std::logic_error);       // outside the pattern
+  EXPECT_THROW(p.set_default("cell/none", "1"), std::logic_error);    // not declared
+}

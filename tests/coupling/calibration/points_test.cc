@@ -8,6 +8,9 @@
 #include <fstream>
 
 #include "coupling/calibration/plots.h"
+#include "coupling/calibration/points_hdf5.h"
+
+#include <sstream>
 #include "coupling/common/parameters.h"
 #include "synthetic.h"
 
@@ -218,4 +221,37 @@ TEST(CalibrationPoints, FitAllOnAnEmptyTableReportsEveryLawAsNotIdentifiable)
   EXPECT_EQ(rep.json["data_range"]["n_points"], 0);
   EXPECT_TRUE(rep.json["curves"].empty());
   EXPECT_NO_THROW(rep.json.dump());
+}
+
+TEST(CalibrationPoints, Hdf5TableHoldsTheCsvNumbersWithUnits)
+{
+  std::vector<CalibrationPoint> pts = synthetic_points(0.01, 5);
+  pts[1].T_g = {};
+  pts[2].steady = 0;
+  pts[2].strain = 7.5;
+  const auto dir = scratch("hdf5");
+  const std::string file = (dir / "points.h5").string();
+  write_points_hdf5(file, pts, "test table");
+  const auto back = read_points_hdf5(file);
+  ASSERT_EQ(back.size(), pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i)
+  {
+    EXPECT_TRUE(same(back[i].mu_eff.value, pts[i].mu_eff.value));
+    EXPECT_TRUE(same(back[i].phi_s.se, pts[i].phi_s.se));
+    EXPECT_TRUE(same(back[i].T_g.value, pts[i].T_g.value));
+    EXPECT_TRUE(same(back[i].sigma, pts[i].sigma));
+  }
+  EXPECT_EQ(back[2].steady, 0);
+  EXPECT_EQ(back[2].strain, 7.5);
+  // Units as attributes, readable by any HDF5 tool.
+  const std::string dump = dir.string() + "/dump.txt";
+  if (std::system(("h5dump -A -d /points/sigma " + file + " > " + dump + " 2>/dev/null").c_str()) == 0)
+  {
+    std::ifstream in(dump);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    EXPECT_NE(ss.str().find("\"Pa\""), std::string::npos);
+  }
+  EXPECT_THROW(read_points_hdf5((dir / "missing.h5").string()), std::runtime_error);
+  std::filesystem::remove_all(dir);
 }
