@@ -11,10 +11,36 @@
 #include "coupling/common/material.h"
 #include "coupling/common/summary.h"
 
+#include <algorithm>
 #include <iostream>
+#include <sstream>
 
 namespace viscol::app
 {
+namespace
+{
+std::vector<std::string> held_parameters(const Parameters& prm)
+{
+  static const std::vector<std::string> names = {"mu_1c", "mu_2c", "I_c0",   "mu_3v",
+                                                 "I_v0",  "phi_m", "beta_c", "beta_v"};
+  std::vector<std::string> held;
+  std::stringstream ss(prm.get("calibrate/hold"));
+  for (std::string cell; std::getline(ss, cell, ',');)
+  {
+    const auto b = cell.find_first_not_of(" \t");
+    if (b == std::string::npos)
+      continue;
+    const std::string name = cell.substr(b, cell.find_last_not_of(" \t") - b + 1);
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      throw InputError("calibrate/hold: '" + printable(name) +
+                       "' is not a parameter; allowed: mu_1c, mu_2c, I_c0, mu_3v, I_v0, phi_m, "
+                       "beta_c, beta_v");
+    held.push_back(name);
+  }
+  return held;
+}
+}  // namespace
+
 Command calibrate_command()
 {
   Command c;
@@ -30,6 +56,10 @@ Command calibrate_command()
                 "file's points plus the sweep's");
     prm.declare("calibrate/law", "eq3_1a", Pattern::choice({"eq3_1a", "eq3_1b"}), "",
                 "mu_eff law written to rheology.json (phi_s is always Eq. 3.2)");
+    prm.declare("calibrate/hold", "", Pattern::text(), "",
+                "Comma-separated parameters held at the paper's values in every fit (e.g. "
+                "mu_3v, I_v0, beta_v for a dry-only sweep); names: mu_1c mu_2c I_c0 mu_3v I_v0 "
+                "phi_m beta_c beta_v");
     prm.declare("calibrate/plots", "true", Pattern::boolean(), "",
                 "Write the paper's figures for the swept material (PNG, needs matplotlib)");
     Material::declare(prm);
@@ -41,6 +71,7 @@ Command calibrate_command()
                          " needs it; allowed: the path of a points CSV");
       if (source == "sweep" || source == "both" || p.get("calibrate/points_file").empty())
         check_calibration_sweep(p);
+      held_parameters(p);
     });
   };
   c.run = [](RunContext& ctx) {
@@ -87,15 +118,22 @@ Command calibrate_command()
     ctx.out.write("points.csv", to_csv(points));
 
     FitAllOptions options;
+    options.held = held_parameters(ctx.prm);
     options.chosen_mu = ctx.prm.get("calibrate/law") == "eq3_1b" ? LawId::eq3_1b_mu : LawId::eq3_1a_mu;
     const FitReport report = fit_all(fitted, options);
     ctx.out.write("fit_report.json", report.json.dump(2) + "\n");
+    std::string held_text;
+    for (const auto& h : options.held)
+      held_text += (held_text.empty() ? "" : ", ") + h;
+    if (!held_text.empty())
+      source += "; " + held_text + " held at the paper's values";
     const auto rheology = rheology_json_from_report(report, source + " (viscol " + git_revision() + ")");
     ctx.out.write("rheology.json", rheology.dump(2) + "\n");
 
     Json results;
     results["n_points"] = points.size();
     results["n_fitted"] = fitted.size();
+    results["held_parameters"] = options.held;
     results["points_table"] = {{"csv", ctx.out.path("points.csv")}, {"hdf5", ctx.out.path("points.h5")}};
     if (!sweep_summary.is_null())
       results["sweep"] = sweep_summary;

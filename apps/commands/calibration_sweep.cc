@@ -28,7 +28,8 @@ void declare_calibration_sweep(Parameters& prm)
               "targets: one shear cell per I_c:I_v pair of sweep/targets at shear_cell/sigma; "
               "grid: one per (sigma, U_w, eta_f) of the sweep/grid_* lists");
   prm.declare("sweep/targets",
-              "0.02:0, 0.06:0, 0.2:0, 0.02:0.002, 0.06:0.006, 0.02:0.02, 0.06:0.06", Pattern::text(),
+              "0.02:0, 0.06:0, 0.2:0, 0.5:0, 0.06:0.01, 0.2:0.03, 0.5:0.08, 0.2:0.1, 0.5:0.3",
+              Pattern::text(),
               "-",
               "Comma-separated I_c:I_v targets (dry, visco-collisional and viscous regimes of the "
               "collapse; BRIEF section 5)");
@@ -47,8 +48,8 @@ void declare_calibration_sweep(Parameters& prm)
               "Keep finished points found in OUTPUT/points/ that have the same settings");
   // The cells of a calibration: small and soft, so that the default sweep fits in minutes.
   dem::ShearCellSettings::declare(prm);
-  prm.set_default("shear_cell/n_particles", "300");
-  prm.set_default("shear_cell/lateral_size", "6");
+  prm.set_default("shear_cell/n_particles", "800");
+  prm.set_default("shear_cell/lateral_size", "9");
   prm.set_default("shear_cell/stiffness_number", "1e3");
   prm.set_default("shear_cell/min_stiffness_number", "1e3");
   prm.set_default("shear_cell/strain_budget", "12");

@@ -5,6 +5,7 @@
 #include "apps/command.h"
 #include "coupling/common/summary.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -32,7 +33,10 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
       // default: a 12 mm column, DEM capped at 0.5 s. full: the 40 mm column of `column`.
       // Every collapse stage of one size uses the same column, so compare compares like with like.
       {"quick",
-       {{"collapse-mu-i-2d",
+       {{"calibrate",  // five tiny dry cells; the viscous parameters stay the paper's
+         {"sweep/targets=0.04:0, 0.08:0, 0.15:0, 0.3:0, 0.5:0", "calibrate/hold=mu_3v, I_v0, beta_v",
+          "shear_cell/n_particles=300", "shear_cell/lateral_size=6", "shear_cell/max_wall_time=30"}},
+        {"collapse-mu-i-2d",
          {"column/length=0.006", "column/height=0.006", "column/channel_length=0.03",
           "mu_i_2d/cells_per_height=6", "mu_i_2d/adaptive_levels=0", "mu_i_2d/end_time=0.2",
           "mu_i_2d/vtu_interval=0"}},
@@ -45,7 +49,8 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
           "dem_collapse/max_time=0.03", "dem_collapse/max_deposition_time=0.3",
           "dem_collapse/vtk_every=0"}}}},
       {"default",
-       {{"collapse-mu-i-2d",
+       {{"calibrate", {}},  // calibrate's own default sweep (docs/calibration.md)
+        {"collapse-mu-i-2d",
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
           "mu_i_2d/cells_per_height=8", "mu_i_2d/adaptive_levels=1", "mu_i_2d/end_time=0.5"}},
         {"collapse-depth-averaged",
@@ -54,7 +59,12 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
           "dem_collapse/youngs_modulus=2e6", "dem_collapse/max_time=0.5"}}}},
       {"full",
-       {{"collapse-mu-i-2d",
+       {{"calibrate",
+         {"shear_cell/n_particles=2500", "shear_cell/lateral_size=10",
+          "shear_cell/stiffness_number=1e4", "shear_cell/min_stiffness_number=1e4",
+          "shear_cell/strain_budget=40", "shear_cell/tolerance_mu=0.01",
+          "shear_cell/tolerance_phi=0.002"}},
+        {"collapse-mu-i-2d",
          {"mu_i_2d/cells_per_height=16", "mu_i_2d/adaptive_levels=2", "mu_i_2d/end_time=1.5"}},
         {"collapse-depth-averaged", {"depth_averaged/n_cells=800"}}}},
   };
@@ -69,6 +79,142 @@ std::string read_text(const std::string& path)
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+std::string size_note(const std::string& size)
+{
+  if (size == "quick")
+    return "a smoke run of every stage, not a measurement: five 300-grain dry shear cells (the "
+           "viscous parameters mu_3v, I_v0, beta_v stay the paper's), a 6 mm column, the DEM "
+           "collapse stopped after 0.03 s.";
+  if (size == "default")
+    return "calibrate's default sweep (small soft cells: kappa 1e3, a few hundred grains; "
+           "mu_eff to about +-0.015, phi_s to +-0.003 per point, cell-size effects of the order "
+           "of 0.02 in mu, docs/shear_cell.md), a 12 mm column in every collapse model.";
+  return "2500-grain cells at kappa 1e4 and the 40 mm column of the `column` section.";
+}
+
+Json read_json_file(const std::string& path)
+{
+  std::ifstream in(path);
+  if (!in)
+    return Json();
+  try
+  {
+    return Json::parse(in);
+  }
+  catch (const std::exception&)
+  {
+    return Json();
+  }
+}
+
+std::string number_text(const Json& v, int precision = 3)
+{
+  if (!v.is_number())
+    return "-";
+  std::ostringstream o;
+  o << std::setprecision(precision) << v.get<double>();
+  return o.str();
+}
+
+/// The sweep's points and the fitted law against the paper's values.
+std::string calibration_section(const std::string& dir, const std::string& rheology)
+{
+  const Json summary = read_json_file(dir + "/summary.json");
+  if (summary.is_null())
+    return "\n## Calibration\n\nThe calibration did not finish (see `calibrate/log.txt`).\n";
+  std::ostringstream md;
+  const Json& r = summary["results"];
+  md << "\n## Calibration\n\n";
+  if (r.contains("sweep"))
+  {
+    const auto csv = read_text(dir + "/points.csv");
+    md << r["sweep"]["n_points"].get<long>() << " shear cells (" << r["sweep"]["n_run"].get<long>()
+       << " run, " << r["sweep"]["n_kept"].get<long>() << " kept from an earlier run) in "
+       << number_text(r["sweep"]["wall_time_s"], 4) << " s; " << r["n_fitted"].get<long>()
+       << " fitted. Table: `calibrate/points.csv`, `calibrate/points.h5`.\n\n"
+       << "| point | steady | strain | wall [s] |\n|---|---|---|---|\n";
+    for (const auto& p : r["sweep"]["points"])
+      md << "| " << p["label"].get<std::string>() << " | "
+         << (p["steady"].get<bool>() ? "yes" : "**no**") << " | " << number_text(p["total_strain"])
+         << " | " << number_text(p["wall_time_s"]) << " |\n";
+  }
+  if (!rheology.empty() && r.contains("rheology"))
+  {
+    const Json& law = r["rheology"];
+    md << "\nFitted `" << law["law"].get<std::string>() << "` (paper's values for its material in "
+       << "brackets; held parameters: "
+       << (r["held_parameters"].empty() ? std::string("none") : r["held_parameters"].dump()) << "):\n\n"
+       << "| parameter | fitted | +- | paper |\n|---|---|---|---|\n";
+    static const std::map<std::string, double> paper = {
+        {"mu_1c", 0.265}, {"mu_2c", 0.625}, {"I_c0", 0.35},   {"mu_3v", 1.1},
+        {"I_v0", 0.05},   {"phi_m", 0.605}, {"beta_c", 0.25}, {"beta_v", 0.78}};
+    for (const auto& [name, value] : law["parameters"].items())
+      md << "| " << name << " | " << number_text(value, 4) << " | "
+         << number_text(law.contains("errors") ? law["errors"].value(name, Json()) : Json(), 2)
+         << " | " << (paper.count(name) ? number_text(paper.at(name)) : "-") << " |\n";
+    if (law.contains("validity"))
+      md << "\nCalibrated range: I_c in [" << number_text(law["validity"]["Ic_min"]) << ", "
+         << number_text(law["validity"]["Ic_max"]) << "], I_v in ["
+         << number_text(law["validity"]["Iv_min"]) << ", " << number_text(law["validity"]["Iv_max"])
+         << "]. The paper's material differs (mu_p 0.1, d 2-3 mm): its values are a scale, not a "
+            "target.\n";
+  }
+  for (const char* png : {"fig04_dry_and_viscous.png", "fig06_mu.png", "fig07_phi.png", "fig09_mu_vs_phi.png"})
+    if (std::filesystem::exists(dir + "/" + png))
+      md << "\n![" << png << "](calibrate/" << png << ")\n";
+  return md.str();
+}
+
+/// The agreement targets on the demo column, each met or missed, plainly.
+std::string agreement_section(const std::string& compare_json)
+{
+  const Json c = read_json_file(compare_json);
+  if (c.is_null() || !c.contains("runs"))
+    return "";
+  std::ostringstream md;
+  md << "\n## Agreement targets\n\n| check | value | target | result |\n|---|---|---|---|\n";
+  const auto row = [&](const std::string& what, double value, double limit, const std::string& unit,
+                       bool relative) {
+    std::ostringstream v, t;
+    v << std::setprecision(3) << (relative ? 100 * value : value) << (relative ? " %" : unit);
+    t << "|.| <= " << (relative ? 100 * limit : limit) << (relative ? " %" : unit);
+    const bool ok = std::isfinite(value) && std::abs(value) <= limit;
+    md << "| " << what << " | " << v.str() << " | " << t.str() << " | "
+       << (ok ? "met" : "**missed**") << " |\n";
+  };
+  const auto num = [](const Json& j, const char* k) {
+    return j.contains(k) && j[k].is_number() ? j[k].get<double>() : std::nan("");
+  };
+  bool have_dem = false;
+  for (const auto& run : c["runs"])
+  {
+    const std::string model = run.value("model", "");
+    if (model == "dem")
+    {
+      have_dem = true;
+      if (run.contains("repose_angle_vs_experiment_deg"))
+        row("DEM repose angle - experiment (24.1 deg)", num(run, "repose_angle_vs_experiment_deg"), 2,
+            " deg", false);
+    }
+  }
+  if (!have_dem)
+    return md.str() + "\nNo DEM run: the continuum-vs-DEM targets cannot be checked.\n";
+  for (const auto& run : c["runs"])
+  {
+    const std::string model = run.value("model", "");
+    if (model == "mu-i-2d")
+    {
+      row("2-D mu(I) runout vs DEM", num(run, "runout_difference"), 0.10, "", true);
+      row("2-D mu(I) repose angle vs DEM", num(run, "repose_angle_difference_deg"), 2, " deg", false);
+    }
+    if (model == "depth-averaged")
+      row("depth-averaged runout vs DEM", num(run, "runout_difference"), 0.20, "", true);
+  }
+  md << "\nA missed target is a finding, not a failure of the run: the model, the calibration range "
+        "and the resolution that explain it are discussed in docs/ (collapse pages).\n";
+  return md.str();
 }
 }  // namespace
 
@@ -141,8 +287,10 @@ Command demo_command()
       md << "| " << s["stage"].get<std::string>() << " | " << s["status"].get<std::string>()
          << " | " << std::fixed << std::setprecision(1) << s["wall_time"].get<double>() << " | "
          << s["message"].get<std::string>() << " |\n";
+    md << "\nSizes (`" << size << "`): " << size_note(size) << "\n";
+    md << calibration_section(root + "/calibrate", rheology);
     md << "\nRheology used by the continuum collapses: "
-       << (rheology.empty() ? "the paper's Eq. 3.1a/3.2 fit (no calibration in this run)"
+       << (rheology.empty() ? "the paper's Eq. 3.1a/3.2 fit (the calibration did not finish)"
                             : "`" + rheology + "`")
        << ".\n";
     if (!compare_md.empty())
@@ -151,6 +299,7 @@ Command demo_command()
       for (const char* png : {"deposit_profiles.png", "front.png", "cost_vs_error.png"})
         if (std::filesystem::exists(root + "/compare/" + png))
           md << "\n![" << png << "](compare/" << png << ")\n";
+      md << agreement_section(root + "/compare/compare.json");
     }
     else
       md << "\nNo collapse finished, so there is nothing to compare yet.\n";

@@ -246,6 +246,10 @@ FitReport fit_all(const std::vector<CalibrationPoint>& points, const FitAllOptio
     std::string phi_m_from;
     const LawInfo& info = law_info(id);
     for (std::size_t k = 0; k < info.n_parameters; ++k)
+      for (const std::string& h : o.held)
+        if (h == info.parameters[k].name)
+          fo.fixed[k] = true;  // fo.initial holds the paper's value
+    for (std::size_t k = 0; k < info.n_parameters; ++k)
       if (std::string(info.parameters[k].name) == "phi_m" && fo.fixed[k])
       {
         const LawId src = id == LawId::boyer_mu ? LawId::boyer_phi : LawId::eq3_2_phi;

@@ -79,6 +79,9 @@ struct FitAllOptions
   bool free_phi_m_eq3_5 = false;
   LawId chosen_mu = LawId::eq3_1a_mu; // eq3_1a_mu or eq3_1b_mu; phi is always eq3_2_phi
   int curve_samples = 60;             // points per sampled curve in the report
+  /// Parameter names held at the paper's values in every law that has them (a dry-only sweep
+  /// holds the viscous ones: mu_3v, I_v0, beta_v).
+  std::vector<std::string> held;
 };
 
 struct FitReport

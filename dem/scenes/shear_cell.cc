@@ -196,6 +196,81 @@ SimulationSettings make_cell_settings(const ShearCellSettings& cs, const Materia
   return s;
 }
 
+/// Dry pre-compaction: the built packing (phi ~0.25-0.35 for wide size ranges) is pressed by the
+/// servo wall at sigma with the walls at rest, the grains frictional and dry (no lubrication, no
+/// drag), until the gap changes by less than 1e-4 h per inertial time d / sqrt(sigma / rho_p)
+/// (at most `max_inertial_times`). The grains' positions are updated in `p` (matched by id)
+/// and the new top-wall plane is returned. Without it a lubricated cell compacts against the
+/// fluid for several strains before its steady state can start.
+struct Compaction
+{
+  double x_top = 0, inertial_times = 0;
+  long steps = 0;
+  bool settled = false;
+};
+
+Compaction precompact(const ShearCellSettings& cs, const Material& m, double E, const Cell& cell,
+                      double h_expected, ParticleSet& p, std::size_t n_bottom, double t_inertial)
+{
+  constexpr double max_inertial_times = 400;
+  constexpr double settle_tolerance = 1e-4;  // relative change of h per inertial time
+  const double sigma = cs.sigma;
+  Simulation sim(make_cell_settings(cs, m, E, 0.0, 0.0, h_expected, cell.L, cell.x_top0));
+  sim.particles() = p;
+  ParticleSet& q = sim.particles();
+  for (std::size_t i = 0; i < q.size(); ++i)
+    q.vx[i] = q.vy[i] = q.vz[i] = q.wx[i] = q.wy[i] = q.wz[i] = 0;
+  sim.sort_spatially();
+  std::vector<std::size_t> bottom, top;
+  for (std::size_t i = 0; i < q.size(); ++i)
+    if (q.id[i] < static_cast<std::int64_t>(n_bottom))
+      bottom.push_back(i);
+    else if (q.id[i] < static_cast<std::int64_t>(cell.n_wall))
+      top.push_back(i);
+  RigidGroup gb;
+  RigidGroup gt;
+  gt.force_controlled = {true, false, false};
+  gt.external_force = {-sigma * cell.area, 0, 0};
+  gt.mass = cs.servo_mass * cell.top_mass;
+  gt.damping = gt.mass / (cs.servo_response_time * t_inertial);
+  sim.add_rigid_group(bottom, gb);
+  const std::size_t it = sim.add_rigid_group(top, gt);
+  sim.mutable_settings().impact_speed = 2 * std::sqrt(sigma / m.rho_p);
+  const TimeStepEstimate est = sim.time_step_estimate();
+  sim.mutable_settings().dt = est.stable;
+  sim.initialise();
+  const long per = std::max(1L, static_cast<long>(std::lround(t_inertial / est.stable)));
+  const RigidGroup& tp = sim.rigid_group(it);
+  Compaction c;
+  double h_prev = cell.x_top0;
+  for (int k = 1; k <= max_inertial_times; ++k)
+  {
+    for (long j = 0; j < per; ++j)
+      sim.step();
+    c.steps += per;
+    c.inertial_times = k;
+    const double h = cell.x_top0 + tp.displacement.x;
+    if (k >= 5 && std::abs(h - h_prev) < settle_tolerance * h)
+    {
+      c.settled = true;
+      break;
+    }
+    h_prev = h;
+  }
+  c.x_top = cell.x_top0 + tp.displacement.x;
+  std::vector<std::size_t> at(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    at[static_cast<std::size_t>(p.id[i])] = i;
+  for (std::size_t i = 0; i < q.size(); ++i)
+  {
+    const std::size_t j = at[static_cast<std::size_t>(q.id[i])];
+    p.x[j] = q.x[i];
+    p.y[j] = q.y[i];
+    p.z[j] = q.z[i];
+  }
+  return c;
+}
+
 /// One sample of the cell (wall stresses averaged over the steps since the previous sample).
 struct Series
 {
@@ -264,14 +339,32 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
 
   ParticleSet p;
   std::vector<std::size_t> bottom_ids, top_ids;
-  const Cell cell = build_cell(cs, m, U_w, p, bottom_ids, top_ids);
+  Cell cell = build_cell(cs, m, U_w, p, bottom_ids, top_ids);
+  const double x_top_built = cell.x_top0;
+  Compaction compaction;
+  if (cs.precompact)
+  {
+    compaction = precompact(cs, m, E, cell, h_expected, p, bottom_ids.size(), t_inertial);
+    cell.x_top0 = compaction.x_top;
+    double volume = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.id[i] >= static_cast<std::int64_t>(cell.n_wall))
+      {
+        volume += 4.0 / 3.0 * pi * p.radius[i] * p.radius[i] * p.radius[i];
+        // Linear profile with the wall already moving, over the compacted gap (BRIEF section 3).
+        p.vx[i] = p.vy[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0;
+        p.vz[i] = U_w * std::max(0.0, 1.0 - p.x[i] / cell.x_top0);
+      }
+    cell.phi_initial = volume / (cell.area * cell.x_top0);
+  }
   res.n_particles = cs.n_particles;
   res.n_wall_particles = cell.n_wall;
   res.lateral_size = cell.L;
   res.initial_solid_fraction = cell.phi_initial;
   res.initial_max_overlap = cell.max_overlap;
+  res.precompaction_steps = compaction.steps;
 
-  Simulation sim(make_cell_settings(cs, m, E, eta_f, U_w, h_expected, cell.L, cell.x_top0));
+  Simulation sim(make_cell_settings(cs, m, E, eta_f, U_w, h_expected, cell.L, x_top_built));
   sim.particles() = std::move(p);
   sim.sort_spatially();
   // Members by stable id (wall grains carry ids 0 .. n_wall-1: bottom first).
@@ -306,6 +399,9 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
       << " Pa s, E = " << E << " Pa (kappa " << res.stiffness_number << "), dt = " << est.stable
       << " s (" << est.limited_by << "), deposit phi " << cell.phi_deposit << ", start phi "
       << cell.phi_initial;
+    if (cs.precompact)
+      o << " after a dry pre-compaction of " << compaction.inertial_times << " inertial times ("
+        << compaction.steps << " steps" << (compaction.settled ? "" : ", not settled") << ")";
     log(o.str());
   }
 

@@ -37,6 +37,7 @@ struct ShearCellSettings
   std::size_t n_particles = 2500;  // free grains
   double lateral_size = 10;        // mean diameters, periodic box size in y and z
   double initial_solid_fraction = 0.35;  // -, target of the deposit (stretched along x if denser)
+  bool precompact = true;          // dry pre-compaction under sigma before the shear starts
   double stiffness_number = 1e4;   // -, kappa = (E/sigma)^(2/3); E = min(material E, sigma kappa^1.5)
   double min_stiffness_number = 1e4;  // -, lower bound accepted for kappa
   bool drag = false;               // Stokes drag against the linear fluid profile (paper 4.2)
@@ -81,6 +82,7 @@ struct ShearCellResult
   double lateral_size = 0, gap = 0;                 // m; gap: mean wall-plane distance h
   double initial_solid_fraction = 0;                // -, of the generated packing
   double initial_max_overlap = 0;                   // -, largest overlap / radius (< 0: none)
+  long precompaction_steps = 0;                     // steps of the dry pre-compaction
   // Measured over the steady window.
   Measured I_c, I_v, mu_eff, phi_s, St, G, A, tau, tau_c, tau_v, sigma_wall, sigma_servo, Z_c, phi_NR, T_g;
   Measured shear_rate;                              // 1/s, bulk fit of u_z(x)

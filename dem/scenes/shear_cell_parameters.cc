@@ -63,6 +63,9 @@ void ShearCellSettings::declare(Parameters& prm, const std::string& s)
   prm.declare(s + "/initial_solid_fraction", "0.35", Pattern::real(0.1, 0.64), "-",
               "Target solid fraction of the generated packing (reached when the deposit is "
               "denser; the deposit's own value otherwise, see log)");
+  prm.declare(s + "/precompact", "true", Pattern::boolean(), "-",
+              "Press the packing dry (no lubrication, walls at rest) under sigma until the gap "
+              "settles, then start the shear from it");
   prm.declare(s + "/stiffness_number", "1e4", Pattern::real(10, 1e9), "-",
               "kappa = (E/sigma)^(2/3): E = min(material E, sigma kappa^1.5)");
   prm.declare(s + "/min_stiffness_number", "1e4", Pattern::real(10, 1e9), "-",
@@ -118,6 +121,7 @@ ShearCellSettings ShearCellSettings::parse(const Parameters& prm, const std::str
   c.stiffness_number = prm.get_double(s + "/stiffness_number");
   c.min_stiffness_number = prm.get_double(s + "/min_stiffness_number");
   c.drag = prm.get_bool(s + "/drag");
+  c.precompact = prm.get_bool(s + "/precompact");
   c.use_G_f = prm.get_bool(s + "/use_G_f");
   c.gap_min = prm.get_double(s + "/gap_min");
   c.gap_max = prm.get_double(s + "/gap_max");
@@ -178,7 +182,8 @@ nlohmann::ordered_json ShearCellResult::to_json() const
                 {"time_step", time_step}, {"n_particles", n_particles},
                 {"n_wall_particles", n_wall_particles}, {"lateral_size", lateral_size},
                 {"gap", gap}, {"initial_solid_fraction", initial_solid_fraction},
-                {"initial_max_overlap", initial_max_overlap}};
+                {"initial_max_overlap", initial_max_overlap},
+                {"precompaction_steps", precompaction_steps}};
   j["measured"] = {{"I_c", mj(I_c)}, {"I_v", mj(I_v)}, {"mu_eff", mj(mu_eff)},
                    {"phi_s", mj(phi_s)}, {"St", mj(St)}, {"G", mj(G)}, {"A", mj(A)},
                    {"tau", mj(tau)}, {"tau_c", mj(tau_c)}, {"tau_v", mj(tau_v)},

@@ -59,7 +59,11 @@ TEST(ShearCell, TinyDryCellIsSteadyAndServoHolds)
   EXPECT_LT(r.I_c.value, 0.3);
   EXPECT_GT(r.n_steady_samples, 20u);
   EXPECT_LT(r.initial_max_overlap, 0.0);  // the generated packing has no overlap at all
-  EXPECT_NEAR(r.initial_solid_fraction, 0.35, 0.01);
+  // The dry pre-compaction presses the built packing (0.35) close to random close packing
+  // before the shear starts.
+  EXPECT_GT(r.initial_solid_fraction, 0.55);
+  EXPECT_LT(r.initial_solid_fraction, 0.66);
+  EXPECT_GT(r.precompaction_steps, 0);
   const auto j = r.to_json();
   EXPECT_TRUE(j["measured"]["St"]["value"].is_null());  // dry: St infinite
 }
