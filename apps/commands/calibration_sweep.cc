@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -28,7 +29,7 @@ void declare_calibration_sweep(Parameters& prm)
               "targets: one shear cell per I_c:I_v pair of sweep/targets at shear_cell/sigma; "
               "grid: one per (sigma, U_w, eta_f) of the sweep/grid_* lists");
   prm.declare("sweep/targets",
-              "0.02:0, 0.06:0, 0.2:0, 0.5:0, 0.06:0.01, 0.2:0.03, 0.5:0.08, 0.2:0.1, 0.5:0.3",
+              "0.02:0, 0.06:0, 0.2:0, 0.5:0, 0.06:0.01, 0.1:0.02, 0.2:0.03, 0.1:0.05, 0.2:0.1",
               Pattern::text(),
               "-",
               "Comma-separated I_c:I_v targets (dry, visco-collisional and viscous regimes of the "
@@ -454,17 +455,26 @@ SweepOutcome run_calibration_sweep(RunContext& ctx)
       }
     }
   }
-  if (!failures.empty())
-  {
-    std::string all;
-    for (const auto& f : failures)
-      all += (all.empty() ? "" : "; ") + f;
-    throw std::runtime_error("sweep: " + std::to_string(failures.size()) +
-                             " point(s) failed (the finished ones are kept for a rerun): " + all);
-  }
+  // A failed point (blow-up, bad controls) is reported and left out; the others are fitted.
+  // It leaves no result.json, so a rerun into the same folder tries it again.
+  std::map<std::size_t, std::string> failed;
+  for (const auto& f : failures)
+    for (std::size_t i = 0; i < points.size(); ++i)
+      if (f.rfind(points[i].label + ": ", 0) == 0)
+        failed[i] = f.substr(points[i].label.size() + 2);
+  if (failed.size() == points.size())
+    throw std::runtime_error("sweep: every point failed; the first: " + failures.front());
+  for (const auto& [i, why] : failed)
+    say("sweep: " + points[i].label + " FAILED and is not fitted: " + why);
   Json list = Json::array();
   for (std::size_t i = 0; i < points.size(); ++i)
   {
+    if (failed.count(i))
+    {
+      list.push_back(Json{{"label", points[i].label}, {"status", "failed"}, {"steady", false},
+                          {"message", failed[i]}, {"folder", folder + "/" + points[i].label}});
+      continue;
+    }
     outcome.labels.push_back(points[i].label);
     outcome.points.push_back(point_from_shear_cell_json(results[i]));
     const Json& run = results[i]["run"];
@@ -482,6 +492,7 @@ SweepOutcome run_calibration_sweep(RunContext& ctx)
                          {"n_points", points.size()},
                          {"n_kept", points.size() - todo.size()},
                          {"n_run", todo.size()},
+                         {"n_failed", failed.size()},
                          {"ranks", mpi.size},
                          {"parallel_points", workers},
                          {"threads_per_point", threads_per_point},

@@ -34,8 +34,8 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
       // Every collapse stage of one size uses the same column, so compare compares like with like.
       {"quick",
        {{"calibrate",  // five tiny dry cells; the viscous parameters stay the paper's
-         {"sweep/targets=0.04:0, 0.08:0, 0.15:0, 0.3:0, 0.5:0", "calibrate/hold=mu_3v, I_v0, beta_v",
-          "shear_cell/n_particles=300", "shear_cell/lateral_size=6", "shear_cell/max_wall_time=30"}},
+         {"sweep/targets=0.05:0, 0.1:0, 0.2:0, 0.4:0", "calibrate/hold=I_c0, mu_3v, I_v0, beta_v",
+          "shear_cell/n_particles=300", "shear_cell/lateral_size=6", "shear_cell/max_wall_time=20"}},
         {"collapse-mu-i-2d",
          {"column/length=0.006", "column/height=0.006", "column/channel_length=0.03",
           "mu_i_2d/cells_per_height=6", "mu_i_2d/adaptive_levels=0", "mu_i_2d/end_time=0.2",
@@ -49,7 +49,7 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
           "dem_collapse/max_time=0.03", "dem_collapse/max_deposition_time=0.3",
           "dem_collapse/vtk_every=0"}}}},
       {"default",
-       {{"calibrate", {}},  // calibrate's own default sweep (docs/calibration.md)
+       {{"calibrate", {"shear_cell/max_wall_time=60"}},  // calibrate's default sweep, 60 s per cell at most
         {"collapse-mu-i-2d",
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
           "mu_i_2d/cells_per_height=8", "mu_i_2d/adaptive_levels=1", "mu_i_2d/end_time=0.5"}},
@@ -84,9 +84,10 @@ std::string read_text(const std::string& path)
 std::string size_note(const std::string& size)
 {
   if (size == "quick")
-    return "a smoke run of every stage, not a measurement: five 300-grain dry shear cells (the "
-           "viscous parameters mu_3v, I_v0, beta_v stay the paper's), a 6 mm column, the DEM "
-           "collapse stopped after 0.03 s.";
+    return "a smoke run of every stage, not a measurement: four 300-grain dry shear cells at "
+           "I_c 0.05-0.4 fit mu_1c, mu_2c, phi_m, beta_c (I_c0 and the viscous parameters mu_3v, "
+           "I_v0, beta_v stay the paper's: that range cannot constrain them), a 6 mm column, "
+           "the DEM collapse stopped after 0.03 s.";
   if (size == "default")
     return "calibrate's default sweep (small soft cells: kappa 1e3, a few hundred grains; "
            "mu_eff to about +-0.015, phi_s to +-0.003 per point, cell-size effects of the order "
@@ -134,11 +135,13 @@ std::string calibration_section(const std::string& dir, const std::string& rheol
        << " run, " << r["sweep"]["n_kept"].get<long>() << " kept from an earlier run) in "
        << number_text(r["sweep"]["wall_time_s"], 4) << " s; " << r["n_fitted"].get<long>()
        << " fitted. Table: `calibrate/points.csv`, `calibrate/points.h5`.\n\n"
-       << "| point | steady | strain | wall [s] |\n|---|---|---|---|\n";
+       << "| point | status | steady | strain | wall [s] | stop |\n|---|---|---|---|---|---|\n";
     for (const auto& p : r["sweep"]["points"])
-      md << "| " << p["label"].get<std::string>() << " | "
-         << (p["steady"].get<bool>() ? "yes" : "**no**") << " | " << number_text(p["total_strain"])
-         << " | " << number_text(p["wall_time_s"]) << " |\n";
+      md << "| " << p["label"].get<std::string>() << " | " << p.value("status", "") << " | "
+         << (p.value("steady", false) ? "yes" : "**no**") << " | "
+         << number_text(p.value("total_strain", Json())) << " | "
+         << number_text(p.value("wall_time_s", Json())) << " | "
+         << p.value("stop_reason", p.value("message", "")) << " |\n";
   }
   if (!rheology.empty() && r.contains("rheology"))
   {
@@ -179,7 +182,7 @@ std::string agreement_section(const std::string& compare_json)
                        bool relative) {
     std::ostringstream v, t;
     v << std::setprecision(3) << (relative ? 100 * value : value) << (relative ? " %" : unit);
-    t << "|.| <= " << (relative ? 100 * limit : limit) << (relative ? " %" : unit);
+    t << "within " << (relative ? 100 * limit : limit) << (relative ? " %" : unit);
     const bool ok = std::isfinite(value) && std::abs(value) <= limit;
     md << "| " << what << " | " << v.str() << " | " << t.str() << " | "
        << (ok ? "met" : "**missed**") << " |\n";

@@ -185,6 +185,16 @@ TEST_F(Cli, SuccessfulRunWritesProvenance)
   EXPECT_NE(slurp(out / "used_parameters.prm").find("set size = quick"), std::string::npos);
   for (const auto& e : fs::directory_iterator(out))
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+  // The whole chain ran: its own calibration feeds the continuum collapses.
+  for (const auto& stage : j["results"]["stages"])
+    EXPECT_EQ(stage["status"], "done") << stage.dump();
+  EXPECT_EQ(j["results"]["stages"].size(), 5u);
+  EXPECT_NE(j["results"]["rheology"].get<std::string>().find("calibrate/rheology.json"),
+            std::string::npos);
+  const std::string report = slurp(out / "report.md");
+  EXPECT_NE(report.find("## Calibration"), std::string::npos);
+  EXPECT_NE(report.find("| Ic_0.05_Iv_0 |"), std::string::npos);
+  EXPECT_NE(report.find("## Agreement targets"), std::string::npos);
 }
 
 TEST_F(Cli, OneHdf5Library)
