@@ -206,11 +206,12 @@ struct Compaction
 {
   double x_top = 0, inertial_times = 0;
   long steps = 0;
-  bool settled = false;
+  bool settled = false, sheared = false;
 };
 
 Compaction precompact(const ShearCellSettings& cs, const Material& m, double E, const Cell& cell,
-                      double h_expected, ParticleSet& p, std::size_t n_bottom, double t_inertial)
+                      double h_expected, ParticleSet& p, std::size_t n_bottom, double t_inertial,
+                      double U_w, double dry_shear_strain)
 {
   constexpr double max_inertial_times = 400;
   constexpr double settle_tolerance = 1e-4;  // relative change of h per inertial time
@@ -233,9 +234,10 @@ Compaction precompact(const ShearCellSettings& cs, const Material& m, double E, 
   gt.external_force = {-sigma * cell.area, 0, 0};
   gt.mass = cs.servo_mass * cell.top_mass;
   gt.damping = gt.mass / (cs.servo_response_time * t_inertial);
-  sim.add_rigid_group(bottom, gb);
+  const std::size_t ib = sim.add_rigid_group(bottom, gb);
   const std::size_t it = sim.add_rigid_group(top, gt);
-  sim.mutable_settings().impact_speed = 2 * std::sqrt(sigma / m.rho_p);
+  sim.mutable_settings().impact_speed =
+      std::max(2 * std::sqrt(sigma / m.rho_p), 2 * U_w / h_expected * m.d_max);
   const TimeStepEstimate est = sim.time_step_estimate();
   sim.mutable_settings().dt = est.stable;
   sim.initialise();
@@ -257,6 +259,22 @@ Compaction precompact(const ShearCellSettings& cs, const Material& m, double E, 
     }
     h_prev = h;
   }
+  // Then, for a lubricated cell, a dry shear at U_w for `dry_shear_strain`: the packing dilates
+  // to (near) the dry steady state at the target rate, so that the fluid has only the last part
+  // of the dilation to resist.
+  if (dry_shear_strain > 0)
+  {
+    const double h0 = cell.x_top0 + tp.displacement.x;
+    for (std::size_t i = 0; i < q.size(); ++i)
+      if (q.id[i] >= static_cast<std::int64_t>(cell.n_wall))
+        q.vz[i] = U_w * std::max(0.0, 1.0 - q.x[i] / h0);
+    sim.rigid_group(ib).velocity = {0, 0, U_w};
+    const long n = static_cast<long>(std::ceil(dry_shear_strain * h0 / (U_w * est.stable)));
+    for (long j = 0; j < n; ++j)
+      sim.step();
+    c.steps += n;
+    c.sheared = true;
+  }
   c.x_top = cell.x_top0 + tp.displacement.x;
   std::vector<std::size_t> at(p.size());
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -267,6 +285,12 @@ Compaction precompact(const ShearCellSettings& cs, const Material& m, double E, 
     p.x[j] = q.x[i];
     p.y[j] = q.y[i];
     p.z[j] = q.z[i];
+    p.vx[j] = q.vx[i];
+    p.vy[j] = q.vy[i];
+    p.vz[j] = q.vz[i];
+    p.wx[j] = q.wx[i];
+    p.wy[j] = q.wy[i];
+    p.wz[j] = q.wz[i];
   }
   return c;
 }
@@ -344,16 +368,21 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   Compaction compaction;
   if (cs.precompact)
   {
-    compaction = precompact(cs, m, E, cell, h_expected, p, bottom_ids.size(), t_inertial);
+    const double dry_shear = eta_f > 0 ? cs.precompact_shear_strain : 0.0;
+    compaction = precompact(cs, m, E, cell, h_expected, p, bottom_ids.size(), t_inertial, U_w,
+                            dry_shear);
     cell.x_top0 = compaction.x_top;
     double volume = 0;
     for (std::size_t i = 0; i < p.size(); ++i)
       if (p.id[i] >= static_cast<std::int64_t>(cell.n_wall))
       {
         volume += 4.0 / 3.0 * pi * p.radius[i] * p.radius[i] * p.radius[i];
-        // Linear profile with the wall already moving, over the compacted gap (BRIEF section 3).
-        p.vx[i] = p.vy[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0;
-        p.vz[i] = U_w * std::max(0.0, 1.0 - p.x[i] / cell.x_top0);
+        if (!compaction.sheared)
+        {
+          // Linear profile with the wall already moving, over the compacted gap (BRIEF 3).
+          p.vx[i] = p.vy[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0;
+          p.vz[i] = U_w * std::max(0.0, 1.0 - p.x[i] / cell.x_top0);
+        }
       }
     cell.phi_initial = volume / (cell.area * cell.x_top0);
   }
@@ -400,8 +429,11 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
       << " s (" << est.limited_by << "), deposit phi " << cell.phi_deposit << ", start phi "
       << cell.phi_initial;
     if (cs.precompact)
-      o << " after a dry pre-compaction of " << compaction.inertial_times << " inertial times ("
-        << compaction.steps << " steps" << (compaction.settled ? "" : ", not settled") << ")";
+      o << " after a dry pre-compaction of " << compaction.inertial_times << " inertial times"
+        << (compaction.sheared ? " and a dry shear of " + std::to_string(cs.precompact_shear_strain) +
+                                     " strain"
+                               : std::string())
+        << " (" << compaction.steps << " steps" << (compaction.settled ? "" : ", not settled") << ")";
     log(o.str());
   }
 

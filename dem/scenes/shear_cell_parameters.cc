@@ -66,6 +66,9 @@ void ShearCellSettings::declare(Parameters& prm, const std::string& s)
   prm.declare(s + "/precompact", "true", Pattern::boolean(), "-",
               "Press the packing dry (no lubrication, walls at rest) under sigma until the gap "
               "settles, then start the shear from it");
+  prm.declare(s + "/precompact_shear_strain", "1", Pattern::real(0, 100), "-",
+              "Lubricated cells: after the pre-compaction, a dry shear at U_w over this strain "
+              "(the packing dilates to near its dry steady state before the fluid is switched on)");
   prm.declare(s + "/stiffness_number", "1e4", Pattern::real(10, 1e9), "-",
               "kappa = (E/sigma)^(2/3): E = min(material E, sigma kappa^1.5)");
   prm.declare(s + "/min_stiffness_number", "1e4", Pattern::real(10, 1e9), "-",
@@ -122,6 +125,7 @@ ShearCellSettings ShearCellSettings::parse(const Parameters& prm, const std::str
   c.min_stiffness_number = prm.get_double(s + "/min_stiffness_number");
   c.drag = prm.get_bool(s + "/drag");
   c.precompact = prm.get_bool(s + "/precompact");
+  c.precompact_shear_strain = prm.get_double(s + "/precompact_shear_strain");
   c.use_G_f = prm.get_bool(s + "/use_G_f");
   c.gap_min = prm.get_double(s + "/gap_min");
   c.gap_max = prm.get_double(s + "/gap_max");

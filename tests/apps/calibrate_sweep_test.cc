@@ -7,6 +7,7 @@
 #include "coupling/rheology/rheology_json.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -72,7 +73,7 @@ std::string slurp(const fs::path& file)
 
 TEST(CalibrateSweep, TwoPointSweepKilledAfterFirstPointResumesWithTheSecondOnly)
 {
-  const fs::path dir = fs::temp_directory_path() / "viscol_sweep_resume";
+  const fs::path dir = fs::temp_directory_path() / ("viscol_sweep_resume_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path out = dir / "out";
@@ -139,7 +140,7 @@ TEST(CalibrateSweep, TwoPointSweepKilledAfterFirstPointResumesWithTheSecondOnly)
 
 TEST(CalibrateSweep, MalformedTargetsAreOneLineInputErrors)
 {
-  const fs::path dir = fs::temp_directory_path() / "viscol_sweep_bad";
+  const fs::path dir = fs::temp_directory_path() / ("viscol_sweep_bad_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   for (const std::string targets : {"0.1", "0.1:x", "0.1:0,0.1:0", "9:0", ""})
   {
@@ -160,7 +161,7 @@ TEST(CalibrateSweep, TwoMpiRanksShareTheSweep)
 {
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
     GTEST_SKIP() << "mpirun not installed";
-  const fs::path dir = fs::temp_directory_path() / "viscol_sweep_mpi";
+  const fs::path dir = fs::temp_directory_path() / ("viscol_sweep_mpi_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path out = dir / "out";

@@ -5,6 +5,7 @@
 #include "coupling/rheology/rheology_json.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -16,7 +17,7 @@ namespace fs = std::filesystem;
 
 TEST(CalibrateCommand, FitsPointsFileAndWritesReadableRheology)
 {
-  const fs::path dir = fs::temp_directory_path() / "viscol_calibrate_test";
+  const fs::path dir = fs::temp_directory_path() / ("viscol_calibrate_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   // Points from the paper's law with 1 % noise, over the dry, transitional and viscous regimes.
@@ -55,7 +56,7 @@ TEST(CalibrateCommand, FitsPointsFileAndWritesReadableRheology)
 
 TEST(CalibrateCommand, BadPointsFileIsInputError)
 {
-  const fs::path dir = fs::temp_directory_path() / "viscol_calibrate_bad";
+  const fs::path dir = fs::temp_directory_path() / ("viscol_calibrate_bad_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "points.csv") << "I_c[Pa],mu_eff[1]\n0.1,0.3\n";

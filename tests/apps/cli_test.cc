@@ -2,6 +2,7 @@
 // code 2 and one line naming the key or file, failed runs leave no summary.json.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -37,7 +38,7 @@ protected:
   void SetUp() override
   {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir = fs::temp_directory_path() / (std::string("viscol_cli_") + info->name());
+    dir = fs::temp_directory_path() / (std::string("viscol_cli_") + info->name() + "_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
   }
