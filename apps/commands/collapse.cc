@@ -2,6 +2,7 @@
 #include "coupling/collapse/column.h"
 #include "coupling/collapse/metrics.h"
 #include "coupling/common/material.h"
+#include "coupling/rheology/range_monitor.h"
 
 namespace viscol::app
 {
@@ -18,6 +19,7 @@ Command collapse_command()
                 "Collapse model: depth-averaged (fast), mu-i-2d (accurate), dem (reference)");
     prm.declare("collapse/rheology", "", Pattern::text(), "",
                 "rheology.json from viscol calibrate (empty: the paper's Eq. 3.1a/3.2 fit)");
+    rheology::RangeSettings::declare(prm);  // collapse/out_of_range, collapse/out_of_range_fraction
     Material::declare(prm);
     ColumnGeometry::declare(prm);
     MetricsSettings::declare(prm);

@@ -22,8 +22,18 @@ void run_collapse_depth_averaged(RunContext& ctx)
       rheology_file.empty() ? rheology::RheologyRecord{} : rheology::read_rheology_file(rheology_file);
   ctx.out.write("rheology.json", rheology::to_json(record).dump(2) + "\n");  // the law used
 
+  const auto range_settings = rheology::RangeSettings::parse(prm);
   const auto run = depth_averaged::run_collapse(settings, column, material, record.law, metrics, &ctx.out);
+  const rheology::RangeReport range = depth_averaged::range_report(run, settings, range_settings);
+  ctx.out.log(range.line());
+  const std::string warning = range.enforce();  // throws under collapse/out_of_range = refuse
+  if (!warning.empty())
+  {
+    ctx.out.log(warning);
+    std::cerr << "viscol collapse: " << warning << "\n";
+  }
   Json results = run.to_json(settings, record.law);
+  results["rheology_range"] = range.to_json();
   if (settings.benchmark)
     results["benchmark"] = depth_averaged::benchmark_collapse(
         settings, column, material, record.law, metrics, ctx.out,

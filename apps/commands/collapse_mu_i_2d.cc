@@ -29,6 +29,7 @@ void run_collapse_mu_i_2d(RunContext& ctx)
                                         ? rheology::RheologyLaw::paper_default()
                                         : rheology::read_rheology_file(rheology_file).law;
   mu_i_2d::validate(settings, column, material);
+  const auto range_settings = rheology::RangeSettings::parse(ctx.prm);
 
   Progress progress("collapse mu-i-2d", false);
   mu_i_2d::CollapseIO io;
@@ -44,8 +45,18 @@ void run_collapse_mu_i_2d(RunContext& ctx)
   if (root)
     progress.finish();
   const CollapseMetrics metrics = measure_collapse(column, run.history, metrics_settings);
+  // Every rank holds the same summed tally, so every rank refuses alike (no rank left waiting).
+  const rheology::RangeReport range = mu_i_2d::range_report(run, settings, range_settings);
+  if (root)
+    ctx.out.log(range.line());
+  const std::string warning = range.enforce();  // throws under collapse/out_of_range = refuse
   if (!root)
     return;
+  if (!warning.empty())
+  {
+    ctx.out.log(warning);
+    std::cerr << "viscol collapse: " << warning << "\n";
+  }
 
   if (!run.vtu_files.empty())
   {
@@ -81,6 +92,7 @@ void run_collapse_mu_i_2d(RunContext& ctx)
   results["model"] = "mu-i-2d";
   results["metrics"] = metrics.to_json();
   results["solver"] = solver;
+  results["rheology_range"] = range.to_json();
   if (!run.vtu_files.empty())
     results["fields"] = "mu_i_2d.pvd";
   write_summary(ctx.out, "collapse", ctx.prm, results);

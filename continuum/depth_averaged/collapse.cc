@@ -164,6 +164,8 @@ CollapseRun run_collapse(const DepthAveragedSettings& s, const ColumnGeometry& c
                                 solver.x().back() + 0.5 * solver.dx().back() > column.length))
     throw InputError("depth_averaged/mesh_file: the mesh must span [0, x] with x > column/length");
   CollapseRun run;
+  run.range = rheology::RangeTally(law.validity());
+  const bool monitor = s.friction == Friction::full || s.friction == Friction::mu_i;
   const double m0 = solver.mass();
   const bool write_vtu = out && s.vtu;
   std::vector<std::pair<double, std::string>> records;
@@ -179,7 +181,14 @@ CollapseRun run_collapse(const DepthAveragedSettings& s, const ColumnGeometry& c
   Progress progress("depth-averaged collapse");
   while (solver.time() < s.end_time)
   {
-    solver.step(std::min(s.end_time, next_profile));
+    const double dt = solver.step(std::min(s.end_time, next_profile));
+    if (monitor)
+    {
+      const auto m0_time = std::chrono::steady_clock::now();
+      solver.tally_range(run.range, dt, s.stop_velocity);
+      run.range_wall_time +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - m0_time).count();
+    }
     const double t = solver.time();
     if (t >= next_profile)
     {
@@ -237,6 +246,22 @@ CollapseRun run_collapse(const DepthAveragedSettings& s, const ColumnGeometry& c
   return run;
 }
 
+rheology::RangeReport range_report(const CollapseRun& run, const DepthAveragedSettings& s,
+                                   const rheology::RangeSettings& policy)
+{
+  rheology::RangeReport r;
+  r.tally = run.range;
+  r.settings = policy;
+  std::ostringstream w;
+  w << "h dx dt of cells with |u| > depth_averaged/stop_velocity = " << s.stop_velocity
+    << " m/s; basal I_c, I_v of the Bagnold closure";
+  r.weighting = w.str();
+  r.measure_unit = "m^2 s";
+  if (s.friction == Friction::coulomb || s.friction == Friction::none)
+    r.not_checked = "depth_averaged/friction = " + friction_name(s.friction) + " uses no I_c, I_v";
+  return r;
+}
+
 nlohmann::ordered_json CollapseRun::to_json(const DepthAveragedSettings& s,
                                             const rheology::RheologyLaw& law) const
 {
@@ -252,7 +277,8 @@ nlohmann::ordered_json CollapseRun::to_json(const DepthAveragedSettings& s,
                  {"reached_channel_end", reached_channel_end},
                  {"friction", friction_name(s.friction)},
                  {"rheology", law.name()},
-                 {"wall_time_s", wall_time}};
+                 {"wall_time_s", wall_time},
+                 {"range_monitor_wall_time_s", range_wall_time}};
   return j;
 }
 

@@ -8,6 +8,7 @@
 #include "coupling/common/material.h"
 #include "coupling/common/output.h"
 #include "coupling/common/parameters.h"
+#include "coupling/rheology/range_monitor.h"
 #include "coupling/rheology/rheology_law.h"
 
 #include <nlohmann/json.hpp>
@@ -46,6 +47,9 @@ struct CollapseRun
   double mass_error = 0;  // relative, |V_end + V_out - V_0| / V_0 of the cell averages
   bool reached_channel_end = false;
   double wall_time = 0;   // s
+  /// The flow's basal (I_c, I_v) against the law's calibrated range, summed over every step.
+  rheology::RangeTally range;
+  double range_wall_time = 0;  // s spent in the range monitor (part of wall_time)
 
   /// results block of summary.json: {"model", "metrics", "solver"}.
   nlohmann::ordered_json to_json(const DepthAveragedSettings& s, const rheology::RheologyLaw& law) const;
@@ -60,6 +64,11 @@ ShallowProblem collapse_problem(const DepthAveragedSettings& s, const ColumnGeom
 CollapseRun run_collapse(const DepthAveragedSettings& s, const ColumnGeometry& column,
                          const Material& material, const rheology::RheologyLaw& law,
                          const MetricsSettings& metrics, RunOutput* out);
+
+/// The calibrated-range report of a run: weighting h dx dt over cells flowing faster than
+/// s.stop_velocity (the stop rule's speed); not checked for Coulomb or no friction.
+rheology::RangeReport range_report(const CollapseRun& run, const DepthAveragedSettings& s,
+                                   const rheology::RangeSettings& policy);
 
 /// Run time against runout and profile error over uniform resolutions (errors against the
 /// finest); writes benchmark.csv and returns the table with the cheapest resolution within 1 %.

@@ -25,20 +25,25 @@ double closure_phi(double h, double a, double G, const FrictionModel& fm)
 }
 }  // namespace
 
-BasalState basal_state(double h, double u, double G, const FrictionModel& fm)
+BasalState basal_inertial_numbers(double h, double u, double G, const FrictionModel& fm)
 {
   BasalState s;
-  if (fm.mode == Friction::none)
+  if (fm.mode == Friction::none || fm.mode == Friction::coulomb || h <= 0)
     return s;
-  if (fm.mode == Friction::coulomb || h <= 0)
-  {
-    s.mu = fm.static_mu();
-    return s;
-  }
   const double a = std::abs(u);
   const InertialFactors k = bagnold_factors(h, closure_phi(h, a, G, fm), G, fm.d, fm.rho_p, fm.eta_f);
   s.Ic = std::min(k.kc * a, I_cap);
   s.Iv = fm.mode == Friction::mu_i ? 0.0 : std::min(k.kv * a, I_cap);
+  return s;
+}
+
+BasalState basal_state(double h, double u, double G, const FrictionModel& fm)
+{
+  if (fm.mode == Friction::none)
+    return {};
+  if (fm.mode == Friction::coulomb || h <= 0)
+    return {fm.static_mu(), 0, 0};
+  BasalState s = basal_inertial_numbers(h, u, G, fm);
   s.mu = fm.law.mu(s.Ic, s.Iv).value;
   return s;
 }

@@ -132,5 +132,7 @@ struct BasalState
   double mu = 0, Ic = 0, Iv = 0;
 };
 BasalState basal_state(double h, double u, double G, const FrictionModel& fm);
+/// The basal I_c, I_v of basal_state without mu_eff (the calibrated-range monitor).
+BasalState basal_inertial_numbers(double h, double u, double G, const FrictionModel& fm);
 
 }  // namespace viscol::depth_averaged

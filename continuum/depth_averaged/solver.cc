@@ -339,6 +339,20 @@ SurfaceProfile Solver::profile() const
   return p;
 }
 
+void Solver::tally_range(rheology::RangeTally& tally, double dt, double min_speed) const
+{
+  const int n = mesh.n_cells();
+  const std::vector<double>& dx = mesh.widths();
+  for (int k = 0; k < n; ++k)
+  {
+    const double h = depth[k];
+    if (h <= sch.dry_depth || std::abs(discharge[k]) <= min_speed * h)
+      continue;
+    const BasalState b = basal_inertial_numbers(h, discharge[k] / h, G, prm.friction);
+    tally.add(b.Ic, b.Iv, h * dx[k] * dt);
+  }
+}
+
 std::string Solver::vtu() const
 {
   const int n = mesh.n_cells();

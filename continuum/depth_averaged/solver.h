@@ -7,6 +7,7 @@
 #include "continuum/depth_averaged/kernels.h"
 #include "continuum/depth_averaged/mesh.h"
 #include "coupling/collapse/metrics.h"
+#include "coupling/rheology/range_monitor.h"
 
 #include <functional>
 #include <memory>
@@ -83,6 +84,10 @@ public:
   double max_velocity(double min_depth) const;
   /// h(x) now: the finest cells' centres and both channel ends (its trapezoid integral is sum h dx).
   SurfaceProfile profile() const;
+  /// Adds the flowing cells (deeper than the dry depth, |u| > min_speed) to `tally`: the basal
+  /// I_c, I_v of the Bagnold closure (basal_state) with the measure h dx dt (m^2 s per unit
+  /// width). Call after each step with the step's dt (the state at the end of the step).
+  void tally_range(rheology::RangeTally& tally, double dt, double min_speed) const;
   /// VTU of h, u, q, mu_eff, I_c, I_v, refinement level.
   std::string vtu() const;
 

@@ -85,6 +85,9 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
   cfg.flowing_shear_rate = s.flowing_shear_rate;
 
   TwoPhaseSolver solver(cfg, comm);
+  rheology::RangeTally local_range(law.validity());
+  if (io.monitor_range)
+    solver.set_range_tally(&local_range);
   const double L0 = column.length, H0 = column.height;
   solver.setup([L0, H0](double x, double z) { return column_distance(x, z, L0, H0); });
 
@@ -168,6 +171,22 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
     record(t);
   if (vtu_index == 0 || run.vtu_files.back().first < t)
     write_fields(t);
+  {
+    // Sum the ranks' tallies (deal.II MPI sums; every rank gets the same numbers).
+    namespace mpi = dealii::Utilities::MPI;
+    rheology::RangeTally& r = run.range;
+    r = local_range;
+    r.flowing = mpi::sum(local_range.flowing, comm);
+    r.outside = mpi::sum(local_range.outside, comm);
+    for (int b = 0; b < rheology::n_range_bounds; ++b)
+      r.by_bound[b] = mpi::sum(local_range.by_bound[b], comm);
+    r.unconfined = mpi::sum(local_range.unconfined, comm);
+    r.samples = static_cast<long>(mpi::sum(static_cast<double>(local_range.samples), comm));
+    r.Ic_min = mpi::min(local_range.Ic_min, comm);
+    r.Ic_max = mpi::max(local_range.Ic_max, comm);
+    r.Iv_min = mpi::min(local_range.Iv_min, comm);
+    r.Iv_max = mpi::max(local_range.Iv_max, comm);
+  }
   run.final_time = t;
   run.final_cells = solver.n_cells();
   run.time_assemble = solver.timings().assemble;
@@ -178,6 +197,20 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.wall_seconds = dealii::Utilities::MPI::max(run.wall_seconds, comm);
   return run;
+}
+
+rheology::RangeReport range_report(const CollapseRun& run, const Settings& s,
+                                   const rheology::RangeSettings& policy)
+{
+  rheology::RangeReport r;
+  r.tally = run.range;
+  r.settings = policy;
+  std::ostringstream w;
+  w << "granular volume c dA dt at quadrature points with |gamma_dot| > mu_i_2d/flowing_shear_rate = "
+    << s.flowing_shear_rate << " 1/s, state at the start of each step; local I_c, I_v";
+  r.weighting = w.str();
+  r.measure_unit = "m^2 s";
+  return r;
 }
 
 struct MpiSession::Impl

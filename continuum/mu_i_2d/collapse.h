@@ -7,6 +7,7 @@
 #include "coupling/collapse/column.h"
 #include "coupling/collapse/metrics.h"
 #include "coupling/common/material.h"
+#include "coupling/rheology/range_monitor.h"
 #include "coupling/rheology/rheology_law.h"
 
 #include <mpi.h>
@@ -30,6 +31,9 @@ struct CollapseRun
   unsigned int ranks = 1;
   double time_assemble = 0, time_solve = 0, time_phase = 0, time_adapt = 0;  // s, rank 0
   std::vector<std::pair<double, std::string>> vtu_files;  // (time, .pvtu name)
+  /// The granular phase's flowing (I_c, I_v) against the law's calibrated range over every step,
+  /// summed over the ranks (identical on every rank).
+  rheology::RangeTally range;
 };
 
 /// Where a collapse writes its fields and what it tells the user while it runs.
@@ -38,6 +42,7 @@ struct CollapseIO
   std::string vtu_directory;                      // empty: no VTU output
   std::function<void(const std::string&)> log;    // rank 0 only; may be empty
   std::function<void(double t, double t_end)> progress;  // may be empty
+  bool monitor_range = true;  // false: no calibrated-range tally (cost measurements)
 };
 
 /// Checks settings that cannot work together (InputError "mu_i_2d/key: why").
@@ -46,6 +51,11 @@ void validate(const Settings& s, const ColumnGeometry& column, const Material& m
 /// Runs the collapse on `comm` (every rank calls it; results are identical on every rank).
 CollapseRun run_collapse(const Settings& s, const Material& material, const ColumnGeometry& column,
                          const rheology::RheologyLaw& law, MPI_Comm comm, const CollapseIO& io);
+
+/// The calibrated-range report of a run: weighting c dA dt of the granular phase where
+/// |gamma_dot| > s.flowing_shear_rate.
+rheology::RangeReport range_report(const CollapseRun& run, const Settings& s,
+                                   const rheology::RangeSettings& policy);
 
 /// MPI for the solver: initialises MPI (and deal.II's MPI state) if nobody has, finalises it on
 /// destruction only if it initialised it. The viscol main is MPI-agnostic; tests own MPI.

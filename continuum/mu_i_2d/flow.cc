@@ -72,9 +72,20 @@ void TwoPhaseSolver::assemble_flow(double dt)
       const double gamma_dot = std::sqrt(2 * (D[q] * D[q]));
       // Before the first solve there is no iterate to lag: start rigid (eta_max). The granular
       // phase is never less viscous than the ambient one.
-      const double eta_g =
-          have_iterate ? granular_viscosity(cfg.law, cfg.granular, gamma_dot, p[q]).eta
-                       : cfg.granular.eta_max;
+      double eta_g = cfg.granular.eta_max;
+      if (have_iterate)
+      {
+        const LocalRheology local = granular_viscosity(cfg.law, cfg.granular, gamma_dot, p[q]);
+        eta_g = local.eta;
+        // Calibrated-range monitor: flowing granular material, measure c JxW dt.
+        if (tally_weight > 0 && cq > 0 && gamma_dot > cfg.flowing_shear_rate)
+        {
+          if (p[q] > 0)
+            range_tally->add(local.Ic, local.Iv, cq * fv.JxW(q) * tally_weight);
+          else
+            range_tally->add_unconfined(cq * fv.JxW(q) * tally_weight);
+        }
+      }
       const double eta = cq * std::max(eta_g, cfg.eta_ambient) + (1 - cq) * cfg.eta_ambient;
       const double rho = cq * cfg.rho_granular + (1 - cq) * cfg.rho_ambient;
       const double JxW = fv.JxW(q);
@@ -149,7 +160,9 @@ StepInfo TwoPhaseSolver::step(double dt)
     TrilinosWrappers::MPI::Vector previous(flow_owned, comm);
     previous = solution;
     const auto t0 = std::chrono::steady_clock::now();
+    tally_weight = range_tally && dt > 0 && cfg.track_phase && it == 0 ? dt : 0.0;
     assemble_flow(dt);
+    tally_weight = 0;
     const auto t1 = std::chrono::steady_clock::now();
     solve_flow();
     const auto t2 = std::chrono::steady_clock::now();

@@ -18,6 +18,7 @@
 
 #include "continuum/mu_i_2d/granular_viscosity.h"
 #include "coupling/collapse/metrics.h"
+#include "coupling/rheology/range_monitor.h"
 #include "coupling/rheology/rheology_law.h"
 
 #include <deal.II/base/function.h>
@@ -118,6 +119,12 @@ public:
   };
   const Timings& timings() const { return time_spent; }
 
+  /// From now on each time step (dt > 0, phase tracked) adds the granular phase's flowing
+  /// quadrature points (|gamma_dot| > flowing_shear_rate) of its first Picard assembly, i.e. the
+  /// state at the start of the step, to `tally` with the measure c JxW dt (m^2 s per unit width);
+  /// points with p <= 0 count as unconfined. This rank's points only; null: off.
+  void set_range_tally(rheology::RangeTally* tally) { range_tally = tally; }
+
   double finest_cell_size() const { return h_fine; }
   unsigned long n_cells() const;
   unsigned long n_flow_dofs() const { return dof_flow.n_dofs(); }
@@ -136,6 +143,8 @@ private:
   MPI_Comm comm;
   double h_fine = 0, eps = 0;
   bool have_iterate = false;  // false until the first flow solve
+  rheology::RangeTally* range_tally = nullptr;
+  double tally_weight = 0;    // dt of the assembly that feeds range_tally (0: none)
   Timings time_spent;
 
   dealii::parallel::distributed::Triangulation<2> tria;
