@@ -170,6 +170,34 @@ std::string calibration_section(const std::string& dir, const std::string& rheol
   return md.str();
 }
 
+/// How much of each continuum collapse's flow left the calibrated (I_c, I_v) box.
+std::string range_section(const std::string& root)
+{
+  std::ostringstream md;
+  md << "\n## Continuum flows against the calibrated range\n\n"
+     << "| collapse | flowing material outside the box | I_c 1-99 % | I_v 1-99 % | note |\n"
+     << "|---|---|---|---|---|\n";
+  bool any = false;
+  for (const char* model : {"depth-averaged", "mu-i-2d"})
+  {
+    const Json s = read_json_file(root + "/collapse-" + model + "/summary.json");
+    if (s.is_null() || !s["results"].contains("rheology_range"))
+      continue;
+    any = true;
+    const Json& r = s["results"]["rheology_range"];
+    const Json& pc = r.value("percentiles", Json());
+    const auto pct = [&](const char* lo, const char* hi) {
+      return pc.is_object() ? number_text(pc.value(lo, Json())) + " - " + number_text(pc.value(hi, Json()))
+                            : std::string("-");
+    };
+    const Json f = r.value("fraction_outside", Json());
+    md << "| " << model << " | " << (f.is_number() ? number_text(Json(100 * f.get<double>())) + " %" : "-")
+       << " | " << pct("Ic_p01", "Ic_p99") << " | " << pct("Iv_p01", "Iv_p99") << " | "
+       << r.value("note", "") << " |\n";
+  }
+  return any ? md.str() : "";
+}
+
 /// The agreement targets on the demo column, each met or missed, plainly.
 std::string agreement_section(const std::string& compare_json)
 {
@@ -296,6 +324,7 @@ Command demo_command()
        << (rheology.empty() ? "the paper's Eq. 3.1a/3.2 fit (the calibration did not finish)"
                             : "`" + rheology + "`")
        << ".\n";
+    md << range_section(root);
     if (!compare_md.empty())
     {
       md << "\n## Collapse comparison\n\n" << compare_md.substr(compare_md.find('|'));

@@ -38,7 +38,7 @@ struct ShearCellSettings
   double lateral_size = 10;        // mean diameters, periodic box size in y and z
   double initial_solid_fraction = 0.35;  // -, target of the deposit (stretched along x if denser)
   bool precompact = true;          // dry pre-compaction under sigma before the shear starts
-  double precompact_shear_strain = 1;  // -, then a dry shear at U_w (lubricated cells only)
+  double precompact_shear_strain = 0;  // -, then a dry shear at U_w (lubricated cells only)
   double stiffness_number = 1e4;   // -, kappa = (E/sigma)^(2/3); E = min(material E, sigma kappa^1.5)
   double min_stiffness_number = 1e4;  // -, lower bound accepted for kappa
   bool drag = false;               // Stokes drag against the linear fluid profile (paper 4.2)

@@ -66,7 +66,7 @@ void ShearCellSettings::declare(Parameters& prm, const std::string& s)
   prm.declare(s + "/precompact", "true", Pattern::boolean(), "-",
               "Press the packing dry (no lubrication, walls at rest) under sigma until the gap "
               "settles, then start the shear from it");
-  prm.declare(s + "/precompact_shear_strain", "1", Pattern::real(0, 100), "-",
+  prm.declare(s + "/precompact_shear_strain", "0", Pattern::real(0, 100), "-",
               "Lubricated cells: after the pre-compaction, a dry shear at U_w over this strain "
               "(the packing dilates to near its dry steady state before the fluid is switched on)");
   prm.declare(s + "/stiffness_number", "1e4", Pattern::real(10, 1e9), "-",
