@@ -6,6 +6,27 @@
 
 namespace viscol::dem
 {
+void DemParameters::declare_lubrication_scheme(Parameters& prm, const std::string& s)
+{
+  if (prm.has(s + "/lubrication_integration"))
+    return;  // already declared by another part of the same command
+  prm.declare(s + "/tangential_lubrication", "true", Pattern::boolean(), "",
+              "Lubrication: tangential force of Eq. 2.3 and its torques (false: normal only)");
+  prm.declare(s + "/lubrication_integration", "explicit", Pattern::choice({"explicit", "exact"}),
+              "",
+              "Lubrication pair damping: explicit forces in the Verlet kicks (step limited by the "
+              "lubrication time) or exact pairwise decay over the step (unconditionally stable)");
+}
+
+void DemParameters::apply_lubrication_scheme(const Parameters& prm, Lubrication& l,
+                                             const std::string& s)
+{
+  l.tangential = prm.get_bool(s + "/tangential_lubrication");
+  l.integration = prm.get(s + "/lubrication_integration") == "exact"
+                      ? LubricationIntegration::exact
+                      : LubricationIntegration::explicit_forces;
+}
+
 void DemParameters::declare(Parameters& prm, const std::string& s)
 {
   prm.declare(s + "/damping_from", "restitution", Pattern::choice({"restitution", "alpha"}), "",
@@ -23,6 +44,7 @@ void DemParameters::declare(Parameters& prm, const std::string& s)
               "Lubrication: reduction factor G_f of paper Eq. 2.5 (false: G_f = 1)");
   prm.declare(s + "/theta_c", "0.5", Pattern::real(0, 3.14159), "rad",
               "Lubrication: contact angle in the effective volume V of Eq. 2.5");
+  declare_lubrication_scheme(prm, s);
   prm.declare(s + "/drag", "false", Pattern::boolean(), "",
               "Stokes drag 3 pi d eta_f (u_f - v) against the scene's fluid profile");
   prm.declare(s + "/time_step", "2e-7", Pattern::real(1e-12, 1), "s", "DEM time step");
@@ -53,6 +75,8 @@ DemParameters DemParameters::parse(const Parameters& prm, const std::string& s)
   d.gap_max = prm.get_double(s + "/gap_max");
   d.use_G_f = prm.get_bool(s + "/use_G_f");
   d.theta_c = prm.get_double(s + "/theta_c");
+  d.tangential_lubrication = prm.get_bool(s + "/tangential_lubrication");
+  d.exact_lubrication = prm.get(s + "/lubrication_integration") == "exact";
   d.drag = prm.get_bool(s + "/drag");
   d.time_step = prm.get_double(s + "/time_step");
   d.time_step_safety = prm.get_double(s + "/time_step_safety");
@@ -86,6 +110,9 @@ SimulationSettings make_settings(const Material& m, const DemParameters& d)
   s.lubrication.gap_max = d.gap_max * d_mean;
   s.lubrication.use_G_f = d.use_G_f;
   s.lubrication.theta_c = d.theta_c;
+  s.lubrication.tangential = d.tangential_lubrication;
+  s.lubrication.integration = d.exact_lubrication ? LubricationIntegration::exact
+                                                  : LubricationIntegration::explicit_forces;
   s.drag.enabled = d.drag;
   s.drag.eta_f = m.eta_f;
   s.dt = d.time_step;

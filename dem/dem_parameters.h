@@ -19,6 +19,8 @@ struct DemParameters
   double gap_max = 1.0;                  // mean diameters
   bool use_G_f = true;
   double theta_c = 0.5;                  // rad
+  bool tangential_lubrication = true;    // Eq. 2.3 on (false: normal lubrication only)
+  bool exact_lubrication = false;        // lubrication_integration = exact (lubrication.h)
   bool drag = false;                     // Stokes drag against the imposed fluid profile
   double time_step = 2e-7;               // s
   double time_step_safety = 0.2;         // -
@@ -29,6 +31,12 @@ struct DemParameters
 
   static void declare(Parameters& prm, const std::string& section = "dem");
   static DemParameters parse(const Parameters& prm, const std::string& section = "dem");
+  /// The lubrication switches alone (`tangential_lubrication`, `lubrication_integration`), for
+  /// scenes that build their own settings (shear cell): declared here once, skipped when the
+  /// command has declared them already.
+  static void declare_lubrication_scheme(Parameters& prm, const std::string& section = "dem");
+  static void apply_lubrication_scheme(const Parameters& prm, Lubrication& l,
+                                       const std::string& section = "dem");
 };
 
 /// Settings for grains of `material` under this model: alpha(e) derived here (once), gaps in

@@ -17,6 +17,7 @@ namespace viscol::dem
 namespace
 {
 constexpr std::size_t min_grains_per_thread = 1000;
+constexpr double explicit_lubrication_limit = 2;  // c dt / m of one pair (see check_blow_up)
 }
 
 Simulation::Simulation(SimulationSettings settings) : s(std::move(settings)) {}
@@ -113,8 +114,20 @@ void Simulation::allocate_buffers()
   hm = HertzMindlinCoefficients::from(s.contact);
   lub_volume = s.lubrication.active() ? s.lubrication.volume() : 0;
   range = s.lubrication.active() ? s.lubrication.gap_max : 0;
-  pair_kernel = s.lubrication.active() ? &Simulation::pair_forces<true>
-                                       : &Simulation::pair_forces<false>;
+  const bool lub = s.lubrication.active();
+  const bool exact = lub && s.lubrication.integration == LubricationIntegration::exact;
+  const bool tangential = s.lubrication.tangential;
+  if (!lub)
+    pair_kernel = &Simulation::pair_forces<false, false, false>;
+  else if (exact)
+    pair_kernel = &Simulation::pair_forces<false, true, false>;  // contacts; the sweep lubricates
+  else
+    pair_kernel = tangential ? &Simulation::pair_forces<true, true, true>
+                             : &Simulation::pair_forces<true, true, false>;
+  sweep_kernel = !exact ? nullptr
+                        : (tangential ? &Simulation::lubrication_sweep<true>
+                                      : &Simulation::lubrication_sweep<false>);
+  sweep_force.assign(exact ? 3 * n : 0, 0.0);
   body_kernel = s.drag.active() ? &Simulation::body_forces<true> : &Simulation::body_forces<false>;
 }
 
@@ -210,13 +223,13 @@ void Simulation::rebuild()
         c[i] = s.domain.wrap(k, c[i]);
     }
   list.build(p, s.domain, range, s.skin);
-  update_pair_constants();
   for (std::size_t i = 0; i < n; ++i)
   {
     ref_x[3 * i] = p.x[i];
     ref_x[3 * i + 1] = p.y[i];
     ref_x[3 * i + 2] = p.z[i];
   }
+  update_pair_constants();  // after ref_x: the near/far split uses the reference positions
   for (std::size_t w = 0; w < walls.size(); ++w)
   {
     wall_ref[w] = walls[w].point;
@@ -309,6 +322,10 @@ void Simulation::step()
   if (!ready)
     initialise();
   kick_half();
+  // Exact lubrication: the pair damping over the whole step, on the half-step velocities at the
+  // positions x^n (Lie splitting; the drift then moves the grains with the damped velocities).
+  if (sweep_kernel)
+    (this->*sweep_kernel)();
   drift();
   compute_forces();
   kick_half();
@@ -341,8 +358,18 @@ void Simulation::blow_up(const std::string& what, std::size_t i) const
 void Simulation::check_blow_up() const
 {
   for (const auto& f : overlap_flags)
+  {
     if (f.ratio > s.max_overlap_fraction)
       blow_up("overlap " + std::to_string(f.ratio) + " of the smaller radius", f.i);
+    // Explicit pair damping: c dt / m > 2 makes the pair's relative velocity oscillate with a
+    // growing amplitude (a necessary condition of stability; the stable step asks 0.2 at gap_min).
+    if (f.lub_rate * s.dt > explicit_lubrication_limit)
+      blow_up("explicit lubrication is unstable: c dt / m_eff = " +
+                  std::to_string(f.lub_rate * s.dt) +
+                  " > 2 for a pair of this particle (stiff pair damping); set "
+                  "dem/lubrication_integration = exact or reduce the time step",
+              f.lub_i);
+  }
   const double lim2 = s.max_speed * s.max_speed;
   const std::size_t n = p.size();
   // A cheap scan (no branch taken in a healthy run); NaN fails the comparison too.

@@ -111,8 +111,10 @@ public:
   void resume();
 
 private:
-  template <bool Lubricated>
+  template <bool Lubricated, bool Indexed, bool Tangential>
   void pair_forces();
+  template <bool Tangential>
+  void lubrication_sweep();
   template <bool Drag>
   void body_forces();
   void wall_forces();
@@ -145,6 +147,13 @@ private:
   std::vector<Vec3> wall_ref;
   std::vector<double> group_mass;
   std::vector<double> pair_kn, pair_eta_n, pair_r_eff;  // per list entry (Table 2 constants)
+  std::vector<LubricationPairConstants> pair_lub;       // per list entry, with lubrication
+  // With lubrication the list is split at every rebuild (from the reference positions): `near`
+  // entries (surface gap < skin: may touch before the next rebuild) get the contact kernel,
+  // `far` entries (lubrication only) a lean kernel without contact or history. CSR rows of
+  // indices into the list.
+  std::vector<std::uint32_t> near_offset, near_entry, far_offset, far_entry;
+  std::vector<double> sweep_force;  // 3 n, exact lubrication: impulse / dt of the last sweep
 
   // Per-thread force buffers: 9 arrays (f, torque, lubrication force) of n each; thread 0
   // writes f and torque directly into the particle arrays.
@@ -154,9 +163,12 @@ private:
   {
     double ratio = 0;
     std::size_t i = 0;
+    double lub_rate = 0;  // 1/s, largest c / m of a lubricated pair (explicit scheme)
+    std::size_t lub_i = 0;
   };
   std::vector<OverlapFlag> overlap_flags;  // per thread
   void (Simulation::*pair_kernel)() = nullptr;
+  void (Simulation::*sweep_kernel)() = nullptr;  // exact lubrication only
   void (Simulation::*body_kernel)() = nullptr;
 };
 

@@ -29,9 +29,10 @@ struct PairOutput
 {
   Vec3 fc, fl, n_cross_ft;
   double ai, aj, overlap;
+  LubricationCoefficients lub;  // with lubrication
 };
 
-template <bool Lubricated>
+template <bool Lubricated, bool Tangential = true>
 [[gnu::always_inline]] inline void pair_interaction(const PairInput& in, const HertzMindlinCoefficients& hm,
                              const Lubrication& lub, double V, double dt, double& hx, double& hy,
                              double& hz, PairOutput& out)
@@ -68,7 +69,10 @@ template <bool Lubricated>
   }
   if constexpr (Lubricated)
   {
-    const LubricationCoefficients c = lubrication_coefficients(lub, V, R_eff, -overlap);
+    LubricationCoefficients c = lubrication_coefficients(lub, V, R_eff, -overlap);
+    if constexpr (!Tangential)
+      c.tangential = 0;
+    out.lub = c;
     const Vec3 flt = -c.tangential * vt;
     out.fl = (-c.normal * vn) * n + flt;
     ft += flt;
@@ -77,9 +81,11 @@ template <bool Lubricated>
 }
 }  // namespace
 
-template <bool Lubricated>
+template <bool Lubricated, bool Indexed, bool Tangential>
 void Simulation::pair_forces()
 {
+  // Indexed: the rows are the `near` entries of a lubricated list (the far entries follow in a
+  // second loop when Lubricated); otherwise every list entry (dry list: all at contact range).
   const std::size_t n = p.size();
   const double* x = p.x.data(); const double* y = p.y.data(); const double* z = p.z.data();
   const double* vx = p.vx.data(); const double* vy = p.vy.data(); const double* vz = p.vz.data();
@@ -88,14 +94,18 @@ void Simulation::pair_forces()
   const double* pk = pair_kn.data();
   const double* pe = pair_eta_n.data();
   const double* pr = pair_r_eff.data();
-  const std::uint32_t* off = list.offset.data();
+  const LubricationPairConstants* pl = pair_lub.data();
+  const std::uint32_t* off = Indexed ? near_offset.data() : list.offset.data();
+  const std::uint32_t* idx = near_entry.data();
+  const std::uint32_t* far_off = far_offset.data();
+  const std::uint32_t* far_idx = far_entry.data();
   const std::uint32_t* nb = list.neighbour.data();
   const std::uint8_t* img = list.image.data();
   double* hx = list.hx.data(); double* hy = list.hy.data(); double* hz = list.hz.data();
   const Vec3* shift = list.shift.data();
   const Lubrication lub = s.lubrication;
   const HertzMindlinCoefficients hmc = hm;
-  const double V = lub_volume, dt = s.dt, gap_max = lub.gap_max;
+  const double V = lub_volume, dt = s.dt, gap_max = lub.gap_max, gap_min = lub.gap_min;
   const double frac = s.max_overlap_fraction;
 
 #pragma omp parallel if (n_threads > 1) num_threads(n_threads)
@@ -121,9 +131,11 @@ void Simulation::pair_forces()
     for (std::size_t i = 0; i < n; ++i)
     {
       const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
+      const double vxi = vx[i], vyi = vy[i], vzi = vz[i], wxi = wx[i], wyi = wy[i], wzi = wz[i];
       double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0, lxi = 0, lyi = 0, lzi = 0;
-      for (std::uint32_t e = off[i]; e < off[i + 1]; ++e)
+      for (std::uint32_t k = off[i]; k < off[i + 1]; ++k)
       {
+        const std::uint32_t e = Indexed ? idx[k] : k;
         const std::uint32_t j = nb[e];
         const Vec3& sh = shift[img[e]];
         const double dx = xi - x[j] + sh.x, dy = yi - y[j] + sh.y, dz = zi - z[j] + sh.z;
@@ -137,10 +149,10 @@ void Simulation::pair_forces()
           continue;
         }
         PairInput in{{dx, dy, dz}, r2, ri, rj,
-                     {vx[i], vy[i], vz[i]}, {vx[j], vy[j], vz[j]},
-                     {wx[i], wy[i], wz[i]}, {wx[j], wy[j], wz[j]}, pk[e], pe[e], pr[e]};
+                     {vxi, vyi, vzi}, {vx[j], vy[j], vz[j]},
+                     {wxi, wyi, wzi}, {wx[j], wy[j], wz[j]}, pk[e], pe[e], pr[e]};
         PairOutput o;
-        pair_interaction<Lubricated>(in, hmc, lub, V, dt, hx[e], hy[e], hz[e], o);
+        pair_interaction<Lubricated, Tangential>(in, hmc, lub, V, dt, hx[e], hy[e], hz[e], o);
         if (o.overlap > frac * std::min(ri, rj) && o.overlap > flag.ratio * std::min(ri, rj))
         {
           flag.ratio = o.overlap / std::min(ri, rj);
@@ -152,10 +164,75 @@ void Simulation::pair_forces()
         {
           lxi += o.fl.x; lyi += o.fl.y; lzi += o.fl.z;
           Lx[j] -= o.fl.x; Ly[j] -= o.fl.y; Lz[j] -= o.fl.z;
+          const double rate = std::max(o.lub.normal * pl[e].inv_m_n,
+                                       o.lub.tangential * pl[e].inv_m_t);
+          if (rate > flag.lub_rate)
+          {
+            flag.lub_rate = rate;
+            flag.lub_i = i;
+          }
         }
         txi -= o.ai * o.n_cross_ft.x; tyi -= o.ai * o.n_cross_ft.y; tzi -= o.ai * o.n_cross_ft.z;
         Tx[j] -= o.aj * o.n_cross_ft.x; Ty[j] -= o.aj * o.n_cross_ft.y;
         Tz[j] -= o.aj * o.n_cross_ft.z;
+      }
+      if constexpr (Lubricated)
+      {
+        // Lubrication-only pairs (never in contact before the next rebuild): Eq. 2.2/2.3 from the
+        // cached constants, no contact kernel, no history.
+        for (std::uint32_t k = far_off[i]; k < far_off[i + 1]; ++k)
+        {
+          const std::uint32_t e = far_idx[k];
+          const std::uint32_t j = nb[e];
+          const Vec3& sh = shift[img[e]];
+          const double dx = xi - x[j] + sh.x, dy = yi - y[j] + sh.y, dz = zi - z[j] + sh.z;
+          const double r2 = dx * dx + dy * dy + dz * dz;
+          const double rj = rad[j];
+          const double reach = ri + rj + gap_max;
+          if (r2 >= reach * reach)
+            continue;
+          const double dist = std::sqrt(r2);
+          const double inv = 1.0 / dist;
+          const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+          const double gap = dist - ri - rj;
+          const LubricationCoefficients c =
+              lubrication_coefficients_cached(pl[e], gap_min, gap, Tangential);
+          const double rate = std::max(c.normal * pl[e].inv_m_n, c.tangential * pl[e].inv_m_t);
+          if (rate > flag.lub_rate)
+          {
+            flag.lub_rate = rate;
+            flag.lub_i = i;
+          }
+          double ux = vxi - vx[j], uy = vyi - vy[j], uz = vzi - vz[j];
+          if constexpr (Tangential)
+          {
+            // Contact-point velocity: lever arms a = R + gap/2 (= R - overlap/2).
+            const double ai = ri + 0.5 * gap, aj = rj + 0.5 * gap;
+            const double sx = ai * wxi + aj * wx[j], sy = ai * wyi + aj * wy[j],
+                         sz = ai * wzi + aj * wz[j];
+            ux -= sy * nz - sz * ny;
+            uy -= sz * nx - sx * nz;
+            uz -= sx * ny - sy * nx;
+            const double un = ux * nx + uy * ny + uz * nz;
+            const double tx = ux - un * nx, ty = uy - un * ny, tz = uz - un * nz;
+            const double ftx = -c.tangential * tx, fty = -c.tangential * ty,
+                         ftz = -c.tangential * tz;
+            const double fx = -c.normal * un * nx + ftx, fy = -c.normal * un * ny + fty,
+                         fz = -c.normal * un * nz + ftz;
+            lxi += fx; lyi += fy; lzi += fz;
+            Lx[j] -= fx; Ly[j] -= fy; Lz[j] -= fz;
+            const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz,
+                         cz = nx * fty - ny * ftx;  // n x F_t
+            txi -= ai * cx; tyi -= ai * cy; tzi -= ai * cz;
+            Tx[j] -= aj * cx; Ty[j] -= aj * cy; Tz[j] -= aj * cz;
+          }
+          else
+          {
+            const double fn = -c.normal * (ux * nx + uy * ny + uz * nz);
+            lxi += fn * nx; lyi += fn * ny; lzi += fn * nz;
+            Lx[j] -= fn * nx; Ly[j] -= fn * ny; Lz[j] -= fn * nz;
+          }
+        }
       }
       Fx[i] += fxi; Fy[i] += fyi; Fz[i] += fzi;
       Tx[i] += txi; Ty[i] += tyi; Tz[i] += tzi;
@@ -168,10 +245,79 @@ void Simulation::pair_forces()
   }
 }
 
+template <bool Tangential>
+void Simulation::lubrication_sweep()
+{
+  // Sequential over the listed pairs (Gauss-Seidel order of the list: each pair sees the
+  // velocities left by the previous ones), one thread: deterministic. Each pair's relative
+  // velocity decays exactly over dt (exact_lubrication_impulse); the impulses / dt are kept in
+  // sweep_force for the rigid groups' lubrication force.
+  const std::size_t n = p.size();
+  const double* x = p.x.data(); const double* y = p.y.data(); const double* z = p.z.data();
+  double* vx = p.vx.data(); double* vy = p.vy.data(); double* vz = p.vz.data();
+  double* wx = p.wx.data(); double* wy = p.wy.data(); double* wz = p.wz.data();
+  const double* rad = p.radius.data();
+  const double* im = p.inv_mass.data();
+  const double* ii = p.inv_inertia.data();
+  const LubricationPairConstants* pl = pair_lub.data();
+  const std::uint32_t* off = list.offset.data();
+  const std::uint32_t* nb = list.neighbour.data();
+  const std::uint8_t* img = list.image.data();
+  const Vec3* shift = list.shift.data();
+  const double gap_max = s.lubrication.gap_max, gap_min = s.lubrication.gap_min, dt = s.dt;
+  const double inv_dt = 1.0 / dt;
+  double* L = sweep_force.data();
+  std::fill(sweep_force.begin(), sweep_force.end(), 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double ri = rad[i], imi = im[i], iii = ii[i];
+    for (std::uint32_t e = off[i]; e < off[i + 1]; ++e)
+    {
+      const std::uint32_t j = nb[e];
+      const Vec3& sh = shift[img[e]];
+      const Vec3 d{x[i] - x[j] + sh.x, y[i] - y[j] + sh.y, z[i] - z[j] + sh.z};
+      const double r2 = norm2(d);
+      const double rj = rad[j];
+      const double reach = ri + rj + gap_max;
+      if (r2 >= reach * reach)
+        continue;
+      const double dist = std::sqrt(r2);
+      const Vec3 nrm = (1.0 / dist) * d;
+      const double gap = dist - ri - rj;
+      const LubricationCoefficients c =
+          lubrication_coefficients_cached(pl[e], gap_min, gap, Tangential);
+      const double ai = ri + 0.5 * gap, aj = rj + 0.5 * gap;
+      const Vec3 wi{wx[i], wy[i], wz[i]}, wj{wx[j], wy[j], wz[j]};
+      const Vec3 v = Vec3{vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]} -
+                     (Tangential ? cross(ai * wi + aj * wj, nrm) : Vec3{});
+      const double vn = dot(v, nrm);
+      const Vec3 vt = v - vn * nrm;
+      const double imj = im[j], iij = ii[j];
+      const double inv_m_n = imi + imj;
+      const double inv_m_t = inv_m_n + ai * ai * iii + aj * aj * iij;
+      const LubricationImpulse J =
+          exact_lubrication_impulse(c, nrm, vn, Tangential ? vt : Vec3{}, inv_m_n, inv_m_t, dt);
+      const Vec3 Jt = J.tangential;
+      const Vec3 Jsum = J.normal + Jt;
+      vx[i] += imi * Jsum.x; vy[i] += imi * Jsum.y; vz[i] += imi * Jsum.z;
+      vx[j] -= imj * Jsum.x; vy[j] -= imj * Jsum.y; vz[j] -= imj * Jsum.z;
+      L[3 * i] += inv_dt * Jsum.x; L[3 * i + 1] += inv_dt * Jsum.y; L[3 * i + 2] += inv_dt * Jsum.z;
+      L[3 * j] -= inv_dt * Jsum.x; L[3 * j + 1] -= inv_dt * Jsum.y; L[3 * j + 2] -= inv_dt * Jsum.z;
+      if constexpr (Tangential)
+      {
+        const Vec3 nJ = cross(nrm, Jt);
+        wx[i] -= iii * ai * nJ.x; wy[i] -= iii * ai * nJ.y; wz[i] -= iii * ai * nJ.z;
+        wx[j] -= iij * aj * nJ.x; wy[j] -= iij * aj * nJ.y; wz[j] -= iij * aj * nJ.z;
+      }
+    }
+  }
+  // Glued grains keep their group's motion (their inverse mass and inertia are zero).
+}
+
 void Simulation::reduce_and_sum_groups()
 {
   const std::size_t n = p.size();
-  const bool lub = s.lubrication.active();
+  const bool lub = s.lubrication.active() && sweep_force.empty();  // explicit lubrication forces
   const int T = n_threads;
   double* l0 = buffers[0].data() + 6 * n;
   if (T > 1 || lub)  // one thread and dry: the forces are already in place
@@ -210,6 +356,14 @@ void Simulation::reduce_and_sum_groups()
       total += p.force(i);
       if (lub)
         lubrication += Vec3{l0[i], l0[n + i], l0[2 * n + i]};
+    }
+    if (!sweep_force.empty())  // exact lubrication: not in the forces, from the sweep
+    {
+      for (std::size_t i : g.members)
+        lubrication += Vec3{sweep_force[3 * i], sweep_force[3 * i + 1], sweep_force[3 * i + 2]};
+      g.lubrication_force = lubrication;
+      g.contact_force = total;
+      continue;
     }
     g.lubrication_force = lubrication;
     g.contact_force = total - lubrication;
@@ -276,10 +430,22 @@ void Simulation::body_forces()
 void Simulation::update_pair_constants()
 {
   const std::size_t n_e = list.n_entries();
+  const bool lubricated = s.lubrication.active();
   pair_kn.resize(n_e);
   pair_eta_n.resize(n_e);
   pair_r_eff.resize(n_e);
-  for (std::size_t i = 0; i < p.size(); ++i)
+  pair_lub.resize(lubricated ? n_e : 0);
+  const std::size_t n = p.size();
+  if (lubricated)
+  {
+    near_offset.resize(n + 1);
+    far_offset.resize(n + 1);
+    near_offset[0] = far_offset[0] = 0;
+    near_entry.clear();
+    far_entry.clear();
+  }
+  for (std::size_t i = 0; i < n; ++i)
+  {
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
     {
       const std::uint32_t j = list.neighbour[e];
@@ -289,11 +455,34 @@ void Simulation::update_pair_constants()
       pair_kn[e] = pc.k_n;
       pair_eta_n[e] = pc.eta_n;
       pair_r_eff[e] = R_eff;
+      if (!lubricated)
+        continue;
+      pair_lub[e] = LubricationPairConstants::from(s.lubrication, lub_volume, R_eff);
+      pair_lub[e].inv_m_n = p.inv_mass[i] + p.inv_mass[j];
+      pair_lub[e].inv_m_t = pair_lub[e].inv_m_n + p.radius[i] * p.radius[i] * p.inv_inertia[i] +
+                            p.radius[j] * p.radius[j] * p.inv_inertia[j];
+      // Near or far from the reference positions: between rebuilds every grain stays within
+      // skin/2 of its reference, so a pair whose reference gap is >= skin never touches.
+      const Vec3 d = Vec3{ref_x[3 * i], ref_x[3 * i + 1], ref_x[3 * i + 2]} -
+                     Vec3{ref_x[3 * j], ref_x[3 * j + 1], ref_x[3 * j + 2]} +
+                     list.shift[list.image[e]];
+      const double touch = p.radius[i] + p.radius[j] + s.skin;
+      (norm2(d) < touch * touch ? near_entry : far_entry).push_back(e);
     }
+    if (lubricated)
+    {
+      near_offset[i + 1] = static_cast<std::uint32_t>(near_entry.size());
+      far_offset[i + 1] = static_cast<std::uint32_t>(far_entry.size());
+    }
+  }
 }
 
-template void Simulation::pair_forces<false>();
-template void Simulation::pair_forces<true>();
+template void Simulation::pair_forces<false, false, false>();
+template void Simulation::pair_forces<false, true, false>();
+template void Simulation::pair_forces<true, true, true>();
+template void Simulation::pair_forces<true, true, false>();
+template void Simulation::lubrication_sweep<true>();
+template void Simulation::lubrication_sweep<false>();
 template void Simulation::body_forces<false>();
 template void Simulation::body_forces<true>();
 
@@ -338,8 +527,10 @@ std::vector<PairRecord> Simulation::pairs() const
       // being negligible for output. Forces are those of a kernel call on the stored history.
       double hx = list.hx[e], hy = list.hy[e], hz = list.hz[e];
       PairOutput o;
-      if (s.lubrication.active())
-        pair_interaction<true>(in, hm, s.lubrication, lub_volume, 0.0, hx, hy, hz, o);
+      if (s.lubrication.active() && s.lubrication.tangential)
+        pair_interaction<true, true>(in, hm, s.lubrication, lub_volume, 0.0, hx, hy, hz, o);
+      else if (s.lubrication.active())
+        pair_interaction<true, false>(in, hm, s.lubrication, lub_volume, 0.0, hx, hy, hz, o);
       else
         pair_interaction<false>(in, hm, s.lubrication, lub_volume, 0.0, hx, hy, hz, o);
       out.push_back({i, j, d, o.fc, s.lubrication.active() ? o.fl : Vec3{}, o.overlap});

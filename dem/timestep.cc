@@ -33,7 +33,9 @@ TimeStepEstimate estimate_time_step(const ContactModel& c, const Lubrication& l,
     t.stable = t.hertz / hertz_steps_per_contact;
     t.limited_by = "hertz";
   }
-  if (t.lubrication < t.stable)
+  // Exactly integrated pair damping (lubrication.h) is unconditionally stable: t_L is reported
+  // but does not limit the step.
+  if (t.lubrication < t.stable && l.integration == LubricationIntegration::explicit_forces)
   {
     t.stable = t.lubrication;
     t.limited_by = "lubrication";

@@ -5,6 +5,8 @@
 //    for two smallest grains meeting at `impact_speed`
 //  * lubrication     t_L = m_eff / (6 pi eta_f R_eff^2 / gap_min)          (relaxation time)
 // dt_max = safety * min(t_R, t_H / 10, t_L): with safety 0.2, 0.2 t_R and 50 steps per contact.
+// With dem/lubrication_integration = exact the pair damping is integrated exactly (lubrication.h)
+// and t_L is left out of the minimum (still reported).
 
 #include "dem/contact/hertz_mindlin.h"
 #include "dem/contact/lubrication.h"

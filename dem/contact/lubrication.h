@@ -8,6 +8,8 @@
 // The forces oppose the relative motion: on i, F = -c_n (v_ij.n) n - c_t v_t.
 // The bracket of F_t is clamped at 0 (it would turn negative only for gap > 6 R_eff).
 
+#include "dem/vec3.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -18,6 +20,13 @@ inline constexpr double pi = 3.14159265358979323846;
 inline constexpr double lubrication_tangential_constant = 0.9588;
 inline constexpr double lubrication_log_factor = 8.0 / 15.0;
 
+/// How the pair damping of lubrication enters the step (see exact_lubrication_impulse below).
+enum class LubricationIntegration
+{
+  explicit_forces,  // forces from the half-step velocities, in the Verlet kicks
+  exact             // pairwise exact decay of the relative velocity over the step (splitting)
+};
+
 struct Lubrication
 {
   double eta_f = 0;      // Pa s; 0 switches lubrication off
@@ -25,6 +34,8 @@ struct Lubrication
   double gap_max = 0;    // m, rupture distance
   double theta_c = 0.5;  // rad, contact angle in V
   bool use_G_f = true;   // false: G_f = 1 (as in Trulsson et al. 2012)
+  bool tangential = true;  // false: normal lubrication only (Eq. 2.3 and its torques off)
+  LubricationIntegration integration = LubricationIntegration::explicit_forces;
 
   bool active() const { return eta_f > 0; }
   double volume() const { return std::pow(gap_max / (1.0 + 0.5 * theta_c), 3); }
@@ -60,6 +71,80 @@ inline LubricationCoefficients lubrication_coefficients(const Lubrication& l, do
                                      lubrication_tangential_constant,
                                  0.0);
   return c;
+}
+
+/// Per-pair constants of Eq. 2.2/2.3/2.5 that do not change between list rebuilds (cached per
+/// neighbour-list entry, so the step loop needs one sqrt, one division and one log per pair).
+struct LubricationPairConstants
+{
+  double normal0 = 0;      // N s, 6 pi eta_f R_eff^2 (times G_f^2 / gap)
+  double tangential0 = 0;  // N s/m, 6 pi eta_f R_eff (times the bracket of Eq. 2.3)
+  double v_over = 0;       // m^2, V / (pi R_eff)      (G_f = 1 - (1 + v_over/gap^2)^-1/2)
+  double log_R_eff = 0;    // ln(R_eff / 1 m)
+  double inv_m_n = 0;      // 1/kg, 1/m_i + 1/m_j (set by the simulation; stiffness check)
+  double inv_m_t = 0;      // 1/kg, + R_i^2/I_i + R_j^2/I_j (tangential, lever arms ~ R)
+
+  static LubricationPairConstants from(const Lubrication& l, double V, double R_eff)
+  {
+    LubricationPairConstants c;
+    c.tangential0 = 6.0 * pi * l.eta_f * R_eff;
+    c.normal0 = c.tangential0 * R_eff;
+    c.v_over = l.use_G_f ? V / (pi * R_eff) : 0.0;
+    c.log_R_eff = std::log(R_eff);
+    return c;
+  }
+};
+
+/// lubrication_coefficients() from the cached constants, for 0 <= ... surface_gap < gap_max
+/// (the caller has checked the cut-off). Equal to it up to round-off (ln R - ln g for
+/// ln(R/g); G_f = 1 exactly when v_over = 0).
+inline LubricationCoefficients lubrication_coefficients_cached(const LubricationPairConstants& k,
+                                                               double gap_min, double surface_gap,
+                                                               bool tangential)
+{
+  const double gap = std::max(surface_gap, gap_min);
+  const double inv_gap = 1.0 / gap;
+  const double G = 1.0 - 1.0 / std::sqrt(1.0 + k.v_over * inv_gap * inv_gap);
+  const double G2 = k.v_over > 0 ? G * G : 1.0;
+  LubricationCoefficients c;
+  c.normal = k.normal0 * G2 * inv_gap;
+  if (tangential)
+    c.tangential = k.tangential0 * std::max(lubrication_log_factor * (k.log_R_eff - std::log(gap)) +
+                                                lubrication_tangential_constant,
+                                            0.0);
+  return c;
+}
+
+/// Exact integration of one pair's lubrication damping over a step dt (frozen geometry, the
+/// other forces held apart: operator splitting as in Shardlow's scheme for dissipative particle
+/// dynamics, SIAM J. Sci. Comput. 24 (2003) 1267; the same idea as Yade's implicit lubrication).
+/// For the pair alone, with unit normal n (j to i) and contact-point relative velocity
+/// v = v_i - v_j - (a_i w_i + a_j w_j) x n (v_n = v.n, v_t = v - v_n n), Eq. 2.2/2.3 give
+///   d v_n/dt = -c_n v_n / m_n,   1/m_n = 1/m_i + 1/m_j
+///   d v_t/dt = -c_t v_t / m_t,   1/m_t = 1/m_i + 1/m_j + a_i^2/I_i + a_j^2/I_j
+/// (the torques -a n x F_t turn the tangential force into a contact-point acceleration
+/// a^2/I F_t), so v_n(dt) = v_n exp(-c_n dt/m_n), v_t(dt) = v_t exp(-c_t dt/m_t) exactly.
+/// Returns the impulse J on i (-J on j; torques -a_i n x J_t on i, -a_j n x J_t on j) that
+/// produces that change. Unconditionally stable: the pair's relative speeds only shrink, momentum
+/// and angular momentum are conserved and the kinetic energy never increases. For c dt/m -> 0 the
+/// impulse tends to the explicit dt F.
+struct LubricationImpulse
+{
+  Vec3 normal;      // N s, on i
+  Vec3 tangential;  // N s, on i
+};
+
+inline LubricationImpulse exact_lubrication_impulse(const LubricationCoefficients& c,
+                                                    const Vec3& n, double v_n, const Vec3& v_t,
+                                                    double inv_m_n, double inv_m_t, double dt)
+{
+  LubricationImpulse J;
+  // (1 - exp(-x)) / inv_m via expm1 (no cancellation for small x); inv_m > 0 (a free grain).
+  if (inv_m_n > 0)
+    J.normal = (std::expm1(-c.normal * dt * inv_m_n) / inv_m_n * v_n) * n;
+  if (inv_m_t > 0 && c.tangential > 0)
+    J.tangential = (std::expm1(-c.tangential * dt * inv_m_t) / inv_m_t) * v_t;
+  return J;
 }
 
 }  // namespace viscol::dem

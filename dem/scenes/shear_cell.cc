@@ -179,6 +179,8 @@ SimulationSettings make_cell_settings(const ShearCellSettings& cs, const Materia
     s.lubrication.eta_f = eta_f;
     s.lubrication.gap_min = cs.gap_min * m.d_mean();
     s.lubrication.gap_max = cs.gap_max * m.d_mean();
+    s.lubrication.tangential = cs.lubrication_scheme.tangential;
+    s.lubrication.integration = cs.lubrication_scheme.integration;
   }
   if (cs.drag && eta_f > 0)
   {

@@ -2,6 +2,8 @@
 
 #include "dem/scenes/shear_cell.h"
 
+#include "dem/dem_parameters.h"
+
 #include <cmath>
 #include <limits>
 
@@ -26,6 +28,7 @@ void ShearCellSettings::validate() const
 
 void ShearCellSettings::declare(Parameters& prm, const std::string& s)
 {
+  DemParameters::declare_lubrication_scheme(prm);
   prm.declare(s + "/control", "dimensionless", Pattern::choice({"dimensional", "dimensionless"}),
               "-", "dimensional: sigma, wall_velocity and material/eta_f; dimensionless: "
               "sigma, inertial_number and viscous_number choose U_w and eta_f");
@@ -97,6 +100,7 @@ ShearCellSettings ShearCellSettings::parse(const Parameters& prm, const std::str
   c.drag = prm.get_bool(s + "/drag");
   c.gap_min = prm.get_double(s + "/gap_min");
   c.gap_max = prm.get_double(s + "/gap_max");
+  DemParameters::apply_lubrication_scheme(prm, c.lubrication_scheme);
   c.strain_budget = prm.get_double(s + "/strain_budget");
   c.min_steady_strain = prm.get_double(s + "/min_steady_strain");
   c.tolerance_mu = prm.get_double(s + "/tolerance_mu");
