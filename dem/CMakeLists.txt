@@ -5,3 +5,6 @@ target_include_directories(viscol_dem PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_
 target_link_libraries(viscol_dem PUBLIC viscol_coupling Eigen3::Eigen OpenMP::OpenMP_CXX
                       ${HDF5_C_LIBRARIES} MPI::MPI_C ${VTK_LIBRARIES})
 viscol_target_defaults(viscol_dem)
+# sqrt/log without errno: the compiler may then share and vectorise them (results unchanged for
+# valid arguments; a NaN is still caught by the blow-up checks).
+target_compile_options(viscol_dem PRIVATE -fno-math-errno)

@@ -322,8 +322,9 @@ void Simulation::step()
   if (!ready)
     initialise();
   kick_half();
-  // Exact lubrication: the pair damping over the whole step, on the half-step velocities at the
-  // positions x^n (Lie splitting; the drift then moves the grains with the damped velocities).
+  // Exact lubrication: the pair damping over the whole step, with the kick of the other forces
+  // F^n held constant (an exponential integrator per pair, lubrication.h), at the positions x^n;
+  // the drift then moves the grains with the resulting velocities.
   if (sweep_kernel)
     (this->*sweep_kernel)();
   drift();

@@ -179,7 +179,11 @@ void Simulation::pair_forces()
       if constexpr (Lubricated)
       {
         // Lubrication-only pairs (never in contact before the next rebuild): Eq. 2.2/2.3 from the
-        // cached constants, no contact kernel, no history.
+        // cached constants, no contact kernel, no history. Branch-free (pairs past gap_max are
+        // weighted by 0) so that the row vectorises; the j of one row are distinct (a periodic
+        // box is at least 3 cut-offs long), so the scatter has no conflicts.
+        double rate_row = 0;
+#pragma omp simd reduction(+ : lxi, lyi, lzi, txi, tyi, tzi) reduction(max : rate_row)
         for (std::uint32_t k = far_off[i]; k < far_off[i + 1]; ++k)
         {
           const std::uint32_t e = far_idx[k];
@@ -189,23 +193,26 @@ void Simulation::pair_forces()
           const double r2 = dx * dx + dy * dy + dz * dz;
           const double rj = rad[j];
           const double reach = ri + rj + gap_max;
-          if (r2 >= reach * reach)
-            continue;
+          const double live = r2 < reach * reach ? 1.0 : 0.0;
           const double dist = std::sqrt(r2);
           const double inv = 1.0 / dist;
           const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
           const double gap = dist - ri - rj;
-          const LubricationCoefficients c =
-              lubrication_coefficients_cached(pl[e], gap_min, gap, Tangential);
-          const double rate = std::max(c.normal * pl[e].inv_m_n, c.tangential * pl[e].inv_m_t);
-          if (rate > flag.lub_rate)
-          {
-            flag.lub_rate = rate;
-            flag.lub_i = i;
-          }
+          const LubricationPairConstants& kc = pl[e];
+          const double g = std::max(gap, gap_min);
+          const double inv_g = 1.0 / g;
+          const double G = 1.0 - 1.0 / std::sqrt(1.0 + kc.v_over * inv_g * inv_g);
+          const double G2 = kc.v_over > 0 ? G * G : 1.0;
+          const double cn = live * kc.normal0 * G2 * inv_g;
           double ux = vxi - vx[j], uy = vyi - vy[j], uz = vzi - vz[j];
           if constexpr (Tangential)
           {
+            const double ct =
+                live * kc.tangential0 *
+                std::max(lubrication_log_factor * (kc.log_R_eff - log_branch_free(g)) +
+                             lubrication_tangential_constant,
+                         0.0);
+            rate_row = std::max(rate_row, std::max(cn * kc.inv_m_n, ct * kc.inv_m_t));
             // Contact-point velocity: lever arms a = R + gap/2 (= R - overlap/2).
             const double ai = ri + 0.5 * gap, aj = rj + 0.5 * gap;
             const double sx = ai * wxi + aj * wx[j], sy = ai * wyi + aj * wy[j],
@@ -215,10 +222,9 @@ void Simulation::pair_forces()
             uz -= sx * ny - sy * nx;
             const double un = ux * nx + uy * ny + uz * nz;
             const double tx = ux - un * nx, ty = uy - un * ny, tz = uz - un * nz;
-            const double ftx = -c.tangential * tx, fty = -c.tangential * ty,
-                         ftz = -c.tangential * tz;
-            const double fx = -c.normal * un * nx + ftx, fy = -c.normal * un * ny + fty,
-                         fz = -c.normal * un * nz + ftz;
+            const double ftx = -ct * tx, fty = -ct * ty, ftz = -ct * tz;
+            const double fx = -cn * un * nx + ftx, fy = -cn * un * ny + fty,
+                         fz = -cn * un * nz + ftz;
             lxi += fx; lyi += fy; lzi += fz;
             Lx[j] -= fx; Ly[j] -= fy; Lz[j] -= fz;
             const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz,
@@ -228,10 +234,16 @@ void Simulation::pair_forces()
           }
           else
           {
-            const double fn = -c.normal * (ux * nx + uy * ny + uz * nz);
+            rate_row = std::max(rate_row, cn * kc.inv_m_n);
+            const double fn = -cn * (ux * nx + uy * ny + uz * nz);
             lxi += fn * nx; lyi += fn * ny; lzi += fn * nz;
             Lx[j] -= fn * nx; Ly[j] -= fn * ny; Lz[j] -= fn * nz;
           }
+        }
+        if (rate_row > flag.lub_rate)
+        {
+          flag.lub_rate = rate_row;
+          flag.lub_i = i;
         }
       }
       Fx[i] += fxi; Fy[i] += fyi; Fz[i] += fzi;
@@ -259,6 +271,8 @@ void Simulation::lubrication_sweep()
   const double* rad = p.radius.data();
   const double* im = p.inv_mass.data();
   const double* ii = p.inv_inertia.data();
+  const double* fx = p.fx.data(); const double* fy = p.fy.data(); const double* fz = p.fz.data();
+  const double* tx = p.tx.data(); const double* ty = p.ty.data(); const double* tz = p.tz.data();
   const LubricationPairConstants* pl = pair_lub.data();
   const std::uint32_t* off = list.offset.data();
   const std::uint32_t* nb = list.neighbour.data();
@@ -295,8 +309,18 @@ void Simulation::lubrication_sweep()
       const double imj = im[j], iij = ii[j];
       const double inv_m_n = imi + imj;
       const double inv_m_t = inv_m_n + ai * ai * iii + aj * aj * iij;
+      // The other forces' kick of this step (F^n, without lubrication), at the contact point.
+      const Vec3 dv = dt * (Vec3{imi * fx[i] - imj * fx[j], imi * fy[i] - imj * fy[j],
+                                 imi * fz[i] - imj * fz[j]} -
+                            (Tangential ? cross(Vec3{ai * iii * tx[i] + aj * iij * tx[j],
+                                                     ai * iii * ty[i] + aj * iij * ty[j],
+                                                     ai * iii * tz[i] + aj * iij * tz[j]},
+                                                nrm)
+                                        : Vec3{}));
+      const double dvn = dot(dv, nrm);
       const LubricationImpulse J =
-          exact_lubrication_impulse(c, nrm, vn, Tangential ? vt : Vec3{}, inv_m_n, inv_m_t, dt);
+          exact_lubrication_impulse(c, nrm, vn, Tangential ? vt : Vec3{}, inv_m_n, inv_m_t, dt,
+                                    dvn, Tangential ? dv - dvn * nrm : Vec3{});
       const Vec3 Jt = J.tangential;
       const Vec3 Jsum = J.normal + Jt;
       vx[i] += imi * Jsum.x; vy[i] += imi * Jsum.y; vz[i] += imi * Jsum.z;

@@ -74,6 +74,12 @@ void run_dem_bench(RunContext& ctx)
   const long steps = prm.get_integer("bench/steps");
   const double eta_lub = prm.get_double("bench/eta_f_lubricated");
   const std::vector<int> threads = parse_threads(prm.get("bench/threads"));
+  const std::string which = prm.get("bench/configurations");
+  std::vector<bool> lubrication_cases;
+  if (which != "lubricated")
+    lubrication_cases.push_back(false);
+  if (which != "dry")
+    lubrication_cases.push_back(true);
 
   Material dry_material = material;
   dry_material.eta_f = 0;
@@ -115,7 +121,7 @@ void run_dem_bench(RunContext& ctx)
                       {"preparation_seconds", prep_seconds},
                       {"source", csv.empty() ? "prepared (bed.csv)" : csv}};
   Json configs = Json::array();
-  for (const bool lubricated : {false, true})
+  for (const bool lubricated : lubrication_cases)
     for (const int nt : threads)
     {
       omp_set_num_threads(nt);
@@ -180,6 +186,8 @@ Command bench_command()
                 "Timed steps per configuration");
     prm.declare("bench/threads", "1,2", Pattern::text(), "-",
                 "Comma-separated OpenMP thread counts to time");
+    prm.declare("bench/configurations", "both", Pattern::choice({"both", "dry", "lubricated"}),
+                "", "Which configurations to time: dry, lubricated (eta_f_lubricated) or both");
     prm.declare("bench/eta_f_lubricated", "1e-3", Pattern::real(1e-9, 1e3), "Pa s",
                 "Fluid viscosity of the lubricated configurations");
     prm.declare("bench/gravity_g", "50", Pattern::real(0, 1e4), "g",

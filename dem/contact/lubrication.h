@@ -12,6 +12,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace viscol::dem
 {
@@ -73,6 +75,28 @@ inline LubricationCoefficients lubrication_coefficients(const Lubrication& l, do
   return c;
 }
 
+/// Natural logarithm of a positive normal double without branches or library calls, so that a
+/// loop calling it vectorises: x = 2^e m, m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh(s),
+/// s = (m - 1)/(m + 1), |s| <= 0.1716, series to s^17 (truncation < 2e-16 absolute).
+inline double log_branch_free(double x)
+{
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  std::int64_t e = static_cast<std::int64_t>((bits >> 52) & 0x7ff) - 1023;
+  bits = (bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL;
+  double m;
+  std::memcpy(&m, &bits, sizeof m);
+  const bool high = m > 1.4142135623730951;
+  m = high ? 0.5 * m : m;
+  e = high ? e + 1 : e;
+  const double s = (m - 1.0) / (m + 1.0), s2 = s * s;
+  const double series =
+      1.0 + s2 * (1.0 / 3 + s2 * (1.0 / 5 + s2 * (1.0 / 7 + s2 * (1.0 / 9 + s2 * (1.0 / 11 +
+      s2 * (1.0 / 13 + s2 * (1.0 / 15 + s2 * (1.0 / 17))))))));
+  constexpr double ln2 = 0.69314718055994530942;
+  return static_cast<double>(e) * ln2 + 2.0 * s * series;
+}
+
 /// Per-pair constants of Eq. 2.2/2.3/2.5 that do not change between list rebuilds (cached per
 /// neighbour-list entry, so the step loop needs one sqrt, one division and one log per pair).
 struct LubricationPairConstants
@@ -109,41 +133,60 @@ inline LubricationCoefficients lubrication_coefficients_cached(const Lubrication
   LubricationCoefficients c;
   c.normal = k.normal0 * G2 * inv_gap;
   if (tangential)
-    c.tangential = k.tangential0 * std::max(lubrication_log_factor * (k.log_R_eff - std::log(gap)) +
+    c.tangential = k.tangential0 * std::max(lubrication_log_factor * (k.log_R_eff - log_branch_free(gap)) +
                                                 lubrication_tangential_constant,
                                             0.0);
   return c;
 }
 
-/// Exact integration of one pair's lubrication damping over a step dt (frozen geometry, the
-/// other forces held apart: operator splitting as in Shardlow's scheme for dissipative particle
-/// dynamics, SIAM J. Sci. Comput. 24 (2003) 1267; the same idea as Yade's implicit lubrication).
-/// For the pair alone, with unit normal n (j to i) and contact-point relative velocity
-/// v = v_i - v_j - (a_i w_i + a_j w_j) x n (v_n = v.n, v_t = v - v_n n), Eq. 2.2/2.3 give
-///   d v_n/dt = -c_n v_n / m_n,   1/m_n = 1/m_i + 1/m_j
-///   d v_t/dt = -c_t v_t / m_t,   1/m_t = 1/m_i + 1/m_j + a_i^2/I_i + a_j^2/I_j
+/// Exact integration of one pair's lubrication damping over a step dt (frozen geometry and frozen
+/// other forces: an exponential integrator per pair, applied pair after pair as in Shardlow's
+/// splitting for dissipative particle dynamics, SIAM J. Sci. Comput. 24 (2003) 1267; the same
+/// aim as Yade's implicit lubrication). For the pair alone, with unit normal n (j to i) and
+/// contact-point relative velocity v = v_i - v_j - (a_i w_i + a_j w_j) x n (v_n = v.n,
+/// v_t = v - v_n n), Eq. 2.2/2.3 give
+///   d v_n/dt = -c_n v_n / m_n + a_n,   1/m_n = 1/m_i + 1/m_j
+///   d v_t/dt = -c_t v_t / m_t + a_t,   1/m_t = 1/m_i + 1/m_j + a_i^2/I_i + a_j^2/I_j
 /// (the torques -a n x F_t turn the tangential force into a contact-point acceleration
-/// a^2/I F_t), so v_n(dt) = v_n exp(-c_n dt/m_n), v_t(dt) = v_t exp(-c_t dt/m_t) exactly.
-/// Returns the impulse J on i (-J on j; torques -a_i n x J_t on i, -a_j n x J_t on j) that
-/// produces that change. Unconditionally stable: the pair's relative speeds only shrink, momentum
-/// and angular momentum are conserved and the kinetic energy never increases. For c dt/m -> 0 the
-/// impulse tends to the explicit dt F.
+/// a^2/I F_t); a_n, a_t: the relative acceleration by every other force, held constant. With
+/// x = c dt / m, the exact solution is
+///   v(dt) = v(0) exp(-x) + (a dt) phi(x),   phi(x) = (1 - exp(-x)) / x,
+/// so the stiff limit x >> 1 gives the terminal (overdamped) velocity a m / c, and x -> 0 the
+/// explicit step. The caller passes the velocity after the other forces' kick of this step,
+/// v = v(0) + a dt, and that kick `dv` = a dt. Returns the impulse J on i (-J on j; torques
+/// -a_i n x J_t on i, -a_j n x J_t on j). Unconditionally stable (|exp(-x)|, phi <= 1); with
+/// dv = 0 the pair's relative speeds only shrink, momentum and angular momentum are conserved
+/// and the kinetic energy never increases.
 struct LubricationImpulse
 {
   Vec3 normal;      // N s, on i
   Vec3 tangential;  // N s, on i
 };
 
+/// (phi(x) - 1) = (1 - exp(-x))/x - 1, accurate for small x.
+inline double lubrication_phi_minus_one(double x)
+{
+  return x > 1e-4 ? (-std::expm1(-x) - x) / x : x * (-0.5 + x * (1.0 / 6.0 - x / 24.0));
+}
+
 inline LubricationImpulse exact_lubrication_impulse(const LubricationCoefficients& c,
                                                     const Vec3& n, double v_n, const Vec3& v_t,
-                                                    double inv_m_n, double inv_m_t, double dt)
+                                                    double inv_m_n, double inv_m_t, double dt,
+                                                    double dv_n = 0, const Vec3& dv_t = {})
 {
   LubricationImpulse J;
-  // (1 - exp(-x)) / inv_m via expm1 (no cancellation for small x); inv_m > 0 (a free grain).
+  // v_new - v = (v - dv)(exp(-x) - 1) + dv (phi(x) - 1), divided by inv_m; inv_m > 0.
   if (inv_m_n > 0)
-    J.normal = (std::expm1(-c.normal * dt * inv_m_n) / inv_m_n * v_n) * n;
+  {
+    const double x = c.normal * dt * inv_m_n;
+    J.normal = ((std::expm1(-x) * (v_n - dv_n) + lubrication_phi_minus_one(x) * dv_n) / inv_m_n) * n;
+  }
   if (inv_m_t > 0 && c.tangential > 0)
-    J.tangential = (std::expm1(-c.tangential * dt * inv_m_t) / inv_m_t) * v_t;
+  {
+    const double x = c.tangential * dt * inv_m_t;
+    J.tangential = (1.0 / inv_m_t) * (std::expm1(-x) * (v_t - dv_t) +
+                                      lubrication_phi_minus_one(x) * dv_t);
+  }
   return J;
 }
 

@@ -160,6 +160,28 @@ TEST(StiffLubrication, ExactDecayAtFiveRelaxationTimesPerStep_ExplicitBlowsUp)
       std::runtime_error);
 }
 
+TEST(StiffLubrication, OverdampedGrainReachesItsTerminalVelocityAtAStiffStep)
+{
+  // A grain under gravity on a glued grain, inside gap_min (constant c_n): the exact scheme gives
+  // the overdamped terminal velocity m g / c_n from the first steps on, at dt = 5 t_L.
+  const double eta = 200, g = 9.81;
+  const double c_n = 6 * pi * eta * 0.25 * R * R / (d / 10);
+  const double dt = 5 * 0.5 * m_grain() / c_n;  // 10 m / c_n: x = c dt / m = 10
+  SimulationSettings s = stiff_settings(eta, LubricationIntegration::exact, dt);
+  s.gravity = {0, 0, -g};
+  Simulation sim(s);
+  sim.particles().add({0, 0, 0}, R, rho_grain);
+  sim.particles().add({0, 0, 2 * R + 0.5 * d / 10}, R, rho_grain);
+  sim.add_rigid_group({0}, RigidGroup{});
+  for (int k = 0; k < 4; ++k)
+    sim.step();
+  const double z0 = sim.particles().z[1];
+  sim.step();  // the drift velocity (after the sweep) is the terminal one
+  const double terminal = -m_grain() * g / c_n;
+  EXPECT_NEAR((sim.particles().z[1] - z0) / dt, terminal, 1e-4 * std::abs(terminal));
+  EXPECT_NEAR(sim.rigid_group(0).lubrication_force.z, -m_grain() * g, 1e-3 * m_grain() * g);
+}
+
 TEST(StiffLubrication, ExactApproachFollowsTheOde)
 {
   // The viscous approach of tests/dem/test_lubrication.cc with the exact scheme, at the usual
