@@ -61,7 +61,7 @@ TEST(ShearCell, TinyDryCellIsSteadyAndServoHolds)
   EXPECT_LT(r.initial_max_overlap, 0.0);  // the generated packing has no overlap at all
   // The dry pre-compaction presses the built packing (0.35) close to random close packing
   // before the shear starts.
-  EXPECT_GT(r.initial_solid_fraction, 0.55);
+  EXPECT_GT(r.initial_solid_fraction, 0.5);  // gap-wide, wall layers included: below the bulk
   EXPECT_LT(r.initial_solid_fraction, 0.66);
   EXPECT_GT(r.precompaction_steps, 0);
   const auto j = r.to_json();
