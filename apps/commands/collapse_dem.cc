@@ -80,6 +80,24 @@ void run_collapse_dem(RunContext& ctx)
   results["initial_solid_fraction"] = scene.initial_solid_fraction;
   results["max_front_speed_m_s"] = r.max_speed_front;
   results["kinetic_energy_j"] = r.kinetic_energy;
+  results["rest_speed_m_s"] = r.rest_speed;
+  std::vector<double> v_network, v_all, spin, x_fast, z_fast;
+  std::vector<std::size_t> n_moving;
+  for (const dem::MotionSample& m : r.motion)
+  {
+    v_network.push_back(m.max_speed_network);
+    v_all.push_back(m.max_speed_all);
+    spin.push_back(m.max_spin_network);
+    x_fast.push_back(m.x_fastest);
+    z_fast.push_back(m.z_fastest - scene.base_level);
+    n_moving.push_back(m.n_moving);
+  }
+  results["max_network_speed_m_s"] = v_network;
+  results["max_grain_speed_m_s"] = v_all;
+  results["max_network_spin_speed_m_s"] = spin;
+  results["fastest_network_grain_x_m"] = x_fast;
+  results["fastest_network_grain_z_m"] = z_fast;  // above the datum
+  results["n_network_moving"] = n_moving;
   results["threads"] = omp_get_max_threads();
   write_summary(ctx.out, "collapse", ctx.prm, results);
 

@@ -20,10 +20,11 @@ constexpr double expected_packed_fraction = 0.6;
 /// Gap between the lifted gate's lowest grains and the top of the base grains (d_min units):
 /// smaller than a grain, so nothing leaks under the gate while it is closed.
 constexpr double gate_clearance = 0.05;
-/// The deposition counts as settled at this multiple of the collapse's rest threshold: the
-/// packing is trimmed and released at once, so grains still creeping at a fraction of a mm/s
-/// change nothing but cost time.
-constexpr double deposition_rest_factor = 100;
+/// The deposition counts as settled when E_k < this times M g d_mean (an rms grain speed of
+/// sqrt(2e-4 g d) = 1.4 mm/s for d = 1 mm): the packing is trimmed and released at once, so
+/// grains still creeping at a mm/s change nothing but cost time (measured: the bulk solid
+/// fraction of the trimmed column is 0.60-0.61 either way).
+constexpr double deposition_rest_energy = 1e-4;
 
 std::string fmt(double v)
 {
@@ -135,17 +136,22 @@ void ColumnCollapseSpec::declare(Parameters& prm, const std::string& s)
   prm.declare(s + "/gate", "instant", Pattern::choice({"instant", "lift"}), "",
               "Gate removal: instant, or a rough plate of glued grains lifted at gate_speed");
   prm.declare(s + "/gate_speed", "0.5", Pattern::real(1e-3, 100), "m/s", "Lift speed of the gate");
-  prm.declare(s + "/youngs_modulus", "5e6", Pattern::real(0, 1e13), "Pa",
+  prm.declare(s + "/youngs_modulus", "2e6", Pattern::real(0, 1e13), "Pa",
               "Softened DEM modulus (0: material/youngs_modulus); kappa = (E/(rho g H0))^(2/3) "
               "is reported");
   prm.declare(s + "/auto_time_step", "true", Pattern::boolean(), "",
               "Use the stable step estimate (dem time-step safety) instead of a fixed step");
+  prm.declare(s + "/time_step_safety", "0.5", Pattern::real(1e-3, 1), "-",
+              "Factor on the stable step estimate for this scene (replaces dem/time_step_safety; "
+              "0.5: a twentieth of the Hertz contact time at dem/impact_speed)");
   prm.declare(s + "/fill_fraction", "0.32", Pattern::real(0.05, 0.4), "-",
               "Solid fraction of the random loose fill that is settled into the column");
   prm.declare(s + "/fill_margin", "0.12", Pattern::real(0, 2), "-",
               "Extra volume deposited above H0 and trimmed away after settling");
-  prm.declare(s + "/rest_energy", "1e-6", Pattern::real(1e-12, 1), "-",
-              "At rest when the kinetic energy E_k < rest_energy M g d_mean (M: grain mass)");
+  prm.declare(s + "/rest_speed", "0.1", Pattern::real(1e-6, 1), "sqrt(g d_mean)",
+              "At rest when every grain with >= 2 contacts moves slower than this ...");
+  prm.declare(s + "/rest_window", "0.05", Pattern::real(0, 100), "s",
+              "... at every output over this window (and after min_time)");
   prm.declare(s + "/min_time", "2", Pattern::real(0, 1e3), "sqrt(H0/g)",
               "The collapse runs at least this long before rest is tested");
   prm.declare(s + "/max_time", "3", Pattern::real(1e-3, 1e3), "s",
@@ -182,7 +188,9 @@ ColumnCollapseSpec ColumnCollapseSpec::parse(const Parameters& prm, const std::s
   c.auto_time_step = prm.get_bool(s + "/auto_time_step");
   c.fill_fraction = prm.get_double(s + "/fill_fraction");
   c.fill_margin = prm.get_double(s + "/fill_margin");
-  c.rest_energy = prm.get_double(s + "/rest_energy");
+  c.time_step_safety = prm.get_double(s + "/time_step_safety");
+  c.rest_speed = prm.get_double(s + "/rest_speed");
+  c.rest_window = prm.get_double(s + "/rest_window");
   c.min_time = prm.get_double(s + "/min_time");
   c.max_time = prm.get_double(s + "/max_time");
   c.max_deposition_time = prm.get_double(s + "/max_deposition_time");
@@ -208,6 +216,7 @@ SimulationSettings collapse_settings(const SimulationSettings& model,
   s.gravity = {0, 0, -standard_gravity};
   if (s.skin <= 0)
     s.skin = 0.1 * d_min;
+  s.time_step_safety = spec.time_step_safety;
   if (spec.auto_time_step)
     s.dt = estimate_time_step(s.contact, s.lubrication, 0.5 * d_min, rho, s.impact_speed,
                               s.time_step_safety)
@@ -286,7 +295,7 @@ CollapseScene prepare_column(const ColumnGeometry& column, const ColumnCollapseS
 
   const long every = std::max(1L, std::lround(spec.output_interval / sim.settings().dt));
   const double M = total_mass(sim.particles());
-  const double e_rest = deposition_rest_factor * spec.rest_energy * M * standard_gravity * sc.d_mean;
+  const double e_rest = deposition_rest_energy * M * standard_gravity * sc.d_mean;
   const double t_fall = std::sqrt(2 * fill_top / standard_gravity);
   while (true)
   {
@@ -300,7 +309,7 @@ CollapseScene prepare_column(const ColumnGeometry& column, const ColumnCollapseS
       throw std::runtime_error("dem_collapse: the deposition did not settle within " +
                                fmt(spec.max_deposition_time) + " s (E_k/(M g d) = " +
                                fmt(ek / (M * standard_gravity * sc.d_mean)) +
-                               "); raise dem_collapse/max_deposition_time or rest_energy");
+                               "); raise dem_collapse/max_deposition_time");
   }
   sc.deposition_time = sim.time();
   sc.deposition_steps = sim.step_count();
@@ -414,13 +423,15 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
   b.base_level = sc.base_level;
   b.connect_gap = spec.connect_gap * sc.d_mean;
 
-  const double M = total_mass(sim.particles());
-  const double e_rest = spec.rest_energy * M * standard_gravity * sc.d_mean;
   const double t_min = spec.min_time * std::sqrt(column.height / standard_gravity);
+  res.rest_speed = spec.rest_speed * std::sqrt(standard_gravity * sc.d_mean);
+  RestDetector rest(res.rest_speed, spec.rest_window, t_min);
   const long every = std::max(1L, std::lround(spec.output_interval / s.dt));
   auto sample = [&](int k) {
     res.profiles.push_back(surface_profile(sim.particles(), b, sim.time()));
-    res.kinetic_energy.push_back(sim.particles().kinetic_energy());
+    res.motion.push_back(
+        measure_motion(sim.particles(), sim.contact_counts(), sim.time(), res.rest_speed));
+    res.kinetic_energy.push_back(res.motion.back().kinetic_energy);
     if (hooks.output)
       hooks.output(sim, res.profiles.back(), k);
   };
@@ -438,19 +449,28 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
     if (n < every && gate_moving)
       continue;  // finish the output interval after the gate stopped
     sample(++k);
-    const double ek = res.kinetic_energy.back();
+    const MotionSample& m = res.motion.back();
     if (hooks.progress)
       hooks.progress("collapse", sim.time(), std::min(0.99, sim.time() / (3 * t_min)));
-    if (sim.time() >= t_min && ek < e_rest && !(gate >= 0 && sim.rigid_group(gate).velocity.z != 0))
+    const bool quiet = rest.add(m);
+    if (quiet && !(gate >= 0 && sim.rigid_group(gate).velocity.z != 0))
     {
       res.at_rest = true;
+      if (hooks.log)
+        hooks.log("at rest at t = " + fmt(sim.time()) + " s: every grain with >= " +
+                  std::to_string(network_min_contacts) + " contacts slower than " +
+                  fmt(res.rest_speed) + " m/s since t = " + fmt(rest.quiet_since()) +
+                  " s (fastest of all grains " + fmt(m.max_speed_all) + " m/s)");
       break;
     }
     if (sim.time() >= spec.max_time)
     {
       if (hooks.log)
         hooks.log("warning: not at rest at dem_collapse/max_time = " + fmt(spec.max_time) +
-                  " s (E_k/(M g d) = " + fmt(ek / (M * standard_gravity * sc.d_mean)) + ")");
+                  " s (fastest network grain " + fmt(m.max_speed_network) + " m/s, " +
+                  std::to_string(m.n_moving) + " of " + std::to_string(m.n_network) +
+                  " network grains faster than " + fmt(res.rest_speed) + " m/s; the fastest at x = " +
+                  fmt(m.x_fastest) + " m, z = " + fmt(m.z_fastest) + " m)");
       break;
     }
   }

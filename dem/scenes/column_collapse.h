@@ -4,7 +4,8 @@
 // quasi-2-D slice (periodic across the channel, or between flat side walls), on a rough base of
 // glued grains (or a flat frictional floor). Packed by deposition under gravity behind a gate at
 // x = L0, trimmed to H0, then released: the gate vanishes (instant) or is lifted at a speed.
-// The run stops when the deposit is at rest (kinetic energy below a threshold), not at a time.
+// The run stops when the deposit is at rest (the contact network slower than a fraction of
+// sqrt(g d) over a time window, dem/measure/rest.h), not at a time.
 //
 // Axes: x along the channel (flow towards +x), y across it (the slice), z up (gravity -z).
 // Stages: (1) deposition, dry (lubrication only slows the settling, the packing it gives is the
@@ -13,6 +14,7 @@
 #include "coupling/collapse/column.h"
 #include "coupling/collapse/metrics.h"
 #include "coupling/common/parameters.h"
+#include "dem/measure/rest.h"
 #include "dem/simulation.h"
 
 #include <functional>
@@ -36,11 +38,13 @@ struct ColumnCollapseSpec
   double base_mu = 0.3;             // -, friction of the flat floor (also under a rough base)
   Gate gate = Gate::instant;
   double gate_speed = 0.5;          // m/s, lift speed (gate = lift)
-  double youngs_modulus = 5e6;      // Pa, softened DEM modulus (0: material/youngs_modulus)
+  double youngs_modulus = 2e6;      // Pa, softened DEM modulus (0: material/youngs_modulus)
   bool auto_time_step = true;       // true: dt = the core's stable estimate
+  double time_step_safety = 0.5;    // -, factor on the stable estimate (t_c/20 at impact_speed)
   double fill_fraction = 0.32;      // -, solid fraction of the random loose fill before settling
   double fill_margin = 0.12;        // -, extra grain volume deposited above H0 (trimmed away)
-  double rest_energy = 1e-6;        // -, at rest when E_kin / (M g d_mean) drops below this
+  double rest_speed = 0.1;          // sqrt(g d_mean), network grains slower than this ...
+  double rest_window = 0.05;        // s, ... at every sample over this window: at rest
   double min_time = 2.0;            // sqrt(H0/g), the collapse runs at least this long
   double max_time = 3.0;            // s, safety stop of the collapse (reported as not at rest)
   double max_deposition_time = 1.0; // s, safety stop of the deposition
@@ -74,7 +78,9 @@ struct CollapseResult
   CollapseMetrics metrics;
   std::vector<SurfaceProfile> profiles;
   std::vector<double> kinetic_energy;  // J, at each profile time
+  std::vector<MotionSample> motion;    // at each profile time
   bool at_rest = false;
+  double rest_speed = 0;               // m/s, v_rest of the rest test
   double collapse_time = 0;            // s, simulated, gate release to rest
   long collapse_steps = 0;
   double time_step = 0;                // s

@@ -1,4 +1,5 @@
-// A small lubricated FAM column (about a thousand grains) packed, released and run to rest:
+// A small lubricated FAM column (10 x 10 mm: ~750 grains and ~300 base grains) packed, released
+// and run to rest:
 // finite runout, repose angle in a plausible band, mass kept, deposit at rest.
 
 #include "dem/contact/restitution.h"
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 
 namespace viscol::dem
 {
@@ -27,7 +29,6 @@ SimulationSettings fam_model(double eta_f)
   s.lubrication.eta_f = eta_f;
   s.lubrication.gap_min = 0.1e-3;
   s.lubrication.gap_max = 1e-3;
-  s.time_step_safety = 0.2;
   s.impact_speed = 0.5;
   return s;
 }
@@ -35,9 +36,9 @@ SimulationSettings fam_model(double eta_f)
 ColumnGeometry small_column()
 {
   ColumnGeometry c;
-  c.length = 0.012;
-  c.height = 0.012;
-  c.channel_length = 0.05;
+  c.length = 0.010;
+  c.height = 0.010;
+  c.channel_length = 0.03;  // runout ~1.8 L0: the end wall stays 10 d ahead of the front
   return c;
 }
 }  // namespace
@@ -49,17 +50,17 @@ TEST(ColumnCollapse, StiffnessNumber)
               1e-9);
 }
 
-// DISABLED: not yet seen to pass. On the loaded 2-core box (load 5-10) the run had not come to
-// rest within rest_energy = 1e-6 after 1 s of simulated collapse (~10 min wall); the threshold
-// and the run time must be settled (docs/dem_collapse.md, "Status"). Run it with
-// --gtest_also_run_disabled_tests.
-TEST(ColumnCollapse, DISABLED_SmallLubricatedColumnRunsToRest)
+// The scene's defaults (rest test, step safety 0.5) with E = 2 MPa (kappa 345):
+// docs/dem_collapse.md, "Accuracy and cost" gives the measured numbers.
+TEST(ColumnCollapse, SmallLubricatedColumnRunsToRest)
 {
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   const ColumnGeometry column = small_column();
   ColumnCollapseSpec spec;
   spec.youngs_modulus = 2e6;
   spec.output_interval = 0.01;
+  spec.max_time = 1.0;  // bounds the run if the rest test fails
   MetricsSettings metrics;
   metrics.front_threshold = 1e-3;
   const SimulationSettings model = fam_model(0.12);
@@ -73,22 +74,28 @@ TEST(ColumnCollapse, DISABLED_SmallLubricatedColumnRunsToRest)
     };
   }
   const CollapseScene scene = prepare_column(column, spec, model, d_min, d_max, rho, metrics, hooks);
-  EXPECT_GT(scene.n_free, 800u);
-  EXPECT_LT(scene.n_free, 1500u);
+  EXPECT_GT(scene.n_free, 600u);
+  EXPECT_LT(scene.n_free, 1000u);
   EXPECT_GT(scene.initial_solid_fraction, 0.5);
   EXPECT_LT(scene.initial_solid_fraction, 0.66);
   const CollapseResult r = run_collapse(scene, column, spec, model, metrics, hooks);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_TRUE(r.at_rest);
-  EXPECT_LT(wall, 120);  // about 30 s on an idle core (docs/dem_collapse.md)
+  const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  EXPECT_TRUE(r.at_rest);  // stopped by the rest test, not by max_time
+  EXPECT_LT(r.collapse_time, 0.9 * spec.max_time);
+  // CPU time (all threads), not wall time: the shared box's load must not fail the test.
+  // Measured ~30 s (docs/dem_collapse.md).
+  EXPECT_LT(cpu, 90);
   const CollapseMetrics& m = r.metrics;
   // The column spreads: the front moves beyond L0 but stays well inside the channel.
   EXPECT_GT(m.runout, column.length + 2e-3);
-  EXPECT_LT(m.runout, 0.045);
+  EXPECT_LT(m.runout, column.channel_length - 3e-3);
   EXPECT_GT(m.final_height, 0.4 * column.height);
   EXPECT_LE(m.final_height, column.height + 1e-9);
-  EXPECT_GT(m.repose_angle_deg, 12);
-  EXPECT_LT(m.repose_angle_deg, 40);
+  EXPECT_TRUE(std::isfinite(m.runout));
+  EXPECT_TRUE(std::isfinite(m.repose_angle_deg));
+  EXPECT_GT(m.repose_angle_deg, 15);
+  EXPECT_LT(m.repose_angle_deg, 35);
   EXPECT_GT(r.solid_fraction_envelope, 0.4);
   EXPECT_LT(r.solid_fraction_envelope, 0.7);
   EXPECT_GT(r.kappa, 100);
@@ -97,8 +104,8 @@ TEST(ColumnCollapse, DISABLED_SmallLubricatedColumnRunsToRest)
   for (std::size_t i = 1; i < m.front.size(); ++i)
     EXPECT_GT(m.front[i], m.front[i - 1] - d_max);
   std::printf("small column: %zu grains, runout %.4f m, H %.4f m, angle %.2f deg, t %.3f s, "
-              "wall %.1f s\n",
-              scene.n_free, m.runout, m.final_height, m.repose_angle_deg, r.collapse_time, wall);
+              "wall %.1f s, cpu %.1f s\n",
+              scene.n_free, m.runout, m.final_height, m.repose_angle_deg, r.collapse_time, wall, cpu);
 }
 
 }  // namespace viscol::dem
