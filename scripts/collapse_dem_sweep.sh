@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
 # Benchmark sweep of the DEM column collapse (docs/dem_collapse.md, "Benchmark"): runout, repose
 # angle, front speed and wall time against column size, slice width, stiffness and fluid.
-# Usage: scripts/collapse_dem_sweep.sh [BUILD_DIR] [OUT_DIR] [small|default]
-#   small   (default): the 12 mm test column (about 1000 grains per 8 d of width), minutes in all
-#   default: the 40 mm FAM column of the defaults (about 12 000 grains), hours in all
-# Prints a Markdown table; every run keeps its folder (summary.json, surface.csv, particles).
+# Usage: [THREADS=n] scripts/collapse_dem_sweep.sh [BUILD_DIR] [OUT_DIR] [small|default] [CASES]
+#   small   (default): the 12 mm column (about 1060 grains per 8 d of width), ~2 min a case
+#   default: the 40 mm FAM column of the defaults (about 13 000 grains), ~1 h a case on this box
+#   CASES: space-separated case names to run (default: all)
+#   THREADS: OpenMP threads per run (default 1: on a loaded 2-core box 2 threads are 20x slower)
+# Prints a Markdown table (scripts/collapse_dem_table.py); every run keeps its folder.
 set -euo pipefail
 build=${1:-build}
 out=${2:-/tmp/collapse_dem_sweep}
 size=${3:-small}
+only=${4:-}
+threads=${THREADS:-1}
 viscol="$build/apps/viscol"
 [ -x "$viscol" ] || viscol="$build/viscol"
 mkdir -p "$out"
@@ -19,31 +23,25 @@ else
 fi
 # name | extra settings
 cases=(
-  "wet_E2e6|--set dem_collapse/youngs_modulus=2e6"
+  "wet|"
+  "dry|--set material/eta_f=0"
+  "wet_seed2|--set dem_collapse/seed=2"
+  "dry_seed2|--set material/eta_f=0 --set dem_collapse/seed=2"
   "wet_E5e6|--set dem_collapse/youngs_modulus=5e6"
-  "wet_E2e7|--set dem_collapse/youngs_modulus=2e7"
-  "dry_E5e6|--set dem_collapse/youngs_modulus=5e6 --set material/eta_f=0"
-  "wet_E5e6_w12|--set dem_collapse/youngs_modulus=5e6 --set dem_collapse/width=12"
-  "wet_E5e6_seed2|--set dem_collapse/youngs_modulus=5e6 --set dem_collapse/seed=2"
+  "wet_E1e6|--set dem_collapse/youngs_modulus=1e6"
+  "wet_w12|--set dem_collapse/width=12"
+  "wet_safety02|--set dem_collapse/time_step_safety=0.2"
 )
-echo "| case | grains | kappa | eta_f (Pa s) | runout (m) | (L-L0)/L0 | H_inf (m) | repose (deg) | max front speed (m/s) | t_rest (s) | wall (s) |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|"
+dirs=()
 for c in "${cases[@]}"; do
   name=${c%%|*}
   extra=${c#*|}
+  if [ -n "$only" ] && [[ " $only " != *" $name "* ]]; then continue; fi
   # shellcheck disable=SC2086
-  nice "$viscol" collapse --model dem "${geometry[@]}" $extra --set dem_collapse/vtk_every=0 \
-    --output "$out/$name" > "$out/$name.log" 2>&1 || { echo "| $name | failed: see $out/$name.log |"; continue; }
-  python3 - "$out/$name/summary.json" "$name" <<'PY'
-import json, sys
-s = json.load(open(sys.argv[1]))
-r, m = s["results"], s["results"]["metrics"]
-p = s["parameters"]
-print(f"| {sys.argv[2]} | {r['n_particles']} | {r['kappa']:.0f} | {p['material']['eta_f']} | "
-      f"{m['runout_m']:.4f} | {m['relative_runout']:.2f} | {m['final_height_m']:.4f} | "
-      f"{m['repose_angle_deg']:.1f} | {r['max_front_speed_m_s']:.3f} | {r['collapse_time_s']:.3f} | "
-      f"{r['wall_time']:.0f} |")
-PY
+  nice "$viscol" collapse --model dem --threads "$threads" "${geometry[@]}" $extra --set dem_collapse/vtk_every=0 \
+    --output "$out/$name" > "$out/$name.log" 2>&1 || { echo "$name failed: see $out/$name.log"; continue; }
+  dirs+=("$out/$name")
 done
+python3 "$(dirname "$0")/collapse_dem_table.py" "${dirs[@]}"
 echo
 echo "uptime: $(uptime)"

@@ -26,6 +26,32 @@ constexpr double gate_clearance = 0.05;
 /// fraction of the trimmed column is 0.60-0.61 either way).
 constexpr double deposition_rest_energy = 1e-4;
 
+/// During the deposition a grain's speed is capped at dem/impact_speed (the speed the time
+/// step is made for), checked often enough that gravity adds at most this fraction of it in
+/// between. Without the cap the top of a 40 mm column's loose fill (11 cm high) lands at
+/// sqrt(2 g 0.11 m) = 1.5 m/s: a Hertz overlap of 0.19 r_min for two d_min grains at E = 2 MPa,
+/// at the core's blow-up limit (measured: the run stopped at overlap 0.2008 r_min).
+/// The cap acts on the loose fill in free fall only (a settled packing is far slower).
+constexpr double deposition_cap_gain = 0.1;
+
+/// Scales down the translational velocity of free grains faster than v_cap.
+void cap_speeds(ParticleSet& p, double v_cap)
+{
+  for (std::size_t i = 0; i < p.size(); ++i)
+  {
+    if (p.group[i] != free_particle)
+      continue;
+    const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+    if (v2 > v_cap * v_cap)
+    {
+      const double f = v_cap / std::sqrt(v2);
+      p.vx[i] *= f;
+      p.vy[i] *= f;
+      p.vz[i] *= f;
+    }
+  }
+}
+
 std::string fmt(double v)
 {
   std::ostringstream s;
@@ -296,10 +322,19 @@ CollapseScene prepare_column(const ColumnGeometry& column, const ColumnCollapseS
   const long every = std::max(1L, std::lround(spec.output_interval / sim.settings().dt));
   const double M = total_mass(sim.particles());
   const double e_rest = deposition_rest_energy * M * standard_gravity * sc.d_mean;
-  const double t_fall = std::sqrt(2 * fill_top / standard_gravity);
+  // Free fall to the cap speed, then at most the cap speed down the fill height.
+  const double v_cap = model.impact_speed;
+  const double t_fall = std::max(std::sqrt(2 * fill_top / standard_gravity),
+                                 fill_top / v_cap + 0.5 * v_cap / standard_gravity);
+  const long cap_every = std::clamp(
+      std::lround(deposition_cap_gain * v_cap / standard_gravity / sim.settings().dt), 1L, every);
   while (true)
   {
-    sim.run(every);
+    for (long done = 0; done < every; done += cap_every)
+    {
+      sim.run(std::min(cap_every, every - done));
+      cap_speeds(sim.particles(), v_cap);
+    }
     const double ek = sim.particles().kinetic_energy();
     if (hooks.progress)
       hooks.progress("deposition", sim.time(), std::min(0.99, sim.time() / (1.5 * t_fall)));
