@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <omp.h>
 
 namespace viscol::dem
 {
@@ -54,6 +55,10 @@ TEST(ColumnCollapse, StiffnessNumber)
 // docs/dem_collapse.md, "Accuracy and cost" gives the measured numbers.
 TEST(ColumnCollapse, SmallLubricatedColumnRunsToRest)
 {
+  // One thread: the trajectory does not depend on the machine (the force summation order changes
+  // with the thread count, and the collapse is chaotic), and the CPU time has no spin-waiting.
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
   const ColumnGeometry column = small_column();
@@ -79,6 +84,7 @@ TEST(ColumnCollapse, SmallLubricatedColumnRunsToRest)
   EXPECT_GT(scene.initial_solid_fraction, 0.5);
   EXPECT_LT(scene.initial_solid_fraction, 0.66);
   const CollapseResult r = run_collapse(scene, column, spec, model, metrics, hooks);
+  omp_set_num_threads(threads);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   EXPECT_TRUE(r.at_rest);  // stopped by the rest test, not by max_time
