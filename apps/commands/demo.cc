@@ -30,7 +30,7 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
   static const std::map<std::string, std::map<std::string, std::vector<std::string>>> table = {
       // quick: a 6 mm column (about 250 grains in the DEM, soft, stopped early) so that the chain
       // runs in seconds; a smoke run of every stage, not a measurement (docs/dem_collapse.md).
-      // default: a 12 mm column, DEM capped at 0.5 s. full: the 40 mm column of `column`.
+      // default: a 12 mm column, the DEM run to rest (at most 1 s). full: the 40 mm column of `column`.
       // Every collapse stage of one size uses the same column, so compare compares like with like.
       {"quick",
        {{"calibrate",  // five tiny dry cells; the viscous parameters stay the paper's
@@ -45,11 +45,9 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
           "depth_averaged/vtu=false"}},
         {"collapse-dem",
          {"column/length=0.006", "column/height=0.006", "column/channel_length=0.03",
-          "dem_collapse/youngs_modulus=5e5", "dem_collapse/min_time=0.5",
-          "dem_collapse/max_time=0.03", "dem_collapse/max_deposition_time=0.3",
-          "dem_collapse/vtk_every=0"}}}},
+          "dem_collapse/youngs_modulus=1e6", "dem_collapse/vtk_every=0"}}}},
       {"default",
-       {{"calibrate", {"shear_cell/max_wall_time=60"}},  // calibrate's default sweep, 60 s per cell at most
+       {{"calibrate", {"shear_cell/max_wall_time=150"}},  // calibrate's default sweep, 150 s per cell at most
         {"collapse-mu-i-2d",
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
           "mu_i_2d/cells_per_height=8", "mu_i_2d/adaptive_levels=1", "mu_i_2d/end_time=0.5"}},
@@ -57,7 +55,7 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05"}},
         {"collapse-dem",
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
-          "dem_collapse/youngs_modulus=2e6", "dem_collapse/max_time=0.5"}}}},
+          "dem_collapse/max_time=1.0"}}}},
       {"full",
        {{"calibrate",
          {"shear_cell/n_particles=2500", "shear_cell/lateral_size=10",
@@ -86,8 +84,8 @@ std::string size_note(const std::string& size)
   if (size == "quick")
     return "a smoke run of every stage, not a measurement: four 300-grain dry shear cells at "
            "I_c 0.05-0.4 fit mu_1c, mu_2c, phi_m, beta_c (I_c0 and the viscous parameters mu_3v, "
-           "I_v0, beta_v stay the paper's: that range cannot constrain them), a 6 mm column, "
-           "the DEM collapse stopped after 0.03 s.";
+           "I_v0, beta_v stay the paper's: that range cannot constrain them), a 6 mm column "
+           "(256 DEM grains: it barely flows, its angle means nothing).";
   if (size == "default")
     return "calibrate's default sweep (small soft cells: kappa 1e3, a few hundred grains; "
            "mu_eff to about +-0.015, phi_s to +-0.003 per point, cell-size effects of the order "
