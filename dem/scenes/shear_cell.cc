@@ -198,6 +198,31 @@ SimulationSettings make_cell_settings(const ShearCellSettings& cs, const Materia
   return s;
 }
 
+/// The two walls as rigid groups of the sorted simulation (wall grains carry the ids
+/// 0 .. n_wall-1, bottom first): the bottom one moving at (0, 0, U_bottom), the top one a servo
+/// in x under sigma. Returns {bottom group, top group}.
+std::pair<std::size_t, std::size_t> add_walls(Simulation& sim, const ShearCellSettings& cs,
+                                              const Cell& cell, std::size_t n_bottom,
+                                              double U_bottom, double t_inertial)
+{
+  std::vector<std::size_t> bottom, top;
+  const ParticleSet& ps = sim.particles();
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.id[i] < static_cast<std::int64_t>(n_bottom))
+      bottom.push_back(i);
+    else if (ps.id[i] < static_cast<std::int64_t>(cell.n_wall))
+      top.push_back(i);
+  RigidGroup gb;
+  gb.velocity = {0, 0, U_bottom};
+  RigidGroup gt;
+  gt.force_controlled = {true, false, false};
+  gt.external_force = {-cs.sigma * cell.area, 0, 0};
+  gt.mass = cs.servo_mass * cell.top_mass;
+  gt.damping = gt.mass / (cs.servo_response_time * t_inertial);
+  const std::size_t ib = sim.add_rigid_group(bottom, gb);
+  return {ib, sim.add_rigid_group(top, gt)};
+}
+
 /// Dry pre-compaction: the built packing (phi ~0.25-0.35 for wide size ranges) is pressed by the
 /// servo wall at sigma with the walls at rest, the grains frictional and dry (no lubrication, no
 /// drag), until the gap changes by less than 1e-4 h per inertial time d / sqrt(sigma / rho_p)
@@ -224,20 +249,7 @@ Compaction precompact(const ShearCellSettings& cs, const Material& m, double E, 
   for (std::size_t i = 0; i < q.size(); ++i)
     q.vx[i] = q.vy[i] = q.vz[i] = q.wx[i] = q.wy[i] = q.wz[i] = 0;
   sim.sort_spatially();
-  std::vector<std::size_t> bottom, top;
-  for (std::size_t i = 0; i < q.size(); ++i)
-    if (q.id[i] < static_cast<std::int64_t>(n_bottom))
-      bottom.push_back(i);
-    else if (q.id[i] < static_cast<std::int64_t>(cell.n_wall))
-      top.push_back(i);
-  RigidGroup gb;
-  RigidGroup gt;
-  gt.force_controlled = {true, false, false};
-  gt.external_force = {-sigma * cell.area, 0, 0};
-  gt.mass = cs.servo_mass * cell.top_mass;
-  gt.damping = gt.mass / (cs.servo_response_time * t_inertial);
-  const std::size_t ib = sim.add_rigid_group(bottom, gb);
-  const std::size_t it = sim.add_rigid_group(top, gt);
+  const auto [ib, it] = add_walls(sim, cs, cell, n_bottom, 0.0, t_inertial);
   sim.mutable_settings().impact_speed =
       std::max(2 * std::sqrt(sigma / m.rho_p), 2 * U_w / h_expected * m.d_max);
   const TimeStepEstimate est = sim.time_step_estimate();
@@ -398,23 +410,7 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   Simulation sim(make_cell_settings(cs, m, E, eta_f, U_w, h_expected, cell.L, x_top_built));
   sim.particles() = std::move(p);
   sim.sort_spatially();
-  // Members by stable id (wall grains carry ids 0 .. n_wall-1: bottom first).
-  std::vector<std::size_t> bottom, top;
-  const ParticleSet& ps = sim.particles();
-  for (std::size_t i = 0; i < ps.size(); ++i)
-    if (ps.id[i] < static_cast<std::int64_t>(bottom_ids.size()))
-      bottom.push_back(i);
-    else if (ps.id[i] < static_cast<std::int64_t>(cell.n_wall))
-      top.push_back(i);
-  RigidGroup gb;
-  gb.velocity = {0, 0, U_w};
-  RigidGroup gt;
-  gt.force_controlled = {true, false, false};
-  gt.external_force = {-sigma * cell.area, 0, 0};
-  gt.mass = cs.servo_mass * cell.top_mass;
-  gt.damping = gt.mass / (cs.servo_response_time * t_inertial);
-  const std::size_t ib = sim.add_rigid_group(bottom, gb);
-  const std::size_t it = sim.add_rigid_group(top, gt);
+  const auto [ib, it] = add_walls(sim, cs, cell, bottom_ids.size(), U_w, t_inertial);
 
   const double gamma_nominal = U_w / h_expected;
   sim.mutable_settings().impact_speed =
