@@ -314,6 +314,14 @@ calibration::CalibrationPoint point_from_shear_cell_json(const Json& r)
   return p;
 }
 
+/// The result.json record of a finished point (written by the rank that ran it, and again by rank 0
+/// where it lacks one): the point's key (controls and settings), label, provenance and result.
+Json point_record(const SweepPoint& p, const Json& result)
+{
+  return Json{{"key", p.key}, {"label", p.label}, {"revision", git_revision()},
+              {"created", utc_timestamp()}, {"result", result}};
+}
+
 SweepOutcome run_calibration_sweep(RunContext& ctx)
 {
   const std::vector<SweepPoint> points = sweep_points(ctx.prm);
@@ -373,7 +381,7 @@ SweepOutcome run_calibration_sweep(RunContext& ctx)
   const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(parallel, mine.size()));
   const int threads_per_point = std::max(1, ctx.threads / static_cast<int>(workers));
   std::atomic<std::size_t> next{0}, finished{0};
-  std::vector<std::string> failures;
+  std::map<std::size_t, std::string> failed;  // point index -> why it failed
   const auto t0 = std::chrono::steady_clock::now();
   const auto work = [&] {
     omp_set_num_threads(threads_per_point);
@@ -388,8 +396,7 @@ SweepOutcome run_calibration_sweep(RunContext& ctx)
         hooks.output = &out;
         hooks.log = [&out](const std::string& line) { out.log(line); };
         const dem::ShearCellResult r = dem::run_shear_cell(p.cell, p.material, hooks);
-        Json record{{"key", p.key}, {"label", p.label}, {"revision", git_revision()},
-                    {"created", utc_timestamp()}, {"result", r.to_json()}};
+        const Json record = point_record(p, r.to_json());
         out.write("result.json", record.dump(1) + "\n");
         results[i] = record["result"];
         std::ostringstream o;
@@ -403,7 +410,7 @@ SweepOutcome run_calibration_sweep(RunContext& ctx)
       catch (const std::exception& e)
       {
         std::lock_guard<std::mutex> lock(io);
-        failures.push_back(p.label + ": " + e.what());
+        failed[i] = e.what();
       }
     }
   };
@@ -423,47 +430,39 @@ SweepOutcome run_calibration_sweep(RunContext& ctx)
   for (std::size_t i : mine)
     if (!results[i].is_null())
       mine_json += Json{{"index", i}, {"result", results[i]}}.dump() + "\n";
-  for (const auto& f : failures)
-    mine_json += Json{{"failure", f}}.dump() + "\n";
+  for (const auto& [i, why] : failed)
+    mine_json += Json{{"index", i}, {"failure", why}}.dump() + "\n";
   const std::vector<std::string> gathered = mpi.gather(mine_json);
   SweepOutcome outcome;
   outcome.root = mpi.rank == 0;
   if (!outcome.root)
     return outcome;
-  failures.clear();
   for (const std::string& chunk : gathered)
   {
     std::stringstream ss(chunk);
     for (std::string line; std::getline(ss, line);)
     {
       const Json j = Json::parse(line);
+      const std::size_t i = j["index"].get<std::size_t>();
       if (j.contains("failure"))
       {
-        failures.push_back(j["failure"].get<std::string>());
+        failed[i] = j["failure"].get<std::string>();
         continue;
       }
-      const std::size_t i = j["index"].get<std::size_t>();
       results[i] = j["result"];
       Json dummy;
       if (!read_finished(result_file(i), points[i].key, dummy))
       {
         std::filesystem::create_directories(folder + "/" + points[i].label);
-        write_file_atomically(result_file(i), Json{{"key", points[i].key}, {"label", points[i].label},
-                                                   {"revision", git_revision()},
-                                                   {"created", utc_timestamp()},
-                                                   {"result", results[i]}}.dump(1) + "\n");
+        write_file_atomically(result_file(i), point_record(points[i], results[i]).dump(1) + "\n");
       }
     }
   }
   // A failed point (blow-up, bad controls) is reported and left out; the others are fitted.
   // It leaves no result.json, so a rerun into the same folder tries it again.
-  std::map<std::size_t, std::string> failed;
-  for (const auto& f : failures)
-    for (std::size_t i = 0; i < points.size(); ++i)
-      if (f.rfind(points[i].label + ": ", 0) == 0)
-        failed[i] = f.substr(points[i].label.size() + 2);
   if (failed.size() == points.size())
-    throw std::runtime_error("sweep: every point failed; the first: " + failures.front());
+    throw std::runtime_error("sweep: every point failed; the first (" + points[failed.begin()->first].label +
+                             "): " + failed.begin()->second);
   for (const auto& [i, why] : failed)
     say("sweep: " + points[i].label + " FAILED and is not fitted: " + why);
   Json list = Json::array();

@@ -15,7 +15,7 @@ Command shear_cell_command()
   c.summary = "Stress-controlled DEM shear cell: mu_eff, phi_s, I_c, I_v in steady state";
   c.description =
       "Runs the paper's plane shear cell (section 2.3) to a detected steady state; writes "
-      "summary.json (every measured quantity with its standard error), time_series.csv, "
+      "summary.json (every measured quantity with its standard error), time_series.h5 (and .csv), "
       "profiles.csv and, on request, VTK frames of grains and the strong force network.";
   c.declare = [](Parameters& prm) {
     Material::declare(prm);

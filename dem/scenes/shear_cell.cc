@@ -2,6 +2,7 @@
 
 #include "dem/scenes/shear_cell.h"
 
+#include "coupling/common/hdf5_table.h"
 #include "coupling/common/output.h"
 #include "dem/contact/restitution.h"
 #include "dem/measure/fabric.h"
@@ -317,18 +318,38 @@ struct Series
   std::vector<measure::Profile> profiles;
 };
 
-std::string series_csv(const Series& s)
+/// The sampled series with their units: written to time_series.h5 (group /time_series) and to
+/// time_series.csv (same numbers, units in the first line).
+std::vector<TableColumn> series_columns(const Series& s)
+{
+  return {{"t", "s", s.t},                 {"strain", "-", s.strain},
+          {"h", "m", s.h},                 {"sigma", "Pa", s.sigma},
+          {"tau", "Pa", s.tau},            {"tau_c", "Pa", s.tau_c},
+          {"tau_v", "Pa", s.tau_v},        {"sigma_v", "Pa", s.sigma_v},
+          {"sigma_top", "Pa", s.sigma_top}, {"tau_top", "Pa", s.tau_top},
+          {"tau_bottom", "Pa", s.tau_bottom}, {"mu", "-", s.mu},
+          {"phi", "-", s.phi},             {"shear_rate", "1/s", s.shear_rate},
+          {"Z_c", "-", s.Z_c},             {"phi_NR", "-", s.phi_NR},
+          {"T_g", "Pa", s.T_g}};
+}
+
+std::string columns_csv(const std::vector<TableColumn>& columns)
 {
   std::ostringstream o;
-  o << std::setprecision(10);
-  o << "# units: t s, strain -, h m, sigma/tau* Pa, shear_rate 1/s, T_g Pa\n"
-       "t,strain,h,sigma,tau,tau_c,tau_v,sigma_v,sigma_top,tau_top,tau_bottom,mu,phi,shear_rate,Z_c,"
-       "phi_NR,T_g\n";
-  for (std::size_t k = 0; k < s.t.size(); ++k)
-    o << s.t[k] << ',' << s.strain[k] << ',' << s.h[k] << ',' << s.sigma[k] << ',' << s.tau[k]
-      << ',' << s.tau_c[k] << ',' << s.tau_v[k] << ',' << s.sigma_v[k] << ',' << s.sigma_top[k] << ',' << s.tau_top[k]
-      << ',' << s.tau_bottom[k] << ',' << s.mu[k] << ',' << s.phi[k] << ',' << s.shear_rate[k]
-      << ',' << s.Z_c[k] << ',' << s.phi_NR[k] << ',' << s.T_g[k] << '\n';
+  o << std::setprecision(10) << "# units:";
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    o << (c ? ", " : " ") << columns[c].name << ' ' << columns[c].unit;
+  o << '\n';
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    o << (c ? "," : "") << columns[c].name;
+  o << '\n';
+  const std::size_t rows = columns.empty() ? 0 : columns.front().values.size();
+  for (std::size_t k = 0; k < rows; ++k)
+  {
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      o << (c ? "," : "") << columns[c].values[k];
+    o << '\n';
+  }
   return o.str();
 }
 
@@ -620,7 +641,10 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   res.wall_time = elapsed();
   if (hooks.output)
   {
-    hooks.output->write("time_series.csv", series_csv(S));
+    const std::vector<TableColumn> series = series_columns(S);
+    hooks.output->write("time_series.csv", columns_csv(series));
+    write_hdf5_table(hooks.output->path("time_series.h5"), "time_series", series,
+                     {{"source", "viscol shear-cell"}, {"result", res.to_json().dump()}});
     std::ostringstream o;
     o << std::setprecision(10) << "# units: x m (from the bottom wall plane), phi -, u_z m/s\nx,phi,u_z\n";
     for (std::size_t j = 0; j < res.profile_x.size(); ++j)

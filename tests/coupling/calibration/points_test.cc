@@ -9,6 +9,7 @@
 
 #include "coupling/calibration/plots.h"
 #include "coupling/calibration/points_hdf5.h"
+#include "coupling/common/hdf5_table.h"
 
 #include <sstream>
 #include "coupling/common/parameters.h"
@@ -243,15 +244,17 @@ TEST(CalibrationPoints, Hdf5TableHoldsTheCsvNumbersWithUnits)
   }
   EXPECT_EQ(back[2].steady, 0);
   EXPECT_EQ(back[2].strain, 7.5);
-  // Units as attributes, readable by any HDF5 tool.
-  const std::string dump = dir.string() + "/dump.txt";
-  if (std::system(("h5dump -A -d /points/sigma " + file + " > " + dump + " 2>/dev/null").c_str()) == 0)
-  {
-    std::ifstream in(dump);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    EXPECT_NE(ss.str().find("\"Pa\""), std::string::npos);
-  }
+  // Units as attributes (what h5dump -A or h5py shows), read back through the table reader.
+  bool found_sigma = false;
+  for (const viscol::TableColumn& c : viscol::read_hdf5_table(file, "points"))
+    if (c.name == "sigma")
+    {
+      found_sigma = true;
+      EXPECT_EQ(c.unit, "Pa");
+      ASSERT_EQ(c.values.size(), back.size());
+    }
+  EXPECT_TRUE(found_sigma);
+  EXPECT_THROW(viscol::read_hdf5_table(file, "no_such_group"), std::runtime_error);
   EXPECT_THROW(read_points_hdf5((dir / "missing.h5").string()), std::runtime_error);
   std::filesystem::remove_all(dir);
 }

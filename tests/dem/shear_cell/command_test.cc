@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "coupling/common/hdf5_table.h"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -32,6 +34,20 @@ TEST(ShearCellCommand, WritesSummarySeriesAndVtk)
   EXPECT_GT(r["controls"]["U_w"].get<double>(), 0);
   EXPECT_GE(r["run"]["total_strain"].get<double>(), 0.3);
   EXPECT_TRUE(std::filesystem::exists(dir + "/time_series.csv"));
+  // The same series in HDF5, one dataset per column with its unit; as many samples as CSV rows.
+  const auto series = viscol::read_hdf5_table(dir + "/time_series.h5", "time_series");
+  ASSERT_EQ(series.size(), 17u);
+  std::size_t csv_rows = 0;
+  {
+    std::ifstream csv(dir + "/time_series.csv");
+    for (std::string line; std::getline(csv, line);)
+      csv_rows += !line.empty() && line[0] != '#' && line[0] != 't';
+  }
+  EXPECT_GT(csv_rows, 10u);
+  for (const auto& c : series)
+    EXPECT_EQ(c.values.size(), csv_rows) << c.name;
+  EXPECT_EQ(series[3].name, "sigma");
+  EXPECT_EQ(series[3].unit, "Pa");
   EXPECT_TRUE(std::filesystem::exists(dir + "/profiles.csv"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/vtk/network.pvd"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/vtk/particles_0.vtp"));
