@@ -3,6 +3,7 @@
 #include "coupling/collapse/metrics.h"
 #include "coupling/common/material.h"
 #include "coupling/rheology/range_monitor.h"
+#include "coupling/rheology/rheology_json.h"
 
 namespace viscol::app
 {
@@ -19,6 +20,20 @@ Command collapse_command()
                 "Collapse model: depth-averaged (fast), mu-i-2d (accurate), dem (reference)");
     prm.declare("collapse/rheology", "", Pattern::text(), "",
                 "rheology.json from viscol calibrate (empty: the paper's Eq. 3.1a/3.2 fit)");
+    prm.declare("collapse/rheology_law", "chosen",
+                Pattern::choice({"chosen", "jop_mu", "boyer_mu", "trulsson_mu", "tapia_mu", "ge_mu",
+                                 "eq3_1a_mu", "eq3_1b_mu"}),
+                "", "Law taken from collapse/rheology: chosen (its own), or a friction law fitted beside "
+                    "it (its other_laws), with its own solid-fraction law");
+    // The rheology file and the law picked from it are read before the output folder exists, so
+    // a bad file or an unfitted law ends with the one-line error and writes nothing.
+    prm.add_check([](const Parameters& p) {
+      const std::string file = p.get("collapse/rheology"), law = p.get("collapse/rheology_law");
+      if (file.empty() && law != "chosen")
+        throw InputError("collapse/rheology_law: picks a law from collapse/rheology, which is empty");
+      if (!file.empty() && p.get("collapse/model") != "dem")
+        rheology::read_rheology_file(file, law);
+    });
     rheology::RangeSettings::declare(prm);  // collapse/out_of_range, collapse/out_of_range_fraction
     Material::declare(prm);
     ColumnGeometry::declare(prm);

@@ -2,6 +2,7 @@
 #include "apps/commands/collapse_models.h"
 #include "continuum/depth_averaged/collapse.h"
 #include "coupling/common/summary.h"
+#include "coupling/common/parameters.h"
 #include "coupling/rheology/rheology_json.h"
 
 #include <iostream>
@@ -19,7 +20,8 @@ void run_collapse_depth_averaged(RunContext& ctx)
   const auto settings = depth_averaged::DepthAveragedSettings::parse(prm);
   const std::string rheology_file = prm.get("collapse/rheology");
   const rheology::RheologyRecord record =
-      rheology_file.empty() ? rheology::RheologyRecord{} : rheology::read_rheology_file(rheology_file);
+      rheology_file.empty() ? rheology::RheologyRecord{}
+                            : rheology::read_rheology_file(rheology_file, prm.get("collapse/rheology_law"));
   ctx.out.write("rheology.json", rheology::to_json(record).dump(2) + "\n");  // the law used
 
   const auto range_settings = rheology::RangeSettings::parse(prm);

@@ -7,6 +7,7 @@
 #include "coupling/common/material.h"
 #include "coupling/common/progress.h"
 #include "coupling/common/summary.h"
+#include "coupling/common/parameters.h"
 #include "coupling/rheology/rheology_json.h"
 
 #include <iostream>
@@ -27,7 +28,7 @@ void run_collapse_mu_i_2d(RunContext& ctx)
   const std::string rheology_file = ctx.prm.get("collapse/rheology");
   const rheology::RheologyLaw law = rheology_file.empty()
                                         ? rheology::RheologyLaw::paper_default()
-                                        : rheology::read_rheology_file(rheology_file).law;
+                                        : rheology::read_rheology_file(rheology_file, ctx.prm.get("collapse/rheology_law")).law;
   mu_i_2d::validate(settings, column, material);
   const auto range_settings = rheology::RangeSettings::parse(ctx.prm);
 

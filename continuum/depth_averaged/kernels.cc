@@ -16,7 +16,7 @@ constexpr double phi_floor_fraction = 0.5;  // of phi_m
 /// (one fixed-point pass), bounded to [phi_floor_fraction phi_m, phi_m].
 double closure_phi(double h, double a, double G, const FrictionModel& fm)
 {
-  const double phi_m = fm.law.parameters().phi_m;
+  const double phi_m = fm.law.phi_max();
   const InertialFactors k0 = bagnold_factors(h, phi_m, G, fm.d, fm.rho_p, fm.eta_f);
   const double eta_scale = fm.mode == Friction::mu_i ? 0.0 : 1.0;
   const double phi =

@@ -9,8 +9,8 @@
 //
 // The registry (law_info) names every law, its formula, its parameters with the paper's values
 // (used as defaults and initial guesses) and its inputs, so that reports can list them.
-// The continuum solvers do not use these kernels: they read rheology::RheologyLaw; the tests
-// check that the Eq. 3.1a/3.1b/3.2 kernels here agree with that type.
+// The continuum solvers reach these kernels through rheology::RheologyLaw (which holds a law of
+// this registry with its parameters), never through a copy of the formulas.
 
 #include <array>
 #include <cstddef>

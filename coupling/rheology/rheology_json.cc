@@ -34,6 +34,8 @@ std::set<std::string> required(MuLaw law)
       return {"mu_1c", "mu_2c", "I_c0", "phi_m"};
     case MuLaw::coulomb:
       return {"mu_1c"};
+    case MuLaw::registry:
+      return {};
   }
   return {};
 }
@@ -46,6 +48,57 @@ double number(const nlohmann::json& j, const std::string& key, const std::string
   if (!std::isfinite(v))
     throw InputError(where + ": " + key + ": must be finite");
   return v;
+}
+std::string usable_mu_names()
+{
+  std::string out = "paper_eq_3_1a, paper_eq_3_1b, coulomb";
+  for (const calibration::LawId id : calibration::all_laws())
+    if (usable_mu_law(id))
+      out += std::string(", ") + calibration::law_info(id).name;
+  return out;
+}
+
+/// A registry law by name, or nothing.
+bool registry_law(const std::string& name, calibration::LawId& id)
+{
+  for (const calibration::LawId l : calibration::all_laws())
+    if (name == calibration::law_info(l).name)
+    {
+      id = l;
+      return true;
+    }
+  return false;
+}
+
+std::map<std::string, double> numbers(const nlohmann::json& j, const std::string& key, const std::string& origin)
+{
+  if (!j.contains(key) || !j[key].is_object())
+    throw InputError(origin + ": " + key + ": missing (an object of parameter values)");
+  std::map<std::string, double> m;
+  for (auto it = j[key].begin(); it != j[key].end(); ++it)
+    m[it.key()] = number(it.value(), key + "/" + it.key(), origin);
+  return m;
+}
+
+ValidityRange validity_from_json(const nlohmann::json& j, const std::string& origin)
+{
+  ValidityRange range;
+  if (j.contains("validity"))
+  {
+    const nlohmann::json& jv = j["validity"];
+    if (!jv.is_object())
+      throw InputError(origin + ": validity: must be an object");
+    for (auto it = jv.begin(); it != jv.end(); ++it)
+      if (!std::set<std::string>{"Ic_min", "Ic_max", "Iv_min", "Iv_max"}.count(it.key()))
+        throw InputError(origin + ": validity/" + it.key() + ": unknown key");
+    if (jv.contains("Ic_min")) range.Ic_min = number(jv["Ic_min"], "validity/Ic_min", origin);
+    if (jv.contains("Ic_max")) range.Ic_max = number(jv["Ic_max"], "validity/Ic_max", origin);
+    if (jv.contains("Iv_min")) range.Iv_min = number(jv["Iv_min"], "validity/Iv_min", origin);
+    if (jv.contains("Iv_max")) range.Iv_max = number(jv["Iv_max"], "validity/Iv_max", origin);
+    if (range.Ic_min < 0 || range.Ic_min > range.Ic_max || range.Iv_min < 0 || range.Iv_min > range.Iv_max)
+      throw InputError(origin + ": validity: need 0 <= min <= max for I_c and I_v");
+  }
+  return range;
 }
 }  // namespace
 
@@ -63,9 +116,23 @@ nlohmann::ordered_json to_json(const RheologyRecord& r)
   j["schema"] = schema_name;
   j["law"] = r.law.name();
   nlohmann::ordered_json p;
-  for (const Field& f : fields)
-    p[f.key] = r.law.parameters().*f.member;
-  j["parameters"] = p;
+  if (r.law.law() == MuLaw::registry)
+  {
+    for (const auto& [k, v] : r.law.mu_parameters())
+      p[k] = v;
+    j["parameters"] = p;
+    j["phi_law"] = calibration::law_info(r.law.phi_law_id()).name;
+    nlohmann::ordered_json q;
+    for (const auto& [k, v] : r.law.phi_parameters())
+      q[k] = v;
+    j["phi_parameters"] = q;
+  }
+  else
+  {
+    for (const Field& f : fields)
+      p[f.key] = r.law.parameters().*f.member;
+    j["parameters"] = p;
+  }
   nlohmann::ordered_json e = nlohmann::ordered_json::object();
   for (const auto& [k, v] : r.errors)
     e[k] = v;
@@ -76,26 +143,90 @@ nlohmann::ordered_json to_json(const RheologyRecord& r)
   return j;
 }
 
+namespace
+{
+void errors_and_source(const nlohmann::json& j, const std::set<std::string>& known, const std::string& origin,
+                       RheologyRecord& r)
+{
+  if (j.contains("errors"))
+  {
+    const nlohmann::json& je = j["errors"];
+    if (!je.is_object())
+      throw InputError(origin + ": errors: must be an object");
+    for (auto it = je.begin(); it != je.end(); ++it)
+    {
+      if (!known.count(it.key()))
+        throw InputError(origin + ": errors/" + it.key() + ": unknown parameter");
+      const double e = number(it.value(), "errors/" + it.key(), origin);
+      if (e < 0)
+        throw InputError(origin + ": errors/" + it.key() + ": must be >= 0");
+      r.errors[it.key()] = e;
+    }
+  }
+  if (j.contains("source"))
+  {
+    if (!j["source"].is_string())
+      throw InputError(origin + ": source: must be a string");
+    r.source = j["source"].get<std::string>();
+  }
+}
+
+RheologyRecord registry_record_from_json(const nlohmann::json& j, calibration::LawId mu_id, const std::string& origin)
+{
+  if (!j.contains("phi_law") || !j["phi_law"].is_string())
+    throw InputError(origin + ": phi_law: missing (the solid-fraction law fitted with " +
+                     calibration::law_info(mu_id).name + ", e.g. " +
+                     calibration::law_info(companion_phi_law(mu_id)).name + ")");
+  calibration::LawId phi_id;
+  if (!registry_law(j["phi_law"].get<std::string>(), phi_id) || !usable_phi_law(phi_id))
+    throw InputError(origin + ": phi_law: '" + j["phi_law"].get<std::string>() + "' is not a solid-fraction law");
+  const std::map<std::string, double> mu_p = numbers(j, "parameters", origin);
+  const std::map<std::string, double> phi_p = numbers(j, "phi_parameters", origin);
+  RheologyRecord r;
+  try
+  {
+    r.law = RheologyLaw::from_registry(mu_id, mu_p, phi_id, phi_p, validity_from_json(j, origin));
+  }
+  catch (const InputError& e)
+  {
+    const std::string what = e.what();
+    if (what.rfind(origin, 0) == 0)
+      throw;
+    throw InputError(origin + ": parameters: " + what);
+  }
+  std::set<std::string> known;
+  for (const auto& [k, v] : mu_p)
+    known.insert(k);
+  for (const auto& [k, v] : phi_p)
+    known.insert("phi/" + k);  // the phi law's errors (its names may repeat the friction law's)
+  errors_and_source(j, known, origin, r);
+  return r;
+}
+}  // namespace
+
 RheologyRecord rheology_from_json(const nlohmann::json& j, const std::string& origin)
 {
   if (!j.is_object())
     throw InputError(origin + ": must be a JSON object");
   for (auto it = j.begin(); it != j.end(); ++it)
-    if (!std::set<std::string>{"schema", "law", "parameters", "errors", "validity", "source", "other_laws"}.count(it.key()))
+    if (!std::set<std::string>{"schema", "law", "parameters", "phi_law", "phi_parameters", "errors",
+                               "validity", "source", "other_laws"}.count(it.key()))
       throw InputError(origin + ": " + it.key() + ": unknown key");
   if (!j.contains("schema") || j["schema"] != schema_name)
     throw InputError(origin + ": schema: must be \"" + std::string(schema_name) + "\"");
   if (!j.contains("law") || !j["law"].is_string())
-    throw InputError(origin + ": law: missing (paper_eq_3_1a, paper_eq_3_1b, coulomb)");
-  MuLaw law;
-  try
+    throw InputError(origin + ": law: missing (" + usable_mu_names() + ")");
+  const std::string law_name = j["law"].get<std::string>();
+  calibration::LawId mu_id;
+  if (law_name != "paper_eq_3_1a" && law_name != "paper_eq_3_1b" && law_name != "coulomb")
   {
-    law = mu_law_from_name(j["law"].get<std::string>());
+    if (!registry_law(law_name, mu_id) || !usable_mu_law(mu_id))
+      throw InputError(origin + ": law: '" + law_name + "' is not a usable friction law (" + usable_mu_names() + ")");
+    return registry_record_from_json(j, mu_id, origin);
   }
-  catch (const InputError& e)
-  {
-    throw InputError(origin + ": law: " + e.what());
-  }
+  if (j.contains("phi_law") || j.contains("phi_parameters"))
+    throw InputError(origin + ": phi_law: only with a registry friction law (the paper laws use Eq. 3.2 from parameters)");
+  const MuLaw law = mu_law_from_name(law_name);
   if (!j.contains("parameters") || !j["parameters"].is_object())
     throw InputError(origin + ": parameters: missing");
   const nlohmann::json& jp = j["parameters"];
@@ -120,47 +251,14 @@ RheologyRecord rheology_from_json(const nlohmann::json& j, const std::string& or
   if (!(p.phi_m > 0 && p.phi_m < 1) || p.beta_c < 0 || p.beta_v < 0)
     throw InputError(origin + ": parameters/phi_m: need 0 < phi_m < 1 and beta_c, beta_v >= 0");
 
-  ValidityRange range;
-  if (j.contains("validity"))
-  {
-    const nlohmann::json& jv = j["validity"];
-    for (auto it = jv.begin(); it != jv.end(); ++it)
-      if (!std::set<std::string>{"Ic_min", "Ic_max", "Iv_min", "Iv_max"}.count(it.key()))
-        throw InputError(origin + ": validity/" + it.key() + ": unknown key");
-    if (jv.contains("Ic_min")) range.Ic_min = number(jv["Ic_min"], "validity/Ic_min", origin);
-    if (jv.contains("Ic_max")) range.Ic_max = number(jv["Ic_max"], "validity/Ic_max", origin);
-    if (jv.contains("Iv_min")) range.Iv_min = number(jv["Iv_min"], "validity/Iv_min", origin);
-    if (jv.contains("Iv_max")) range.Iv_max = number(jv["Iv_max"], "validity/Iv_max", origin);
-    if (range.Ic_min < 0 || range.Ic_min > range.Ic_max || range.Iv_min < 0 || range.Iv_min > range.Iv_max)
-      throw InputError(origin + ": validity: need 0 <= min <= max for I_c and I_v");
-  }
+  const ValidityRange range = validity_from_json(j, origin);
   RheologyRecord r;
   r.law = RheologyLaw(law, p, range);
-  if (j.contains("errors"))
-  {
-    const nlohmann::json& je = j["errors"];
-    if (!je.is_object())
-      throw InputError(origin + ": errors: must be an object");
-    for (auto it = je.begin(); it != je.end(); ++it)
-    {
-      if (!known.count(it.key()))
-        throw InputError(origin + ": errors/" + it.key() + ": unknown parameter");
-      const double e = number(it.value(), "errors/" + it.key(), origin);
-      if (e < 0)
-        throw InputError(origin + ": errors/" + it.key() + ": must be >= 0");
-      r.errors[it.key()] = e;
-    }
-  }
-  if (j.contains("source"))
-  {
-    if (!j["source"].is_string())
-      throw InputError(origin + ": source: must be a string");
-    r.source = j["source"].get<std::string>();
-  }
+  errors_and_source(j, known, origin, r);
   return r;
 }
 
-RheologyRecord read_rheology_file(const std::string& path)
+RheologyRecord read_rheology_file(const std::string& path, const std::string& pick)
 {
   std::ifstream in(path);
   if (!in)
@@ -176,7 +274,57 @@ RheologyRecord read_rheology_file(const std::string& path)
   {
     throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
   }
-  return rheology_from_json(j, path);
+  if (pick.empty() || pick == "chosen")
+    return rheology_from_json(j, path);
+  return rheology_from_json(picked_law_json(j, pick, path), path);
+}
+
+nlohmann::json picked_law_json(const nlohmann::json& j, const std::string& pick, const std::string& origin)
+{
+  const std::string key = "collapse/rheology_law";
+  calibration::LawId mu_id;
+  if (!registry_law(pick, mu_id) || !usable_mu_law(mu_id))
+    throw InputError(key + ": '" + pick + "' is not a usable friction law (chosen, or one of " +
+                     usable_mu_names().substr(std::string("paper_eq_3_1a, paper_eq_3_1b, coulomb, ").size()) + ")");
+  if (!j.is_object() || !j.contains("other_laws") || !j["other_laws"].is_object())
+    throw InputError(key + ": " + origin + " has no other_laws to pick '" + pick + "' from");
+  const nlohmann::json& others = j["other_laws"];
+  const calibration::LawId phi_id = companion_phi_law(mu_id);
+  const auto fitted = [&](calibration::LawId id) -> const nlohmann::json& {
+    const std::string name = calibration::law_info(id).name;
+    if (!others.contains(name) || !others[name].is_object() || others[name].value("status", "") != "ok" ||
+        !others[name].contains("parameters") || !others[name]["parameters"].is_object())
+      throw InputError(key + ": law " + name + " was not fitted in " + origin + " (status: " +
+                       (others.contains(name) && others[name].is_object() ? others[name].value("status", "none")
+                                                                          : std::string("absent")) +
+                       ")");
+    return others[name];
+  };
+  nlohmann::json out;
+  out["schema"] = schema_name;
+  out["law"] = pick;
+  out["phi_law"] = calibration::law_info(phi_id).name;
+  nlohmann::json errors = nlohmann::json::object();
+  const auto values = [&](const nlohmann::json& law, const char* field, const std::string& error_prefix) {
+    nlohmann::json p = nlohmann::json::object();
+    for (const auto& [name, entry] : law["parameters"].items())
+    {
+      if (!entry.is_object() || !entry.contains("value"))
+        throw InputError(key + ": " + origin + ": other_laws parameter " + name + " has no value");
+      p[name] = entry["value"];
+      if (entry.contains("se") && entry["se"].is_number() && entry["se"].get<double>() >= 0)
+        errors[error_prefix + name] = entry["se"];
+    }
+    out[field] = p;
+  };
+  values(fitted(mu_id), "parameters", "");
+  values(fitted(phi_id), "phi_parameters", "phi/");
+  out["errors"] = errors;
+  if (j.contains("validity"))
+    out["validity"] = j["validity"];
+  out["source"] = (j.contains("source") && j["source"].is_string() ? j["source"].get<std::string>() + "; " : "") +
+                  "law picked from other_laws: " + pick + " with " + calibration::law_info(phi_id).name;
+  return out;
 }
 
 void write_rheology_file(const std::string& path, const RheologyRecord& record)

@@ -4,7 +4,11 @@
 //   {"schema": "viscol.rheology/1",
 //    "law": "paper_eq_3_1a" | "paper_eq_3_1b" | "coulomb",
 //    "parameters": {"mu_1c", "mu_2c", "I_c0", "mu_3v", "I_v0", "phi_m", "beta_c", "beta_v"},
-//    "errors": {same keys, one standard deviation; optional},
+//   or, for any other friction law of the calibration registry (coupling/calibration/laws.h):
+//    "law": "jop_mu" | "boyer_mu" | "trulsson_mu" | "tapia_mu" | "ge_mu" | "eq3_1a_mu" | "eq3_1b_mu",
+//    "parameters": {that law's parameters by registry name},
+//    "phi_law": "jop_phi" | ... | "eq3_2_phi", "phi_parameters": {its parameters},
+//    "errors": {same keys, one standard deviation; optional; a registry phi law's as "phi/<name>"},
 //    "validity": {"Ic_min", "Ic_max", "Iv_min", "Iv_max"} (optional; default: unbounded),
 //    "source": "free text (optional)",
 //    "other_laws": {name: fit summary} (optional, informational: every other fitted law)}
@@ -34,7 +38,12 @@ MuLaw mu_law_from_name(const std::string& name);
 nlohmann::ordered_json to_json(const RheologyRecord& record);
 /// Throws InputError("<origin>: <key>: why") for a malformed record.
 RheologyRecord rheology_from_json(const nlohmann::json& j, const std::string& origin = "rheology.json");
-RheologyRecord read_rheology_file(const std::string& path);
+/// pick: "chosen" (the record's own law) or the registry name of a friction law in other_laws
+/// (e.g. "trulsson_mu"), used with the solid-fraction law fitted beside it (trulsson_phi; Eq. 3.2
+/// for eq3_1a_mu and eq3_1b_mu). Errors are InputErrors naming collapse/rheology_law.
+RheologyRecord read_rheology_file(const std::string& path, const std::string& pick = "chosen");
+/// The rheology.json record of a law picked from j's other_laws (see read_rheology_file).
+nlohmann::json picked_law_json(const nlohmann::json& j, const std::string& pick, const std::string& origin);
 void write_rheology_file(const std::string& path, const RheologyRecord& record);
 
 }  // namespace viscol::rheology

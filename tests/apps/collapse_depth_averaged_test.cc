@@ -55,3 +55,42 @@ TEST(CollapseDepthAveraged, DefaultRunWritesSummaryAndFields)
             2);
   fs::remove_all(dir);
 }
+
+TEST(CollapseDepthAveraged, PicksAnotherFittedLawFromTheRheologyFile)
+{
+  // A rheology.json as calibrate writes it, with the Jop pair fitted beside the chosen law.
+  const fs::path dir = fs::temp_directory_path() / ("viscol_da_pick_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string file = (dir / "rheology.json").string();
+  std::ofstream(file) << R"({"schema": "viscol.rheology/1", "law": "coulomb", "parameters": {"mu_1c": 0.4},
+    "other_laws": {
+      "jop_mu": {"status": "ok", "parameters": {"mu_1c": {"value": 0.3, "se": 0.01},
+                 "delta_mu_c": {"value": 0.3, "se": 0.05}, "I_c0": {"value": 0.4, "se": 0.1}}},
+      "jop_phi": {"status": "ok", "parameters": {"phi_m": {"value": 0.6, "se": 0.001},
+                  "beta_c": {"value": 0.3, "se": 0.01}}},
+      "boyer_mu": {"status": "not identifiable", "parameters": {}}}})";
+  const std::string base = "collapse --model depth-averaged --set depth_averaged/vtu=false --set collapse/rheology=" + file;
+  ASSERT_EQ(run(base + " --set collapse/rheology_law=jop_mu --output " + (dir / "jop").string()), 0);
+  ASSERT_EQ(run(base + " --output " + (dir / "chosen").string()), 0);
+  std::ifstream used(dir / "jop" / "rheology.json");
+  const nlohmann::json law = nlohmann::json::parse(used);
+  EXPECT_EQ(law["law"], "jop_mu");
+  EXPECT_EQ(law["phi_law"], "jop_phi");
+  EXPECT_EQ(law["parameters"]["I_c0"], 0.4);
+  const auto angle = [&](const char* run_name) {
+    std::ifstream in(dir / run_name / "summary.json");
+    return nlohmann::json::parse(in)["results"]["metrics"]["repose_angle_deg"].get<double>();
+  };
+  // Coulomb 0.4 stops at its angle; the rate-dependent Jop law relaxes to just below atan(0.3).
+  EXPECT_LT(angle("chosen"), 21.81);
+  EXPECT_GT(angle("chosen"), angle("jop"));
+  EXPECT_LT(angle("jop"), 16.7);
+  // A law that was not fitted, or a pick without a file: one-line input error, nothing written.
+  EXPECT_EQ(run(base + " --set collapse/rheology_law=boyer_mu --output " + (dir / "boyer").string()), 2);
+  EXPECT_FALSE(fs::exists(dir / "boyer"));
+  EXPECT_EQ(run("collapse --model depth-averaged --set collapse/rheology_law=jop_mu --output " +
+                (dir / "nofile").string()), 2);
+  EXPECT_FALSE(fs::exists(dir / "nofile"));
+  fs::remove_all(dir);
+}
