@@ -5,6 +5,7 @@
 #include "apps/command.h"
 #include "coupling/common/summary.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -33,9 +34,10 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
       // default: a 12 mm column, the DEM run to rest (at most 1 s). full: the 40 mm column of `column`.
       // Every collapse stage of one size uses the same column, so compare compares like with like.
       {"quick",
-       {{"calibrate",  // five tiny dry cells; the viscous parameters stay the paper's
+       {{"calibrate",  // four tiny dry cells; the viscous parameters stay the paper's
          {"sweep/targets=0.05:0, 0.1:0, 0.2:0, 0.4:0", "calibrate/hold=I_c0, mu_3v, I_v0, beta_v",
-          "shear_cell/n_particles=300", "shear_cell/lateral_size=6", "shear_cell/max_wall_time=20"}},
+          "shear_cell/n_particles=300", "shear_cell/lateral_size=6",
+          "shear_cell/max_wall_time=120"}},  // a safety cap: the strain budget (12) ends them, whatever the load
         {"collapse-mu-i-2d",
          {"column/length=0.006", "column/height=0.006", "column/channel_length=0.03",
           "mu_i_2d/cells_per_height=6", "mu_i_2d/adaptive_levels=0", "mu_i_2d/end_time=0.2",
@@ -115,6 +117,69 @@ std::string number_text(const Json& v, int precision = 3)
   std::ostringstream o;
   o << std::setprecision(precision) << v.get<double>();
   return o.str();
+}
+
+/// The friction laws fitted beside the chosen one (rheology.json other_laws with status ok) that
+/// a continuum solver can use (collapse/rheology_law's choices).
+std::vector<std::string> fitted_friction_laws(const std::string& rheology)
+{
+  std::vector<std::string> out;
+  const Json r = read_json_file(rheology);
+  if (!r.is_object() || !r.contains("other_laws"))
+    return out;
+  for (const char* law : {"jop_mu", "boyer_mu", "trulsson_mu", "tapia_mu", "ge_mu", "eq3_1a_mu", "eq3_1b_mu"})
+    if (r["other_laws"].contains(law) && r["other_laws"][law].value("status", "") == "ok")
+      out.push_back(law);
+  return out;
+}
+
+/// Depth-averaged runs of the same column with every fitted friction law, against the DEM.
+struct LawRun
+{
+  std::string law, dir, message;  // message: why the run did not finish (empty when it did)
+};
+
+std::string law_section(const std::string& root, const std::vector<LawRun>& runs)
+{
+  if (runs.empty())
+    return "";
+  const Json dem = read_json_file(root + "/collapse-dem/summary.json");
+  const Json* dm = dem.is_object() && dem.contains("results") ? &dem["results"]["metrics"] : nullptr;
+  const double dem_runout = dm && (*dm)["runout_m"].is_number() ? (*dm)["runout_m"].get<double>() : NAN;
+  const double dem_angle =
+      dm && (*dm)["repose_angle_deg"].is_number() ? (*dm)["repose_angle_deg"].get<double>() : NAN;
+  std::ostringstream md;
+  md << "\n## Which fitted law? (depth-averaged, same column)\n\n"
+     << "Every friction law the calibration fitted (rheology.json `other_laws`, with its own phi_s "
+        "law), used in turn by the depth-averaged solver (`collapse/rheology_law`, 0.1-0.3 s "
+        "each); differences against the DEM collapse. A law that could not be used says why.\n\n"
+     << "| law | runout [mm] | vs DEM | repose [deg] | vs DEM [deg] | note |\n|---|---|---|---|---|---|\n";
+  for (const auto& [law, dir, message] : runs)
+  {
+    const Json s = read_json_file(dir + "/summary.json");
+    if (!message.empty() || !s.is_object() || !s.contains("results"))
+    {
+      md << "| " << law << " | - | - | - | - | " << (message.empty() ? "did not run" : message) << " |\n";
+      continue;
+    }
+    const Json& m = s["results"]["metrics"];
+    const double runout = m.value("runout_m", NAN), angle = m.value("repose_angle_deg", NAN);
+    std::ostringstream row;
+    row << std::fixed << std::setprecision(1) << "| " << law << (law == "chosen" ? " (rheology.json `law`)" : "")
+        << " | " << 1e3 * runout << " | ";
+    if (std::isfinite(dem_runout))
+      row << std::showpos << 100 * (runout - dem_runout) / dem_runout << std::noshowpos << " %";
+    else
+      row << "-";
+    row << " | " << angle << " | ";
+    if (std::isfinite(dem_angle))
+      row << std::showpos << angle - dem_angle << std::noshowpos;
+    else
+      row << "-";
+    row << " | |\n";
+    md << row.str();
+  }
+  return md.str();
 }
 
 /// The sweep's points and the fitted law against the paper's values.
@@ -297,6 +362,27 @@ Command demo_command()
       if (run(st))
         collapse_dirs.push_back(root + "/" + st.id);
     }
+    // The same depth-averaged collapse with every other fitted friction law (cheap: 0.1-0.3 s each).
+    std::vector<LawRun> law_runs;
+    if (!rheology.empty())
+    {
+      if (std::find(collapse_dirs.begin(), collapse_dirs.end(), root + "/collapse-depth-averaged") !=
+          collapse_dirs.end())
+        law_runs.push_back({"chosen", root + "/collapse-depth-averaged", ""});
+      const auto laws = fitted_friction_laws(rheology);
+      std::cout << "[laws] depth-averaged collapse with " << laws.size() << " fitted laws ..." << std::flush;
+      for (const std::string& law : laws)
+      {
+        auto sets = size_sets(size, "collapse-depth-averaged");
+        sets.insert(sets.end(), {"collapse/model=depth-averaged", "collapse/rheology=" + rheology,
+                                 "collapse/rheology_law=" + law, "depth_averaged/vtu=false"});
+        const std::string dir = root + "/laws/" + law;
+        std::filesystem::create_directories(root + "/laws");
+        const StageResult r = run_stage("collapse", sets, dir, ctx.out.command_line());
+        law_runs.push_back({law, dir, r.status == "done" ? "" : r.message});
+      }
+      std::cout << " done\n";
+    }
     std::string compare_md;
     if (!collapse_dirs.empty())
     {
@@ -333,6 +419,7 @@ Command demo_command()
     }
     else
       md << "\nNo collapse finished, so there is nothing to compare yet.\n";
+    md << law_section(root, law_runs);
     ctx.out.write("report.md", md.str());
 
     Json results;

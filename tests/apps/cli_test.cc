@@ -196,6 +196,11 @@ TEST_F(Cli, SuccessfulRunWritesProvenance)
   EXPECT_NE(report.find("## Calibration"), std::string::npos);
   EXPECT_NE(report.find("| Ic_0.05_Iv_0 |"), std::string::npos);
   EXPECT_NE(report.find("## Agreement targets"), std::string::npos);
+  // Every fitted friction law, each in a depth-averaged run of the same column (the dry quick
+  // sweep fits at least Jop and Eq. 3.1a).
+  EXPECT_NE(report.find("## Which fitted law?"), std::string::npos);
+  EXPECT_NE(report.find("| jop_mu | "), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "laws" / "jop_mu" / "summary.json"));
 }
 
 TEST_F(Cli, OneHdf5Library)
