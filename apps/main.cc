@@ -3,6 +3,7 @@
 // Exit codes: 0 success, 1 run failed, 2 bad input (one line on stderr), 3 not built yet.
 
 #include "apps/command.h"
+#include "coupling/common/interrupt.h"
 #include "coupling/common/summary.h"
 
 #include <CLI/CLI.hpp>
@@ -171,6 +172,11 @@ int main(int argc, char** argv)
     {
       std::cerr << prefix << "error: " << e.what() << "\n";
       return 2;
+    }
+    catch (const Interrupted& e)
+    {
+      std::cerr << prefix << e.what() << "\n";
+      return e.exit_status();
     }
     catch (const NotBuiltYet& e)
     {

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the dependencies (if missing), builds viscol and runs the whole test suite, then the
-# input-reader tests (parameter files, JSON, --set fuzzing) again under AddressSanitizer + UBSan.
+# input-reader tests (parameter files, JSON, --set, rheology.json, points CSV, particle CSV and
+# HDF5 checkpoint fuzzing) again under AddressSanitizer + UBSan.
 # SANITIZE=0 skips the sanitizer stage.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -15,7 +16,7 @@ echo "test.sh: release tests done after $(( $(date +%s) - start )) s"
 
 if [ "${SANITIZE:-1}" != "0" ]; then
   asan="$root/build-asan"
-  targets=(test_coupling test_coupling_collapse test_coupling_rheology)
+  targets=(test_coupling test_coupling_collapse test_coupling_rheology test_dem_readers)
   cmake -S "$root" -B "$asan" -DCMAKE_BUILD_TYPE=Sanitize -DVISCOL_TESTS_BUILD_BINARY=OFF \
     >"$asan.cmake.log" 2>&1 || { cat "$asan.cmake.log" >&2; exit 1; }
   cmake --build "$asan" -j "${JOBS:-$(nproc)}" --target "${targets[@]}" >"$asan.make.log" 2>&1 ||

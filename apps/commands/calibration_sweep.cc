@@ -1,6 +1,8 @@
 #include "apps/commands/calibration_sweep.h"
 
+#include "coupling/common/interrupt.h"
 #include "coupling/common/material.h"
+#include "dem/io/checkpoint.h"
 #include "dem/scenes/shear_cell.h"
 
 #include <mpi.h>
@@ -47,6 +49,8 @@ void declare_calibration_sweep(Parameters& prm)
               "Fit only points whose steady state was detected (the others stay in the table)");
   prm.declare("sweep/resume", "true", Pattern::boolean(), "",
               "Keep finished points found in OUTPUT/points/ that have the same settings");
+  // Each point's cell checkpoints into OUTPUT/points/<label>/checkpoint.h5.
+  dem::CheckpointSettings::declare(prm);
   // The cells of a calibration: small and soft, so that the default sweep fits in minutes.
   dem::ShearCellSettings::declare(prm);
   prm.set_default("shear_cell/n_particles", "800");
@@ -374,6 +378,9 @@ SweepOutcome run_calibration_sweep(RunContext& ctx)
   const int threads_per_point = std::max(1, ctx.threads / static_cast<int>(workers));
   std::atomic<std::size_t> next{0}, finished{0};
   std::vector<std::string> failures;
+  const dem::CheckpointSettings cks = dem::CheckpointSettings::parse(ctx.prm);
+  int interrupted = 0;  // signal that stopped points (their checkpoints are written)
+  std::size_t n_interrupted = 0;
   const auto t0 = std::chrono::steady_clock::now();
   const auto work = [&] {
     omp_set_num_threads(threads_per_point);
@@ -387,10 +394,19 @@ SweepOutcome run_calibration_sweep(RunContext& ctx)
         dem::ShearCellHooks hooks;
         hooks.output = &out;
         hooks.log = [&out](const std::string& line) { out.log(line); };
+        // A point without a checkpoint starts afresh on restart (it had not started).
+        dem::Checkpointer checkpoint(cks, out.path("checkpoint.h5"), p.key,
+                                     "continue with --set checkpoint/restart=true", false);
+        checkpoint.log = hooks.log;
+        hooks.checkpoint = &checkpoint;
+        if (checkpoint.restarting())
+          say("sweep: " + p.label + " continues from " + checkpoint.path());
         const dem::ShearCellResult r = dem::run_shear_cell(p.cell, p.material, hooks);
         Json record{{"key", p.key}, {"label", p.label}, {"revision", git_revision()},
                     {"created", utc_timestamp()}, {"result", r.to_json()}};
         out.write("result.json", record.dump(1) + "\n");
+        std::error_code ec;
+        std::filesystem::remove(checkpoint.path(), ec);
         results[i] = record["result"];
         std::ostringstream o;
         o << std::setprecision(4) << "sweep: " << p.label << " done (" << ++finished << "/"
@@ -399,6 +415,12 @@ SweepOutcome run_calibration_sweep(RunContext& ctx)
           << r.phi_s.value << " +- " << r.phi_s.error << ", I_c " << r.I_c.value << ", I_v "
           << r.I_v.value << (r.steady ? "" : "  NOT STEADY (" + r.stop_reason + ")");
         say(o.str());
+      }
+      catch (const Interrupted& e)
+      {
+        std::lock_guard<std::mutex> lock(io);
+        interrupted = e.signal();
+        ++n_interrupted;
       }
       catch (const std::exception& e)
       {
@@ -416,6 +438,13 @@ SweepOutcome run_calibration_sweep(RunContext& ctx)
       t.join();
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (interrupted)
+    throw Interrupted((interrupt_signal() ? "interrupted by " + signal_name(interrupt_signal())
+                                          : std::string("stopped at checkpoint/stop_at_step")) +
+                          ": " + std::to_string(n_interrupted) + " running point(s) checkpointed in " +
+                          folder + "/*/checkpoint.h5, finished points are kept; continue with the "
+                          "same command and --set checkpoint/restart=true",
+                      interrupted);
 
   // Results of the other ranks to rank 0 (which also files them, so that a resume on rank 0's
   // disk keeps them even where the ranks do not share a file system).

@@ -7,12 +7,16 @@
 #include "coupling/common/material.h"
 #include "coupling/common/progress.h"
 #include "coupling/common/summary.h"
+#include "coupling/common/interrupt.h"
 #include "dem/dem_parameters.h"
+#include "dem/io/checkpoint.h"
+#include "dem/scenes/collapse_checkpoint.h"
 #include "dem/io/vtk.h"
 #include "dem/scenes/collapse_output.h"
 #include "dem/scenes/column_collapse.h"
 
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <omp.h>
 #include <sstream>
@@ -23,6 +27,7 @@ void declare_collapse_dem(Parameters& prm)
 {
   dem::DemParameters::declare(prm);
   dem::ColumnCollapseSpec::declare(prm);
+  dem::CheckpointSettings::declare(prm);  // used by the dem model only
 }
 
 void run_collapse_dem(RunContext& ctx)
@@ -38,18 +43,58 @@ void run_collapse_dem(RunContext& ctx)
   Progress progress("dem collapse");
   dem::CollapseHooks hooks;
   hooks.log = [&](const std::string& line) { ctx.out.log(line); };
+  const dem::CheckpointSettings cks = dem::CheckpointSettings::parse(ctx.prm);
+  const std::string hint = "continue with the same command and --set checkpoint/restart=true";
+  dem::Checkpointer checkpoint(cks, ctx.out.path("checkpoint.h5"),
+                               dem::parameter_fingerprint(ctx.prm, {"checkpoint/"}), hint);
+  checkpoint.log = hooks.log;
+  hooks.checkpoint = &checkpoint;
   hooks.progress = [&](const std::string& stage, double t, double fraction) {
+    // The deposition has no checkpoint of its own (its end has): a signal stops it at once.
+    if (stage == "deposition" && interrupt_signal())
+      throw Interrupted("interrupted by " + signal_name(interrupt_signal()) +
+                            " during the deposition (no checkpoint yet); rerun the same command",
+                        interrupt_signal());
     // Deposition counts for the first third of the bar.
     progress.update(stage == "deposition" ? fraction / 3 : 1.0 / 3 + 2.0 / 3 * fraction, t, -1, "");
   };
-  const dem::CollapseScene scene = dem::prepare_column(column, spec, model, material.d_min,
-                                                       material.d_max, material.rho_p, metrics, hooks);
+  dem::CollapseScene scene;
+  if (checkpoint.restarting())
+  {
+    scene = dem::load_collapse_scene(checkpoint.restored());
+    ctx.out.log("restart: the deposited column comes from " + checkpoint.path());
+  }
+  else
+  {
+    scene = dem::prepare_column(column, spec, model, material.d_min, material.d_max,
+                                material.rho_p, metrics, hooks);
+    if (cks.interval > 0 || interrupt_signal())
+    {
+      dem::SceneData d;
+      dem::save_collapse_scene(scene, d);
+      d.texts["stage"] = "deposited";
+      checkpoint.write(nullptr, d);
+    }
+    if (interrupt_signal())
+      throw Interrupted("interrupted by " + signal_name(interrupt_signal()) +
+                            " after the deposition: checkpoint written to " + checkpoint.path() +
+                            "; " + hint,
+                        interrupt_signal());
+  }
   dem::CollapseWriter writer(ctx.out, scene.base_level, 0.5 * scene.width);
   dem::VtkSeries particles(ctx.out.directory(), "particles");
   hooks.output = [&](const dem::Simulation& sim, const SurfaceProfile& s, int k) {
     writer.surface(s);
     if (k == 0 || (spec.vtk_every > 0 && k % spec.vtk_every == 0))
       particles.write(sim);
+  };
+  hooks.resumed = [&](const std::vector<SurfaceProfile>& restored) {
+    for (std::size_t k = 0; k < restored.size(); ++k)
+    {
+      writer.surface(restored[k]);  // rewrites the same surface_NNNN.vtp and surface.pvd
+      if (k == 0 || (spec.vtk_every > 0 && k % spec.vtk_every == 0))
+        particles.adopt(restored[k].time);
+    }
   };
   const dem::CollapseResult r = dem::run_collapse(scene, column, spec, model, metrics, hooks);
   progress.finish();
@@ -100,6 +145,8 @@ void run_collapse_dem(RunContext& ctx)
   results["n_network_moving"] = n_moving;
   results["threads"] = omp_get_max_threads();
   write_summary(ctx.out, "collapse", ctx.prm, results);
+  std::error_code ec;
+  std::filesystem::remove(checkpoint.path(), ec);  // the run is complete: nothing to continue
 
   std::ostringstream line;
   line << "dem collapse: runout " << r.metrics.runout << " m ((L-L0)/L0 = "

@@ -2,8 +2,10 @@
 #include "coupling/common/material.h"
 #include "coupling/common/progress.h"
 #include "coupling/common/summary.h"
+#include "dem/io/checkpoint.h"
 #include "dem/scenes/shear_cell.h"
 
+#include <filesystem>
 #include <iostream>
 
 namespace viscol::app
@@ -20,6 +22,7 @@ Command shear_cell_command()
   c.declare = [](Parameters& prm) {
     Material::declare(prm);
     dem::ShearCellSettings::declare(prm);
+    dem::CheckpointSettings::declare(prm);
     prm.add_check([](const Parameters& p) {
       const auto cs = dem::ShearCellSettings::parse(p);
       const auto m = Material::parse(p);
@@ -42,9 +45,17 @@ Command shear_cell_command()
     hooks.progress = [&](double fraction, double strain) {
       progress.update(fraction, -1, strain, "strain");
     };
+    dem::Checkpointer checkpoint(dem::CheckpointSettings::parse(ctx.prm),
+                                 ctx.out.path("checkpoint.h5"),
+                                 dem::parameter_fingerprint(ctx.prm, {"checkpoint/", "shear_cell/max_wall_time"}),
+                                 "continue with the same command and --set checkpoint/restart=true");
+    checkpoint.log = hooks.log;
+    hooks.checkpoint = &checkpoint;
     const dem::ShearCellResult r = dem::run_shear_cell(settings, material, hooks);
     progress.finish();
     write_summary(ctx.out, "shear-cell", ctx.prm, r.to_json());
+    std::error_code ec;
+    std::filesystem::remove(checkpoint.path(), ec);  // the run is complete: nothing to continue
   };
   return c;
 }

@@ -172,11 +172,18 @@ RheologyRecord read_rheology_file(const std::string& path)
   {
     j = nlohmann::json::parse(text.str());
   }
-  catch (const nlohmann::json::parse_error& e)
+  catch (const nlohmann::json::exception& e)  // parse_error, and out_of_range for 1e400
   {
-    throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
+    throw InputError(path + ": not valid JSON (" + printable(e.what()) + ")");
   }
-  return rheology_from_json(j, path);
+  try
+  {
+    return rheology_from_json(j, path);
+  }
+  catch (const nlohmann::json::exception& e)  // a value of an unexpected JSON type
+  {
+    throw InputError(path + ": malformed record (" + printable(e.what()) + ")");
+  }
 }
 
 void write_rheology_file(const std::string& path, const RheologyRecord& record)

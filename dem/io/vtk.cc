@@ -154,4 +154,13 @@ void VtkSeries::write(const Simulation& sim)
   }
 }
 
+void VtkSeries::adopt(double time)
+{
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "_%05zu.vtp", frames.size());
+  frames.emplace_back(time, base + buf);
+  if (with_contacts)
+    contact_frames.emplace_back(time, base + "_contacts" + buf);
+}
+
 }  // namespace viscol::dem

@@ -23,6 +23,8 @@ public:
   VtkSeries(std::string directory, std::string name, bool contacts = false);
   /// Writes the frame of the current state and rewrites the .pvd (atomically).
   void write(const Simulation& sim);
+  /// Restart: lists the next frame as already written (by the interrupted run) at `time`.
+  void adopt(double time);
   std::size_t n_frames() const { return frames.size(); }
 
 private:

@@ -48,6 +48,8 @@ public:
   bool add(const MotionSample& s);
   /// Start of the current quiet stretch (< 0: none).
   double quiet_since() const { return quiet_start; }
+  /// Continues a detector saved with quiet_since() (checkpoint restart).
+  void restore(double quiet_since) { quiet_start = quiet_since; }
 
 private:
   double v_rest, window, t_min;

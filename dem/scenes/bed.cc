@@ -221,9 +221,11 @@ Bed read_bed_csv(const std::string& path, const BedSpec& spec)
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream ls(line);
     double x, y, z, r;
-    if (!(ls >> x >> y >> z >> r) || !(r > 0))
+    std::string rest;
+    if (!(ls >> x >> y >> z >> r) || (ls >> rest) || !(r > 0) || !std::isfinite(x) ||
+        !std::isfinite(y) || !std::isfinite(z) || !std::isfinite(r))
       throw InputError("bench/initial_csv: " + path + " line " + std::to_string(row) +
-                       ": expected x,y,z,radius (SI)");
+                       ": expected x,y,z,radius (SI, finite, radius > 0)");
     bed.particles.add({x, y, z}, r, spec.rho);
     const double c[3] = {x, y, z};
     for (int k = 0; k < 3; ++k)

@@ -1,5 +1,7 @@
 #include "dem/scenes/column_collapse.h"
 
+#include "dem/io/checkpoint.h"
+#include "dem/scenes/collapse_checkpoint.h"
 #include "dem/measure/surface_profile.h"
 #include "dem/scenes/random_packing.h"
 
@@ -437,7 +439,12 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
     gate_stop_time = (sc.base_level + column.height + sc.d_max - lowest) / spec.gate_speed;
     sim.rigid_group(gate).velocity = {0, 0, spec.gate_speed};
   }
-  sim.initialise();
+  Checkpointer* ck = hooks.checkpoint;
+  const bool restart = ck && ck->restarting() && ck->restored().text("stage") == "collapse";
+  if (restart)
+    read_checkpoint(sim, ck->path());
+  else
+    sim.initialise();
   const TimeStepEstimate est = sim.time_step_estimate();
   res.time_step = sim.settings().dt;
   res.time_step_limited_by = est.limited_by;
@@ -470,8 +477,34 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
     if (hooks.output)
       hooks.output(sim, res.profiles.back(), k);
   };
-  sample(0);
   int k = 0;
+  if (restart)
+  {
+    const SceneData& R = ck->restored();
+    res.profiles = load_profiles(R);
+    res.motion = load_motion(R);
+    res.kinetic_energy = R.real_array("kinetic_energy", res.profiles.size());
+    k = static_cast<int>(R.integer("output_index"));
+    if (res.motion.size() != res.profiles.size() || res.profiles.size() != static_cast<std::size_t>(k) + 1)
+      throw InputError(ck->path() + ": not a usable checkpoint: inconsistent collapse history");
+    rest.restore(R.real("rest_quiet_since"));
+    if (hooks.resumed)
+      hooks.resumed(res.profiles);
+    if (hooks.log)
+      hooks.log("restart from " + ck->path() + " at step " + std::to_string(sim.step_count()) +
+                ", t = " + fmt(sim.time()) + " s (" + std::to_string(k + 1) + " profiles)");
+  }
+  else
+    sample(0);
+  const auto save = [&](SceneData& d) {
+    save_collapse_scene(sc, d);
+    save_profiles(res.profiles, d);
+    save_motion(res.motion, d);
+    d.reals["kinetic_energy"] = res.kinetic_energy;
+    d.set_integer("output_index", k);
+    d.set("rest_quiet_since", rest.quiet_since());
+    d.texts["stage"] = "collapse";
+  };
   while (true)
   {
     long n = every;
@@ -508,6 +541,8 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
                   fmt(m.x_fastest) + " m, z = " + fmt(m.z_fastest) + " m)");
       break;
     }
+    if (ck)
+      ck->poll(&sim, sim.step_count(), save);
   }
   res.collapse_time = sim.time();
   res.collapse_steps = sim.step_count();

@@ -23,6 +23,7 @@
 
 namespace viscol::dem
 {
+class Checkpointer;
 /// The scene's own parameters (section `dem_collapse`). Lengths in mean diameters are converted
 /// with the material's d_mean by the scene.
 struct ColumnCollapseSpec
@@ -100,6 +101,11 @@ struct CollapseHooks
   std::function<void(const std::string&, double, double)> progress;
   /// Called at each output time of the collapse with the simulation and the new profile.
   std::function<void(const Simulation&, const SurfaceProfile&, int)> output;
+  /// Restart in the collapse stage: called once with the profiles restored from the checkpoint
+  /// (their outputs were written by the interrupted run; the writers re-adopt them).
+  std::function<void(const std::vector<SurfaceProfile>&)> resumed;
+  /// Wall-clock/on-signal checkpoints (dem/io/checkpoint.h), polled after each output time.
+  Checkpointer* checkpoint = nullptr;
 };
 
 /// kappa = (E / (rho g H0))^(2/3): the stiffness number (overlap at the base ~ d / kappa).

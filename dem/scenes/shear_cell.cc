@@ -3,6 +3,8 @@
 #include "dem/scenes/shear_cell.h"
 
 #include "coupling/common/output.h"
+#include "dem/io/checkpoint.h"
+#include "dem/io/hdf5.h"
 #include "dem/contact/restitution.h"
 #include "dem/measure/fabric.h"
 #include "dem/measure/profiles.h"
@@ -332,6 +334,90 @@ std::string series_csv(const Series& s)
   return o.str();
 }
 
+/// Visits every scalar series with its checkpoint name (save and restore share the list).
+template <typename S, typename F>
+void series_arrays(S& s, F&& f)
+{
+  f("t", s.t); f("strain", s.strain); f("h", s.h); f("sigma", s.sigma); f("tau", s.tau);
+  f("tau_c", s.tau_c); f("tau_v", s.tau_v); f("sigma_v", s.sigma_v); f("sigma_top", s.sigma_top);
+  f("tau_top", s.tau_top); f("tau_bottom", s.tau_bottom); f("mu", s.mu); f("phi", s.phi);
+  f("shear_rate", s.shear_rate); f("Z_c", s.Z_c); f("phi_NR", s.phi_NR); f("T_g", s.T_g);
+}
+
+/// The series and the per-sample profiles into checkpoint scene data (names "series_*").
+void save_series(const Series& S, SceneData& d)
+{
+  series_arrays(S, [&](const char* n, const std::vector<double>& v) {
+    d.reals[std::string("series_") + n] = v;
+  });
+  std::vector<double> lo, width, phi, ux, uy, uz, count;
+  std::vector<std::int64_t> size;
+  for (const auto& p : S.profiles)
+  {
+    lo.push_back(p.lo);
+    width.push_back(p.width);
+    size.push_back(static_cast<std::int64_t>(p.size()));
+    phi.insert(phi.end(), p.phi.begin(), p.phi.end());
+    ux.insert(ux.end(), p.ux.begin(), p.ux.end());
+    uy.insert(uy.end(), p.uy.begin(), p.uy.end());
+    uz.insert(uz.end(), p.uz.begin(), p.uz.end());
+    count.insert(count.end(), p.count.begin(), p.count.end());
+  }
+  d.reals["profile_lo"] = lo;
+  d.reals["profile_width"] = width;
+  d.integers["profile_size"] = size;
+  d.reals["profile_phi"] = phi;
+  d.reals["profile_ux"] = ux;
+  d.reals["profile_uy"] = uy;
+  d.reals["profile_uz"] = uz;
+  d.reals["profile_count"] = count;
+}
+
+Series load_series(const SceneData& d)
+{
+  Series S;
+  const std::size_t n = d.real_array("series_t").size();
+  series_arrays(S, [&](const char* name, std::vector<double>& v) {
+    v = d.real_array(std::string("series_") + name, n);
+  });
+  const auto& size = d.integer_array("profile_size");
+  if (size.size() != n)
+    throw InputError("checkpoint: profile_size does not match the series");
+  std::size_t total = 0;
+  for (std::int64_t k : size)
+  {
+    if (k < 0 || k > (std::int64_t{1} << 24))
+      throw InputError("checkpoint: bad profile_size");
+    total += static_cast<std::size_t>(k);
+  }
+  const auto& lo = d.real_array("profile_lo", n);
+  const auto& width = d.real_array("profile_width", n);
+  const auto& phi = d.real_array("profile_phi", total);
+  const auto& ux = d.real_array("profile_ux", total);
+  const auto& uy = d.real_array("profile_uy", total);
+  const auto& uz = d.real_array("profile_uz", total);
+  const auto& count = d.real_array("profile_count", total);
+  std::size_t at = 0;
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    measure::Profile p;
+    p.lo = lo[k];
+    p.width = width[k];
+    const std::size_t m = static_cast<std::size_t>(size[k]);
+    auto part = [&](const std::vector<double>& v) {
+      return std::vector<double>(v.begin() + at, v.begin() + at + m);
+    };
+    p.phi = part(phi);
+    p.ux = part(ux);
+    p.uy = part(uy);
+    p.uz = part(uz);
+    p.count = part(count);
+    at += m;
+    S.profiles.push_back(std::move(p));
+  }
+  return S;
+}
+
 Measured measured(const std::vector<double>& x, std::size_t begin)
 {
   const measure::MeanError e = measure::block_average(x, begin, x.size());
@@ -345,6 +431,10 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   cs.validate();
   m.validate();
   const auto wall_start = std::chrono::steady_clock::now();
+  Checkpointer* ck = hooks.checkpoint;
+  const bool restart = ck && ck->restarting();
+  const SceneData* R = restart ? &ck->restored() : nullptr;
+  const double elapsed_before = restart ? R->real("elapsed") : 0.0;
   auto log = [&](const std::string& line) {
     if (hooks.log)
       hooks.log(line);
@@ -380,7 +470,19 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   Cell cell = build_cell(cs, m, U_w, p, bottom_ids, top_ids);
   const double x_top_built = cell.x_top0;
   Compaction compaction;
-  if (cs.precompact)
+  if (restart)
+  {
+    // The pre-compaction is not redone: its outcome comes from the checkpoint (the particle
+    // state is read after the scene is assembled).
+    cell.x_top0 = R->real("x_top0");
+    cell.phi_initial = R->real("phi_initial");
+    compaction.x_top = cell.x_top0;
+    compaction.inertial_times = R->real("compaction_inertial_times");
+    compaction.steps = static_cast<long>(R->integer("compaction_steps"));
+    compaction.settled = R->integer("compaction_settled") != 0;
+    compaction.sheared = R->integer("compaction_sheared") != 0;
+  }
+  else if (cs.precompact)
   {
     const double dry_shear = eta_f > 0 ? cs.precompact_shear_strain : 0.0;
     compaction = precompact(cs, m, E, cell, h_expected, p, bottom_ids.size(), t_inertial, U_w,
@@ -418,7 +520,10 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   const TimeStepEstimate est = sim.time_step_estimate();
   sim.mutable_settings().dt = est.stable;
   res.time_step = est.stable;
-  sim.initialise();
+  if (restart)
+    read_checkpoint(sim, ck->path());
+  else
+    sim.initialise();
   {
     std::ostringstream o;
     o << "shear cell: " << cs.n_particles << " grains + " << cell.n_wall << " wall grains, L = "
@@ -453,7 +558,37 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   const RigidGroup& bot = sim.rigid_group(ib);
   const RigidGroup& tp = sim.rigid_group(it);
   auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return elapsed_before +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  };
+  if (restart)
+  {
+    S = load_series(*R);
+    strain = R->real("strain");
+    vtk_frame = static_cast<long>(R->integer("vtk_frame"));
+    next_vtk = R->real("next_vtk");
+    pvd_p << R->text("pvd_particles");
+    pvd_n << R->text("pvd_network");
+    std::ostringstream o;
+    o << std::setprecision(6) << "restart from " << ck->path() << " at step " << sim.step_count()
+      << ", strain " << strain << " (" << S.t.size() << " samples)";
+    log(o.str());
+  }
+  const auto save = [&](SceneData& d) {
+    save_series(S, d);
+    d.set("strain", strain);
+    d.set_integer("vtk_frame", vtk_frame);
+    d.set("next_vtk", next_vtk);
+    d.texts["pvd_particles"] = pvd_p.str();
+    d.texts["pvd_network"] = pvd_n.str();
+    d.set("elapsed", elapsed());
+    d.set("x_top0", cell.x_top0);
+    d.set("phi_initial", cell.phi_initial);
+    d.set("compaction_inertial_times", compaction.inertial_times);
+    d.set_integer("compaction_steps", compaction.steps);
+    d.set_integer("compaction_settled", compaction.settled ? 1 : 0);
+    d.set_integer("compaction_sheared", compaction.sheared ? 1 : 0);
+    d.texts["stage"] = "shear";
   };
   for (;;)
   {
@@ -544,6 +679,8 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
         break;
       }
     }
+    if (ck)
+      ck->poll(&sim, sim.step_count(), save);
   }
 
   // Results over the steady window (the MSER window when the run stopped unsteady).

@@ -26,6 +26,11 @@ class RunOutput;
 
 namespace viscol::dem
 {
+class Checkpointer;
+}
+
+namespace viscol::dem
+{
 struct ShearCellSettings
 {
   enum class Control { dimensional, dimensionless };
@@ -108,6 +113,8 @@ struct ShearCellHooks
   std::function<void(const std::string&)> log;
   std::function<void(double fraction, double strain)> progress;
   RunOutput* output = nullptr;  // time series, profiles and VTK frames are written here when set
+  /// Wall-clock/on-signal checkpoints and restart (dem/io/checkpoint.h); polled between samples.
+  Checkpointer* checkpoint = nullptr;
 };
 
 /// Dimensionless groups of Ge et al. (2023), paper Eq. 2.6-2.7:

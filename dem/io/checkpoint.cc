@@ -1,0 +1,145 @@
+#include "dem/io/checkpoint.h"
+
+#include "coupling/common/interrupt.h"
+
+#include <omp.h>
+
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+namespace viscol::dem
+{
+void CheckpointSettings::declare(Parameters& prm, const std::string& s)
+{
+  prm.declare(s + "/interval", "300", Pattern::real(0, 1e9), "s",
+              "Wall-clock time between checkpoints (OUTPUT/checkpoint.h5, written atomically); "
+              "0: only on SIGINT/SIGTERM");
+  prm.declare(s + "/restart", "false", Pattern::boolean(), "",
+              "Continue from OUTPUT/checkpoint.h5 (the parameters must be those of the "
+              "interrupted run)");
+  prm.declare(s + "/stop_at_step", "-1", Pattern::integer(-1, 4000000000000000000L), "-",
+              "Testing: write a checkpoint at the first consistent point at or after this step "
+              "and stop as on SIGTERM (-1: never)");
+}
+
+CheckpointSettings CheckpointSettings::parse(const Parameters& prm, const std::string& s)
+{
+  CheckpointSettings c;
+  c.interval = prm.get_double(s + "/interval");
+  c.restart = prm.get_bool(s + "/restart");
+  c.stop_at_step = prm.get_integer(s + "/stop_at_step");
+  return c;
+}
+
+std::string parameter_fingerprint(const Parameters& prm, const std::vector<std::string>& excluded)
+{
+  std::string f;
+  for (const auto& path : prm.paths())
+  {
+    bool skip = false;
+    for (const auto& e : excluded)
+      skip = skip || path.rfind(e, 0) == 0;
+    if (!skip)
+      f += path + "=" + prm.get(path) + "\n";
+  }
+  return f;
+}
+
+namespace
+{
+/// The first line that differs between two fingerprints, as "key: A there, B here".
+std::string first_difference(const std::string& there, const std::string& here)
+{
+  std::istringstream a(there), b(here);
+  std::string la, lb;
+  while (true)
+  {
+    const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
+    if (!ga && !gb)
+      return "";
+    if (!ga || !gb || la != lb)
+    {
+      const auto key = [](const std::string& l) { return l.substr(0, l.find('=')); };
+      const auto val = [](const std::string& l) {
+        const auto e = l.find('=');
+        return e == std::string::npos ? std::string("(absent)") : "'" + printable(l.substr(e + 1)) + "'";
+      };
+      if (ga && gb && key(la) == key(lb))
+        return key(la) + " = " + val(la) + " there, " + val(lb) + " here";
+      return "parameter " + printable(key(ga ? la : lb)) + " differs";
+    }
+  }
+}
+}  // namespace
+
+Checkpointer::Checkpointer(const CheckpointSettings& settings, std::string path,
+                           std::string fingerprint_, std::string restart_hint,
+                           bool missing_is_error)
+    : s(settings), file(std::move(path)), fingerprint(std::move(fingerprint_)),
+      hint(std::move(restart_hint)), last(std::chrono::steady_clock::now())
+{
+  install_interrupt_handlers();
+  if (!s.restart)
+    return;
+  if (!std::filesystem::exists(file))
+  {
+    if (missing_is_error)
+      throw InputError("checkpoint/restart: no checkpoint " + file +
+                       " (run without checkpoint/restart to start afresh)");
+    return;
+  }
+  data = read_scene_data(file);
+  if (!data.has_text("fingerprint"))
+    throw InputError(file + ": not a usable checkpoint: no parameter fingerprint");
+  const std::string diff = first_difference(data.text("fingerprint"), fingerprint);
+  if (!diff.empty())
+    throw InputError("checkpoint/restart: " + file +
+                     " was written with other parameters (" + diff + ")");
+  resuming = true;
+}
+
+void Checkpointer::write(Simulation* sim, SceneData scene)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  scene.texts["fingerprint"] = fingerprint;
+  scene.set_integer("threads", omp_get_max_threads());
+  write_checkpoint(sim, file, scene);
+  last = std::chrono::steady_clock::now();
+  last_write_seconds = std::chrono::duration<double>(last - t0).count();
+  std::error_code ec;
+  last_size = std::filesystem::file_size(file, ec);
+  ++writes;
+  if (log)
+  {
+    std::ostringstream o;
+    o << std::setprecision(3) << "checkpoint: " << file << " at step "
+      << (sim ? sim->step_count() : 0) << " (" << last_size / 1e6 << " MB, " << last_write_seconds
+      << " s)";
+    log(o.str());
+  }
+}
+
+void Checkpointer::poll(Simulation* sim, long step, const std::function<void(SceneData&)>& fill)
+{
+  const int sig = interrupt_signal();
+  const bool stop = s.stop_at_step >= 0 && step >= s.stop_at_step;
+  const bool interval =
+      s.interval > 0 &&
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count() >= s.interval;
+  if (!sig && !stop && !interval)
+    return;
+  SceneData d;
+  fill(d);
+  write(sim, std::move(d));
+  if (sig || stop)
+  {
+    const std::string why = sig ? "interrupted by " + signal_name(sig)
+                                : "stopped at checkpoint/stop_at_step";
+    throw Interrupted(why + " at step " + std::to_string(step) + ": checkpoint written to " +
+                          file + "; " + hint,
+                      sig ? sig : 15);
+  }
+}
+
+}  // namespace viscol::dem

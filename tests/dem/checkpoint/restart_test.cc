@@ -1,0 +1,171 @@
+// Checkpoint and restart end to end (issue #10, docs/checkpoints.md): a small shear cell and a
+// small DEM collapse, each interrupted (forced at a step by checkpoint/stop_at_step, and by
+// SIGTERM from this test) and restarted, give the same results as the uninterrupted run, bit
+// for bit at one thread; a restart with other parameters is refused with exit status 2.
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+namespace
+{
+namespace fs = std::filesystem;
+
+const std::string shear_args =
+    " shear-cell --threads 1 --set material/d_min=2e-3 --set material/d_max=3e-3"
+    " --set material/mu_p=0.1 --set material/eta_f=0 --set shear_cell/n_particles=200"
+    " --set shear_cell/lateral_size=6 --set shear_cell/strain_budget=0.3"
+    " --set shear_cell/min_steady_strain=0.2 --set shear_cell/sample_strain=0.01"
+    " --set shear_cell/check_strain=0.1 --set shear_cell/vtk_every_strain=0.1";
+
+const std::string collapse_args =
+    " collapse --model dem --threads 1 --set column/length=0.005 --set column/height=0.005"
+    " --set column/channel_length=0.012 --set material/d_min=0.6e-3 --set material/d_max=1.2e-3"
+    " --set material/eta_f=0 --set dem_collapse/max_time=0.05 --set dem_collapse/vtk_every=2"
+    " --set dem_collapse/output_interval=0.005";
+
+std::string scratch(const std::string& name)
+{
+  const fs::path d = fs::temp_directory_path() / ("viscol_checkpoint_" + name);
+  fs::remove_all(d);
+  return d.string();
+}
+
+/// Runs viscol with `args` into `dir`; returns the exit status (stderr kept in dir.err).
+int run(const std::string& args, const std::string& dir, const std::string& extra = "")
+{
+  const std::string cmd = std::string(VISCOL_BINARY) + args + " --output " + dir + extra +
+                          " > " + dir + ".out 2> " + dir + ".err";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+/// summary.json's results without the wall-clock entries.
+nlohmann::json results(const std::string& dir)
+{
+  std::ifstream in(dir + "/summary.json");
+  EXPECT_TRUE(in.good()) << dir;
+  if (!in.good())
+    return {};
+  nlohmann::json r = nlohmann::json::parse(in)["results"];
+  r.erase("wall_time");
+  if (r.contains("run"))
+    r["run"].erase("wall_time");
+  return r;
+}
+
+/// Starts viscol in a child, sends SIGTERM once log.txt holds `marker`, returns the exit status.
+int run_and_terminate(const std::string& args, const std::string& dir, const std::string& marker)
+{
+  const std::string cmd = "exec " + std::string(VISCOL_BINARY) + args + " --output " + dir +
+                          " > " + dir + ".out 2> " + dir + ".err";
+  const pid_t pid = fork();
+  if (pid == 0)
+  {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  while (slurp(dir + "/log.txt").find(marker) == std::string::npos &&
+         std::chrono::steady_clock::now() - start < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+void expect_same_files(const std::string& a, const std::string& b, const std::string& name)
+{
+  EXPECT_EQ(slurp(a + "/" + name), slurp(b + "/" + name)) << name;
+  EXPECT_FALSE(slurp(a + "/" + name).empty()) << name;
+}
+}  // namespace
+
+// One reference run per scene, then the forced stop (with a refused mismatched restart) and
+// the SIGTERM, each restarted and compared with the reference (one test per scene: ctest runs
+// each test in its own process, so a shared fixture would redo the reference).
+TEST(CheckpointRestart, ShearCellStoppedOrTerminatedRestartsBitForBit)
+{
+  const std::string ref = scratch("shear_reference");
+  ASSERT_EQ(run(shear_args, ref), 0) << slurp(ref + ".err");
+
+  const std::string dir = scratch("shear_stop");
+  ASSERT_EQ(run(shear_args, dir, " --set checkpoint/stop_at_step=9000"), 143) << slurp(dir + ".err");
+  const std::string err = slurp(dir + ".err");
+  EXPECT_NE(err.find("checkpoint/restart=true"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_TRUE(fs::exists(dir + "/checkpoint.h5"));
+  EXPECT_FALSE(fs::exists(dir + "/summary.json"));  // no partial output
+  EXPECT_FALSE(fs::exists(dir + "/time_series.csv"));
+  // Other parameters: refused with one line naming the first difference.
+  EXPECT_EQ(run(shear_args, dir, " --set checkpoint/restart=true --set shear_cell/sigma=120"), 2);
+  const std::string refused = slurp(dir + ".err");
+  EXPECT_NE(refused.find("shear_cell/sigma"), std::string::npos) << refused;
+  EXPECT_EQ(std::count(refused.begin(), refused.end(), '\n'), 1) << refused;
+  ASSERT_EQ(run(shear_args, dir, " --set checkpoint/restart=true"), 0) << slurp(dir + ".err");
+  EXPECT_EQ(results(dir), results(ref));
+  expect_same_files(dir, ref, "time_series.csv");
+  expect_same_files(dir, ref, "profiles.csv");
+  expect_same_files(dir, ref, "vtk/particles.pvd");
+  EXPECT_FALSE(fs::exists(dir + "/checkpoint.h5"));  // removed once the run is complete
+
+  const std::string term = scratch("shear_sigterm");
+  ASSERT_EQ(run_and_terminate(shear_args, term, "shear cell:"), 143) << slurp(term + ".err");
+  EXPECT_NE(slurp(term + ".err").find("interrupted by SIGTERM"), std::string::npos);
+  ASSERT_EQ(run(shear_args, term, " --set checkpoint/restart=true"), 0) << slurp(term + ".err");
+  EXPECT_EQ(results(term), results(ref));
+  expect_same_files(term, ref, "time_series.csv");
+}
+
+TEST(CheckpointRestart, RestartWithoutCheckpointIsRefused)
+{
+  const std::string dir = scratch("shear_none");
+  EXPECT_EQ(run(shear_args, dir, " --set checkpoint/restart=true"), 2);
+  EXPECT_NE(slurp(dir + ".err").find("no checkpoint"), std::string::npos);
+}
+
+TEST(CheckpointRestart, CollapseStoppedOrTerminatedRestartsBitForBit)
+{
+  const std::string ref = scratch("collapse_reference");
+  ASSERT_EQ(run(collapse_args, ref), 0) << slurp(ref + ".err");
+
+  const std::string dir = scratch("collapse_stop");
+  ASSERT_EQ(run(collapse_args, dir, " --set checkpoint/stop_at_step=3000"), 143)
+      << slurp(dir + ".err");
+  EXPECT_TRUE(fs::exists(dir + "/checkpoint.h5"));
+  EXPECT_FALSE(fs::exists(dir + "/summary.json"));
+  EXPECT_EQ(run(collapse_args, dir, " --set checkpoint/restart=true --set dem_collapse/seed=2"), 2);
+  EXPECT_NE(slurp(dir + ".err").find("dem_collapse/seed"), std::string::npos);
+  ASSERT_EQ(run(collapse_args, dir, " --set checkpoint/restart=true"), 0) << slurp(dir + ".err");
+  EXPECT_EQ(results(dir), results(ref));
+  expect_same_files(dir, ref, "surface.csv");
+  expect_same_files(dir, ref, "surface.pvd");
+  expect_same_files(dir, ref, "particles.pvd");
+
+  const std::string term = scratch("collapse_sigterm");
+  ASSERT_EQ(run_and_terminate(collapse_args, term, "collapse:"), 143) << slurp(term + ".err");
+  ASSERT_EQ(run(collapse_args, term, " --set checkpoint/restart=true"), 0) << slurp(term + ".err");
+  EXPECT_EQ(results(term), results(ref));
+  expect_same_files(term, ref, "surface.csv");
+}
