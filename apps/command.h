@@ -51,7 +51,8 @@ void execute_command(const Command& cmd, const Parameters& prm, const std::strin
                      const std::string& command_line);
 
 /// One stage of a chain (viscol demo): command `name` with its defaults plus `sets`
-/// ("section/key=value"), run into `output_dir`. Never throws: the outcome is reported.
+/// ("section/key=value"), run into `output_dir`. Throws only Interrupted (SIGINT/SIGTERM: the
+/// chain stops); any other outcome is reported.
 struct StageResult
 {
   std::string status;  // "done" | "not built yet" | "failed"

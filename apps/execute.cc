@@ -1,4 +1,5 @@
 #include "apps/command.h"
+#include "coupling/common/interrupt.h"
 
 #include <omp.h>
 
@@ -50,6 +51,10 @@ StageResult run_stage(const std::string& name, const std::vector<std::string>& s
     prm.check();
     execute_command(*cmd, prm, output_dir, line);
     r.status = "done";
+  }
+  catch (const Interrupted&)
+  {
+    throw;  // SIGINT/SIGTERM stop the whole chain, not just this stage
   }
   catch (const NotBuiltYet& e)
   {

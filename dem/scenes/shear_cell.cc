@@ -2,6 +2,7 @@
 
 #include "dem/scenes/shear_cell.h"
 
+#include "coupling/common/interrupt.h"
 #include "coupling/common/output.h"
 #include "dem/io/checkpoint.h"
 #include "dem/io/hdf5.h"
@@ -265,6 +266,10 @@ Compaction precompact(const ShearCellSettings& cs, const Material& m, double E, 
   {
     for (long j = 0; j < per; ++j)
       sim.step();
+    if (const int sig = interrupt_signal())  // before the first checkpoint: stop at once
+      throw Interrupted("interrupted by " + signal_name(sig) +
+                            " during the pre-compaction (no checkpoint yet); rerun the same command",
+                        sig);
     c.steps += per;
     c.inertial_times = k;
     const double h = cell.x_top0 + tp.displacement.x;

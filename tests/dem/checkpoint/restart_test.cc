@@ -89,10 +89,31 @@ int run_and_terminate(const std::string& args, const std::string& dir, const std
   while (slurp(dir + "/log.txt").find(marker) == std::string::npos &&
          std::chrono::steady_clock::now() - start < std::chrono::seconds(120))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // into the run, past a sample
   kill(pid, SIGTERM);
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// Starts viscol in a child and kills it (SIGKILL) once `file` exists; true when it was killed.
+bool run_and_kill(const std::string& args, const std::string& dir, const std::string& file)
+{
+  const std::string cmd = "exec " + std::string(VISCOL_BINARY) + args + " --output " + dir +
+                          " > " + dir + ".out 2> " + dir + ".err";
+  const pid_t pid = fork();
+  if (pid == 0)
+  {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  while (!fs::exists(file) && std::chrono::steady_clock::now() - start < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
 }
 
 void expect_same_files(const std::string& a, const std::string& b, const std::string& name)
@@ -136,6 +157,15 @@ TEST(CheckpointRestart, ShearCellStoppedOrTerminatedRestartsBitForBit)
   ASSERT_EQ(run(shear_args, term, " --set checkpoint/restart=true"), 0) << slurp(term + ".err");
   EXPECT_EQ(results(term), results(ref));
   expect_same_files(term, ref, "time_series.csv");
+
+  // SIGKILL: nothing is written on the signal; the last wall-clock checkpoint is used.
+  const std::string killed = scratch("shear_sigkill");
+  ASSERT_TRUE(run_and_kill(shear_args + " --set checkpoint/interval=0.3", killed,
+                           killed + "/checkpoint.h5"));
+  EXPECT_FALSE(fs::exists(killed + "/summary.json"));
+  ASSERT_EQ(run(shear_args, killed, " --set checkpoint/restart=true"), 0) << slurp(killed + ".err");
+  EXPECT_EQ(results(killed), results(ref));
+  expect_same_files(killed, ref, "time_series.csv");
 }
 
 TEST(CheckpointRestart, RestartWithoutCheckpointIsRefused)
