@@ -270,13 +270,20 @@ RheologyRecord read_rheology_file(const std::string& path, const std::string& pi
   {
     j = nlohmann::json::parse(text.str());
   }
-  catch (const nlohmann::json::parse_error& e)
+  catch (const nlohmann::json::exception& e)  // parse_error, and out_of_range for 1e400
   {
-    throw InputError(path + ": not valid JSON (" + std::string(e.what()) + ")");
+    throw InputError(path + ": not valid JSON (" + printable(e.what()) + ")");
   }
-  if (pick.empty() || pick == "chosen")
-    return rheology_from_json(j, path);
-  return rheology_from_json(picked_law_json(j, pick, path), path);
+  try
+  {
+    if (pick.empty() || pick == "chosen")
+      return rheology_from_json(j, path);
+    return rheology_from_json(picked_law_json(j, pick, path), path);
+  }
+  catch (const nlohmann::json::exception& e)  // a value of an unexpected JSON type
+  {
+    throw InputError(path + ": malformed record (" + printable(e.what()) + ")");
+  }
 }
 
 nlohmann::json picked_law_json(const nlohmann::json& j, const std::string& pick, const std::string& origin)
