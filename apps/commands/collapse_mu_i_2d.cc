@@ -80,6 +80,12 @@ void run_collapse_mu_i_2d(RunContext& ctx)
                                   {"flow_solve", run.time_solve},
                                   {"phase", run.time_phase},
                                   {"mesh_adaptation", run.time_adapt}};
+  solver["linear_solver"] = settings.linear_solver;
+  if (run.flow_solves > 0)
+    solver["flow_iterations"] = {
+        {"solves", run.flow_solves},
+        {"mean", double(run.flow_iterations) / double(run.flow_solves)},
+        {"max", run.flow_max_iterations}};
   solver["finest_cell_m"] = run.h_fine;
   solver["interface_eps_m"] = run.interface_eps;
   solver["bulk_density_kg_m3"] = run.bulk_density;

@@ -82,6 +82,7 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
   cfg.reinit_steps = s.reinit_steps;
   cfg.picard_iterations = s.picard_iterations;
   cfg.direct_solver = s.direct_solver == "mumps" ? "Amesos_Mumps" : "Amesos_Klu";
+  cfg.iterative_solver = s.linear_solver == "iterative";
   cfg.flowing_shear_rate = s.flowing_shear_rate;
 
   TwoPhaseSolver solver(cfg, comm);
@@ -193,6 +194,9 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
   run.time_solve = solver.timings().solve;
   run.time_phase = solver.timings().phase;
   run.time_adapt = solver.timings().adapt;
+  run.flow_solves = solver.solver_stats().solves;
+  run.flow_iterations = solver.solver_stats().iterations;
+  run.flow_max_iterations = solver.solver_stats().max_iterations;
   run.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.wall_seconds = dealii::Utilities::MPI::max(run.wall_seconds, comm);

@@ -6,14 +6,24 @@
 // Weak form (Taylor-Hood Q2/Q1): (rho/dt u, v) + (rho (u^n.grad)u, v) + (2 eta D(u), D(v))
 //   - (p, div v) - (q, div u) + <beta u_x, v_x>_bottom = (rho g, v) + (rho/dt u^n, v),
 // beta = mu_w p/max(|u_x|, u_reg) for the Coulomb bottom (regularised, lagged). The top is
-// traction free. The indefinite system goes to MUMPS (Trilinos Amesos), which also runs in
-// parallel; see docs/mu_i_2d.md for why a direct solver.
+// traction free. The indefinite system [A B^T; B 0] goes either to MUMPS (Trilinos Amesos, also in
+// parallel) or to FGMRES with the block upper-triangular preconditioner
+//   P = [A  B^T; 0  -S],  S = (1/eta) pressure mass matrix  (Schur complement B A^{-1} B^T of a
+// variable-viscosity Stokes problem, Grinevich & Olshanskii, SISC 2009; step-55/step-32 of
+// deal.II), A^{-1} one ML AMG V-cycle, S^{-1} a few Jacobi-CG iterations on the mass matrix plus,
+// with inertia, (1/dt) one AMG V-cycle on the 1/rho pressure Laplacian (Cahouet & Chabard, IJNMF
+// 1988: the light ambient phase is inertia-dominated). Measured slower than MUMPS on the meshes
+// used here (docs/mu_i_2d.md), hence linear_solver = direct by default.
 #include "continuum/mu_i_2d/two_phase_solver.h"
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/full_matrix.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/solver_gmres.h>
+#include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_solver.h>
 
 #include <chrono>
@@ -23,6 +33,72 @@
 namespace viscol::mu_i_2d
 {
 using namespace dealii;
+
+namespace
+{
+constexpr double flow_tolerance = 1e-9;       // FGMRES: relative residual of the flow system
+constexpr unsigned int flow_max_iterations = 1000;
+constexpr double schur_tolerance = 1e-3;      // inner CG on the 1/eta pressure mass matrix
+constexpr double amg_aggregation_threshold = 0.02;
+
+/// z = P^{-1} r for P = [A B^T; 0 -S] (velocity first, then pressure, in the local storage).
+class BlockTriangularPreconditioner
+{
+public:
+  BlockTriangularPreconditioner(const TrilinosWrappers::SparseMatrix& system,
+                                const TrilinosWrappers::PreconditionAMG& amg,
+                                const TrilinosWrappers::SparseMatrix& mass,
+                                const TrilinosWrappers::PreconditionJacobi& mass_jacobi,
+                                const IndexSet& u_owned, const IndexSet& p_owned,
+                                const IndexSet& all_owned, MPI_Comm comm)
+      : system(system), amg(amg), mass(mass), mass_jacobi(mass_jacobi),
+        ru(u_owned, comm), zu(u_owned, comm), rp(p_owned, comm), zp(p_owned, comm),
+        full(all_owned, comm), product(all_owned, comm), nu(u_owned.n_elements())
+  {
+  }
+
+  void vmult(TrilinosWrappers::MPI::Vector& dst, const TrilinosWrappers::MPI::Vector& src) const
+  {
+    std::copy(src.begin(), src.begin() + nu, ru.begin());
+    std::copy(src.begin() + nu, src.end(), rp.begin());
+    // z_p = -S^{-1} r_p
+    SolverControl control(200, schur_tolerance * rp.l2_norm());
+    SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
+    zp = 0;
+    if (rp.l2_norm() > 0)
+      cg.solve(mass, zp, rp, mass_jacobi);
+    if (laplace_amg)
+    {
+      // Cahouet-Chabard: S^{-1} ~ M_{1/eta}^{-1} + (1/dt) K_{1/rho}^{-1} (inertia-dominated
+      // ambient phase).
+      laplace_amg->vmult(zk, rp);
+      zp.add(inv_dt, zk);
+    }
+    zp *= -1;
+    // z_u = A^{-1} (r_u - B^T z_p): B^T z_p is the velocity part of K (0, z_p).
+    full = 0;
+    std::copy(zp.begin(), zp.end(), full.begin() + nu);
+    system.vmult(product, full);
+    for (unsigned int k = 0; k < nu; ++k)
+      ru.begin()[k] -= product.begin()[k];
+    amg.vmult(zu, ru);
+    std::copy(zu.begin(), zu.end(), dst.begin());
+    std::copy(zp.begin(), zp.end(), dst.begin() + nu);
+  }
+
+private:
+  const TrilinosWrappers::SparseMatrix& system;
+  const TrilinosWrappers::PreconditionAMG& amg;
+  const TrilinosWrappers::SparseMatrix& mass;
+  const TrilinosWrappers::PreconditionJacobi& mass_jacobi;
+  mutable TrilinosWrappers::MPI::Vector ru, zu, rp, zp, full, product;
+  unsigned int nu;
+public:
+  const TrilinosWrappers::PreconditionAMG* laplace_amg = nullptr;
+  double inv_dt = 0;
+  mutable TrilinosWrappers::MPI::Vector zk;
+};
+}  // namespace
 
 void TwoPhaseSolver::assemble_flow(double dt)
 {
@@ -51,6 +127,21 @@ void TwoPhaseSolver::assemble_flow(double dt)
   std::vector<SymmetricTensor<2, 2>> sym(n);
   std::vector<double> div(n), psi(n);
   const Tensor<1, 2> g({cfg.gx, cfg.gz});
+  // Block preconditioner: the velocity block of A and the 1/eta pressure mass matrix.
+  const bool blocks = cfg.iterative_solver;
+  std::vector<unsigned int> u_local, p_local;
+  for (unsigned int i = 0; i < n; ++i)
+    (fe_flow.system_to_component_index(i).first < 2 ? u_local : p_local).push_back(i);
+  FullMatrix<double> Au(u_local.size(), u_local.size()), Mp(p_local.size(), p_local.size()),
+      Kp(p_local.size(), p_local.size());
+  std::vector<Tensor<1, 2>> gpsi(n);
+  std::vector<types::global_dof_index> udofs(u_local.size()), pdofs(p_local.size());
+  if (blocks)
+  {
+    velocity_matrix = 0;
+    pressure_mass = 0;
+    pressure_laplace = 0;
+  }
   const bool friction = cfg.bottom == BottomCondition::coulomb_friction;
 
   for (const auto& cell : dof_flow.active_cell_iterators())
@@ -66,6 +157,8 @@ void TwoPhaseSolver::assemble_flow(double dt)
     pv.get_function_values(phase, c);
     A = 0;
     b = 0;
+    Mp = 0;
+    Kp = 0;
     for (unsigned int q = 0; q < nq; ++q)
     {
       const double cq = std::clamp(c[q], 0.0, 1.0);
@@ -109,7 +202,39 @@ void TwoPhaseSolver::assemble_flow(double dt)
         }
         b(i) += rho * ((g + inv_dt * u_old[q]) * phi[i]) * JxW;
       }
+      if (blocks)
+      {
+        for (const unsigned int k : p_local)
+          gpsi[k] = fv[pressure].gradient(k, q);
+        for (unsigned int a = 0; a < p_local.size(); ++a)
+          for (unsigned int c2 = 0; c2 < p_local.size(); ++c2)
+          {
+            Mp(a, c2) += psi[p_local[a]] * psi[p_local[c2]] / eta * JxW;
+            Kp(a, c2) += (gpsi[p_local[a]] * gpsi[p_local[c2]]) / rho * JxW;
+          }
+      }
     }
+    // Traction-free top: the pressure Laplacian of the Schur approximation is Dirichlet there
+    // (weakly, by a penalty 4/h), as B M^{-1} B^T is with free velocity on that boundary.
+    if (blocks && inertia && cell->at_boundary())
+      for (const unsigned int f : cell->face_indices())
+      {
+        if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != 3)
+          continue;
+        ffv.reinit(cell, f);
+        fpv.reinit(pcell, f);
+        fpv.get_function_values(phase, c_face);
+        const double penalty = 4 / cell->face(f)->measure();
+        for (unsigned int q = 0; q < nfq; ++q)
+        {
+          const double cq = std::clamp(c_face[q], 0.0, 1.0);
+          const double rho = cq * cfg.rho_granular + (1 - cq) * cfg.rho_ambient;
+          for (unsigned int a = 0; a < p_local.size(); ++a)
+            for (unsigned int c2 = 0; c2 < p_local.size(); ++c2)
+              Kp(a, c2) += penalty / rho * ffv[pressure].value(p_local[a], q) *
+                           ffv[pressure].value(p_local[c2], q) * ffv.JxW(q);
+        }
+      }
     if (friction && cell->at_boundary())
       for (const unsigned int f : cell->face_indices())
       {
@@ -134,18 +259,95 @@ void TwoPhaseSolver::assemble_flow(double dt)
       }
     cell->get_dof_indices(dofs);
     flow_constraints.distribute_local_to_global(A, b, dofs, flow_matrix, flow_rhs);
+    if (blocks)
+    {
+      for (unsigned int a = 0; a < u_local.size(); ++a)
+      {
+        udofs[a] = dofs[u_local[a]];
+        for (unsigned int c2 = 0; c2 < u_local.size(); ++c2)
+          Au(a, c2) = A(u_local[a], u_local[c2]);
+      }
+      for (unsigned int a = 0; a < p_local.size(); ++a)
+        pdofs[a] = dofs[p_local[a]] - n_velocity;
+      velocity_constraints.distribute_local_to_global(Au, udofs, velocity_matrix);
+      pressure_constraints.distribute_local_to_global(Mp, pdofs, pressure_mass);
+      if (inertia)
+        pressure_constraints.distribute_local_to_global(Kp, pdofs, pressure_laplace);
+    }
   }
   flow_matrix.compress(VectorOperation::add);
   flow_rhs.compress(VectorOperation::add);
+  if (blocks)
+  {
+    velocity_matrix.compress(VectorOperation::add);
+    pressure_mass.compress(VectorOperation::add);
+    pressure_laplace.compress(VectorOperation::add);
+  }
+  schur_inv_dt = inv_dt;
+}
+
+void TwoPhaseSolver::solve_flow_iterative(TrilinosWrappers::MPI::Vector& x)
+{
+  TrilinosWrappers::PreconditionAMG amg;
+  {
+    TrilinosWrappers::PreconditionAMG::AdditionalData data;
+    std::vector<std::vector<bool>> modes;
+    DoFTools::extract_constant_modes(dof_flow, fe_flow.component_mask(FEValuesExtractors::Vector(0)),
+                                     modes);
+    data.constant_modes = modes;
+    data.elliptic = true;
+    data.higher_order_elements = true;
+    data.smoother_sweeps = 2;
+    data.aggregation_threshold = amg_aggregation_threshold;
+    amg.initialize(velocity_matrix, data);
+  }
+  TrilinosWrappers::PreconditionJacobi jacobi;
+  jacobi.initialize(pressure_mass);
+  BlockTriangularPreconditioner P(flow_matrix, amg, pressure_mass, jacobi, velocity_owned,
+                                        pressure_owned, flow_owned, comm);
+  TrilinosWrappers::PreconditionAMG laplace_amg;
+  if (schur_inv_dt > 0)
+  {
+    TrilinosWrappers::PreconditionAMG::AdditionalData data;
+    data.elliptic = true;
+    data.aggregation_threshold = amg_aggregation_threshold;
+    laplace_amg.initialize(pressure_laplace, data);
+    P.laplace_amg = &laplace_amg;
+    P.inv_dt = schur_inv_dt;
+    P.zk.reinit(pressure_owned, comm);
+  }
+  x = solution;  // warm start from the previous iterate
+  SolverControl control(flow_max_iterations, flow_tolerance * flow_rhs.l2_norm());
+  SolverFGMRES<TrilinosWrappers::MPI::Vector> fgmres(
+      control, SolverFGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData(100));
+  try
+  {
+    fgmres.solve(flow_matrix, x, flow_rhs, P);
+  }
+  catch (const SolverControl::NoConvergence& e)
+  {
+    throw std::runtime_error("mu_i_2d: the iterative flow solve did not converge in " +
+                             std::to_string(e.last_step) + " iterations (residual " +
+                             std::to_string(e.last_residual) +
+                             "); use mu_i_2d/linear_solver = direct");
+  }
+  ++stats.solves;
+  stats.iterations += control.last_step();
+  stats.max_iterations = std::max<unsigned long>(stats.max_iterations, control.last_step());
 }
 
 void TwoPhaseSolver::solve_flow()
 {
   TrilinosWrappers::MPI::Vector x(flow_owned, comm);
-  SolverControl control(1, 0);
-  TrilinosWrappers::SolverDirect::AdditionalData data(false, cfg.direct_solver);
-  TrilinosWrappers::SolverDirect direct(control, data);
-  direct.solve(flow_matrix, x, flow_rhs);
+  if (cfg.iterative_solver)
+    solve_flow_iterative(x);
+  else
+  {
+    SolverControl control(1, 0);
+    TrilinosWrappers::SolverDirect::AdditionalData data(false, cfg.direct_solver);
+    TrilinosWrappers::SolverDirect direct(control, data);
+    direct.solve(flow_matrix, x, flow_rhs);
+  }
   flow_constraints.distribute(x);
   solution = x;
   have_iterate = true;

@@ -37,6 +37,8 @@ void Settings::declare(Parameters& prm, const std::string& s)
               "Granular cells shearing faster than this are refined (the flowing layer)");
   prm.declare(s + "/direct_solver", "mumps", Pattern::choice({"mumps", "klu"}), "",
               "Sparse direct solver of the flow system (Trilinos Amesos): klu or mumps");
+  prm.declare(s + "/linear_solver", "direct", Pattern::choice({"direct", "iterative"}), "",
+              "Flow system: direct (direct_solver) or iterative (FGMRES, AMG/mass-matrix blocks)");
   prm.declare(s + "/bottom", "no-slip", Pattern::choice({"no-slip", "coulomb"}), "",
               "Bottom condition: no-slip, or Coulomb friction tau = mu_w p (no penetration)");
   prm.declare(s + "/wall_friction", "0.4", Pattern::real(0, 5), "-",
@@ -71,6 +73,7 @@ Settings Settings::parse(const Parameters& prm, const std::string& s)
   r.refine_interval = static_cast<unsigned int>(prm.get_integer(s + "/refine_interval"));
   r.flowing_shear_rate = prm.get_double(s + "/flowing_shear_rate");
   r.direct_solver = prm.get(s + "/direct_solver");
+  r.linear_solver = prm.get(s + "/linear_solver");
   r.bottom = prm.get(s + "/bottom");
   r.wall_friction = prm.get_double(s + "/wall_friction");
   r.friction_slip_velocity = prm.get_double(s + "/friction_slip_velocity");

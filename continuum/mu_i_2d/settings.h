@@ -27,6 +27,7 @@ struct Settings
   unsigned int refine_interval = 4;    // time steps between mesh adaptations
   double flowing_shear_rate = 1.0;     // 1/s, refine the granular phase above this shear rate
   std::string direct_solver = "mumps";  // mumps | klu
+  std::string linear_solver = "direct";    // direct | iterative (flow system)
   std::string bottom = "no-slip";      // no-slip | coulomb
   double wall_friction = 0.4;          // -, mu_w of the bottom friction law
   double friction_slip_velocity = 1e-4;  // m/s

@@ -6,6 +6,7 @@
 #include <deal.II/base/utilities.h>
 #include <deal.II/distributed/grid_refinement.h>
 #include <deal.II/distributed/solution_transfer.h>
+#include <deal.II/dofs/dof_renumbering.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/grid/grid_generator.h>
@@ -19,6 +20,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace viscol::mu_i_2d
 {
@@ -91,6 +93,10 @@ void TwoPhaseSolver::setup(const std::function<double(double, double)>& signed_d
 void TwoPhaseSolver::setup_dofs()
 {
   dof_flow.distribute_dofs(fe_flow);
+  // Velocity first, then pressure (each rank owns one contiguous range of each): the block
+  // preconditioner splits vectors by this numbering.
+  DoFRenumbering::component_wise(dof_flow, std::vector<unsigned int>{0, 0, 1});
+  n_velocity = DoFTools::count_dofs_per_fe_block(dof_flow, std::vector<unsigned int>{0, 0, 1})[0];
   dof_phase.distribute_dofs(fe_phase);
   flow_owned = dof_flow.locally_owned_dofs();
   phase_owned = dof_phase.locally_owned_dofs();
@@ -129,6 +135,8 @@ void TwoPhaseSolver::setup_dofs()
     SparsityTools::distribute_sparsity_pattern(dsp, flow_owned, comm, flow_relevant);
     flow_matrix.reinit(flow_owned, flow_owned, dsp, comm);
   }
+  if (cfg.iterative_solver)
+    setup_block_preconditioner_matrices();
   {
     DynamicSparsityPattern dsp(phase_relevant);
     DoFTools::make_sparsity_pattern(dof_phase, dsp, phase_constraints, false);
@@ -140,6 +148,60 @@ void TwoPhaseSolver::setup_dofs()
   flow_rhs.reinit(flow_owned, comm);
   phase.reinit(phase_owned, phase_relevant, comm);
   phase_rhs.reinit(phase_owned, comm);
+}
+
+void TwoPhaseSolver::setup_block_preconditioner_matrices()
+{
+  const types::global_dof_index n = dof_flow.n_dofs();
+  velocity_owned = flow_owned.get_view(0, n_velocity);
+  velocity_relevant = flow_relevant.get_view(0, n_velocity);
+  pressure_owned = flow_owned.get_view(n_velocity, n);
+  pressure_relevant = flow_relevant.get_view(n_velocity, n);
+  // Split the constraints: hanging-node, periodicity and Dirichlet lines never couple velocity
+  // and pressure dofs.
+  velocity_constraints.clear();
+  velocity_constraints.reinit(velocity_relevant);
+  pressure_constraints.clear();
+  pressure_constraints.reinit(pressure_relevant);
+  for (const auto& line : flow_constraints.get_lines())
+  {
+    const bool is_u = line.index < n_velocity;
+    const types::global_dof_index shift = is_u ? 0 : n_velocity;
+    AffineConstraints<double>& target = is_u ? velocity_constraints : pressure_constraints;
+    target.add_line(line.index - shift);
+    for (const auto& [j, w] : line.entries)
+    {
+      if ((j < n_velocity) != is_u)
+        throw std::logic_error("mu_i_2d: a constraint couples velocity and pressure");
+      target.add_entry(line.index - shift, j - shift, w);
+    }
+    target.set_inhomogeneity(line.index - shift, line.inhomogeneity);
+  }
+  velocity_constraints.close();
+  pressure_constraints.close();
+
+  DynamicSparsityPattern du(velocity_relevant), dp(pressure_relevant);
+  std::vector<types::global_dof_index> dofs(fe_flow.n_dofs_per_cell()), udofs, pdofs;
+  for (const auto& cell : dof_flow.active_cell_iterators())
+  {
+    if (!cell->is_locally_owned())
+      continue;
+    cell->get_dof_indices(dofs);
+    udofs.clear();
+    pdofs.clear();
+    for (unsigned int i = 0; i < dofs.size(); ++i)
+      if (fe_flow.system_to_component_index(i).first < 2)
+        udofs.push_back(dofs[i]);
+      else
+        pdofs.push_back(dofs[i] - n_velocity);
+    velocity_constraints.add_entries_local_to_global(udofs, du, false);
+    pressure_constraints.add_entries_local_to_global(pdofs, dp, false);
+  }
+  SparsityTools::distribute_sparsity_pattern(du, velocity_owned, comm, velocity_relevant);
+  SparsityTools::distribute_sparsity_pattern(dp, pressure_owned, comm, pressure_relevant);
+  velocity_matrix.reinit(velocity_owned, velocity_owned, du, comm);
+  pressure_mass.reinit(pressure_owned, pressure_owned, dp, comm);
+  pressure_laplace.reinit(pressure_owned, pressure_owned, dp, comm);
 }
 
 void TwoPhaseSolver::flag_cells()

@@ -9,8 +9,10 @@
 // One time step (step()):
 //  1. Oseen/Stokes solve with the viscosity lagged from the previous iterate (Picard):
 //     rho (u^{n+1} - u^n)/dt + rho (u^n . grad) u^{n+1} - div(2 eta^n D(u^{n+1})) + grad p = rho g,
-//     div u^{n+1} = 0; sparse direct solve (MUMPS through Trilinos Amesos). dt = 0: steady Stokes
-//     (no inertia), repeated as a Picard iteration by solve_steady().
+//     div u^{n+1} = 0; sparse direct solve (MUMPS through Trilinos Amesos), or FGMRES with a
+//     block upper-triangular preconditioner (ML AMG on the velocity block, pressure mass matrix
+//     weighted by 1/eta for the Schur complement). dt = 0: steady Stokes (no inertia), repeated
+//     as a Picard iteration by solve_steady().
 //  2. Conservative Galerkin advection of c by u^{n+1}, Crank-Nicolson.
 //  3. reinit_steps pseudo-time steps of the conservative re-initialisation
 //     dc/dtau + div(c (1 - c) n) = div(eps (grad c . n) n), n = grad c / |grad c|.
@@ -68,6 +70,7 @@ struct FlowConfig
   unsigned int reinit_steps = 2;
   unsigned int picard_iterations = 1;
   std::string direct_solver = "Amesos_Mumps";  // Trilinos Amesos solver of the flow system
+  bool iterative_solver = false;  // true: FGMRES + block preconditioner (AMG, 1/eta mass matrix)
   double flowing_shear_rate = 1.0;  // 1/s, cells of the granular phase above it are refined
 };
 
@@ -118,6 +121,12 @@ public:
     double assemble = 0, solve = 0, phase = 0, adapt = 0;
   };
   const Timings& timings() const { return time_spent; }
+  /// Iterative flow solves so far and their outer FGMRES iterations (0 with the direct solver).
+  struct SolverStats
+  {
+    unsigned long solves = 0, iterations = 0, max_iterations = 0;
+  };
+  const SolverStats& solver_stats() const { return stats; }
 
   /// From now on each time step (dt > 0, phase tracked) adds the granular phase's flowing
   /// quadrature points (|gamma_dot| > flowing_shear_rate) of its first Picard assembly, i.e. the
@@ -135,6 +144,8 @@ private:
   void setup_dofs();
   void assemble_flow(double dt);
   void solve_flow();
+  void solve_flow_iterative(dealii::TrilinosWrappers::MPI::Vector& x);
+  void setup_block_preconditioner_matrices();
   void advect_phase(double dt);
   void reinitialise_phase();
   void flag_cells();
@@ -146,6 +157,7 @@ private:
   rheology::RangeTally* range_tally = nullptr;
   double tally_weight = 0;    // dt of the assembly that feeds range_tally (0: none)
   Timings time_spent;
+  SolverStats stats;
 
   dealii::parallel::distributed::Triangulation<2> tria;
   dealii::FESystem<2> fe_flow;
@@ -155,6 +167,14 @@ private:
   dealii::AffineConstraints<double> flow_constraints, phase_constraints;
 
   dealii::TrilinosWrappers::SparseMatrix flow_matrix, phase_matrix;
+  // Block preconditioner (iterative_solver): the flow dofs are numbered velocity first
+  // ([0, n_velocity)), then pressure; the velocity block and the 1/eta-weighted pressure mass
+  // matrix are assembled apart, in their own index spaces (pressure shifted by -n_velocity).
+  dealii::types::global_dof_index n_velocity = 0;
+  dealii::IndexSet velocity_owned, velocity_relevant, pressure_owned, pressure_relevant;
+  dealii::AffineConstraints<double> velocity_constraints, pressure_constraints;
+  dealii::TrilinosWrappers::SparseMatrix velocity_matrix, pressure_mass, pressure_laplace;
+  double schur_inv_dt = 0;  // 1/dt of the last assembly (0: steady, no Laplacian term)
   dealii::TrilinosWrappers::MPI::Vector flow_rhs, phase_rhs;
   dealii::TrilinosWrappers::MPI::Vector solution, old_solution;  // ghosted: iterate, time n
   dealii::TrilinosWrappers::MPI::Vector phase;                    // ghosted
