@@ -168,7 +168,8 @@ void TwoPhaseSolver::assemble_flow(double dt)
       double eta_g = cfg.granular.eta_max;
       if (have_iterate)
       {
-        const LocalRheology local = granular_viscosity(cfg.law, cfg.granular, gamma_dot, p[q]);
+        const LocalRheology local = granular_viscosity(cfg.law, cfg.granular, gamma_dot,
+                                                       granular_pressure(p[q], cq));
         eta_g = local.eta;
         // Calibrated-range monitor: flowing granular material, measure c JxW dt.
         if (tally_weight > 0 && cq > 0 && gamma_dot > cfg.flowing_shear_rate)

@@ -32,6 +32,19 @@ struct LocalRheology
   double eta = 0, Ic = 0, Iv = 0, mu = 0;
 };
 
+/// Below this granular fraction the intrinsic pressure p/c is taken as p/min_fraction.
+inline constexpr double min_granular_fraction = 1e-3;
+
+/// Intrinsic pressure of the granular phase in a mixture cell of granular fraction c: the grains
+/// carry all of the mixture pressure p on the fraction c of the area, p_g = p/c. With it the
+/// mixture shear stress c eta_g |gamma_dot| = c mu p_g = mu p has the full Coulomb strength inside
+/// the diffuse interface too (with p instead, the layer where c < tan(theta)/mu_s yields at any
+/// slope and the surface creeps below the repose angle).
+inline double granular_pressure(double p, double c)
+{
+  return p / std::max(c, min_granular_fraction);
+}
+
 /// Effective viscosity at one point from the shear rate |gamma_dot| (1/s) and pressure p (Pa).
 inline LocalRheology granular_viscosity(const rheology::RheologyLaw& law, const GranularConstants& k,
                                         double gamma_dot, double p)

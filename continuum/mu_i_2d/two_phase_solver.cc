@@ -451,7 +451,8 @@ std::string TwoPhaseSolver::write_vtu(const std::string& directory, unsigned int
         fv[pressure].get_function_values(solution, p);
         pv.get_function_values(phase, c);
         const double cc = std::clamp(c[0], 0.0, 1.0);
-        const LocalRheology r = granular_viscosity(cfg.law, cfg.granular, shear_rate(D[0]), p[0]);
+        const LocalRheology r = granular_viscosity(cfg.law, cfg.granular, shear_rate(D[0]),
+                                                   granular_pressure(p[0], cc));
         const auto i = cell->active_cell_index();
         eta[i] = cc * r.eta + (1 - cc) * cfg.eta_ambient;
         Ic[i] = r.Ic;

@@ -70,3 +70,29 @@ TEST(MuI2dCollapse, SettingsThatCannotWorkAreRefused)
   column.channel_length = 0.03;  // shorter than the column
   EXPECT_THROW(validate(Settings(), column, material), InputError);
 }
+
+TEST(MuI2dCollapse, IterativeFlowSolverGivesTheDirectAnswer)
+{
+  Settings s = coarse();
+  s.end_time = 0.05;
+  ColumnGeometry column;
+  Material material;
+  CollapseIO io;
+  io.monitor_range = false;
+  const auto law = rheology::RheologyLaw::paper_default();
+  s.linear_solver = "direct";
+  const CollapseRun direct = run_collapse(s, material, column, law, MPI_COMM_WORLD, io);
+  s.linear_solver = "iterative";
+  const CollapseRun iterative = run_collapse(s, material, column, law, MPI_COMM_WORLD, io);
+  std::printf("direct: solve %.2f s; iterative: solve %.2f s, %lu solves, %.1f FGMRES iterations "
+              "mean, %lu max\n", direct.time_solve, iterative.time_solve, iterative.flow_solves,
+              double(iterative.flow_iterations) / double(iterative.flow_solves),
+              iterative.flow_max_iterations);
+  ASSERT_EQ(direct.steps, iterative.steps);
+  EXPECT_EQ(direct.flow_solves, 0u);
+  EXPECT_EQ(iterative.flow_solves, iterative.steps);
+  const auto& a = direct.history.back().h;
+  const auto& b = iterative.history.back().h;
+  for (std::size_t j = 0; j < a.size(); ++j)
+    EXPECT_NEAR(a[j], b[j], 1e-6) << "column " << j;
+}

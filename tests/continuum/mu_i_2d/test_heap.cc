@@ -1,0 +1,86 @@
+// A heap above its repose angle relaxes to within 2 degrees of atan(mu_s) and comes to rest
+// (issue #7): a wedge of dry grains with the paper's mu(I_c) against the back wall, 25 degrees,
+// 2 cm high, on a coarse mesh (2.5 mm at the interface).
+#include "continuum/mu_i_2d/two_phase_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <mpi.h>
+
+using namespace viscol;
+using namespace viscol::mu_i_2d;
+
+namespace
+{
+constexpr double pi = 3.14159265358979323846;
+constexpr double heap_height = 0.02;     // m, at the back wall
+constexpr double initial_angle_deg = 25;
+
+/// Least-squares slope angle (deg, positive downhill) of h(x) over 0.2 h_max < h < 0.8 h_max.
+double surface_angle_deg(const SurfaceProfile& p)
+{
+  const double h_max = *std::max_element(p.h.begin(), p.h.end());
+  double n = 0, sx = 0, sz = 0, sxx = 0, sxz = 0;
+  for (std::size_t j = 0; j < p.x.size(); ++j)
+    if (p.h[j] > 0.2 * h_max && p.h[j] < 0.8 * h_max)
+    {
+      n += 1;
+      sx += p.x[j];
+      sz += p.h[j];
+      sxx += p.x[j] * p.x[j];
+      sxz += p.x[j] * p.h[j];
+    }
+  const double slope = (n * sxz - sx * sz) / (n * sxx - sx * sx);
+  return -std::atan(slope) * 180 / pi;
+}
+}  // namespace
+
+TEST(MuI2dHeap, RelaxesToTheReposeAngle)
+{
+  FlowConfig c;
+  c.length = 0.08;
+  c.height = 0.025;
+  c.coarse_nx = 16;  // 5 mm coarse cells, 2.5 mm at the interface and in the flowing layer
+  c.coarse_nz = 5;
+  c.adaptive_levels = 1;
+  // Dry grains (eta_f = 0: no I_v term): the heap relaxes in about 0.5 s. With the FAM fluid
+  // (eta_f = 0.12 Pa s) the viscous friction slows the relaxation to seconds (docs/mu_i_2d.md).
+  c.granular.eta_f = 0;
+  const double phi = c.law.phi(0, 0).value;
+  c.rho_granular = phi * c.granular.rho_p + (1 - phi) * 1000;
+  TwoPhaseSolver solver(c, MPI_COMM_WORLD);
+  const double t0 = std::tan(initial_angle_deg * pi / 180), c0 = std::cos(initial_angle_deg * pi / 180);
+  solver.setup([t0, c0](double x, double z) { return (heap_height - x * t0 - z) * c0; });
+
+  const unsigned int columns = static_cast<unsigned int>(std::lround(c.length / (0.5 * solver.finest_cell_size())));
+  const double angle0 = surface_angle_deg(solver.surface_profile(columns, 0));
+  const double V0 = solver.phase_volume();
+  constexpr double end_time = 1.0, rest_speed = 2e-3;
+  double t = 0, speed = 0;
+  unsigned int steps = 0;
+  while (t < end_time)
+  {
+    const double dt = std::min(2e-3, solver.advective_time_step(0.4));
+    speed = solver.step(dt).max_speed;
+    t += dt;
+    if (++steps % 4 == 0)
+      solver.adapt_mesh();
+    if (steps % 50 == 0)
+      std::printf("  t %.3f s  speed %.4f m/s  angle %.2f deg\n", t, speed,
+                  surface_angle_deg(solver.surface_profile(columns, t)));
+    if (t > 0.2 && speed < rest_speed)
+      break;
+  }
+  const double angle = surface_angle_deg(solver.surface_profile(columns, t));
+  const double repose = std::atan(c.law.mu_static()) * 180 / pi;
+  std::printf("heap: %.1f deg -> %.2f deg at t = %.3f s (%u steps, speed %.2e m/s), "
+              "atan(mu_s) = %.2f deg, volume error %.1e\n", angle0, angle, t, steps, speed, repose,
+              std::abs(solver.phase_volume() - V0) / V0);
+  EXPECT_NEAR(angle0, initial_angle_deg, 1.0);
+  EXPECT_NEAR(angle, repose, 2.0);
+  EXPECT_LT(speed, rest_speed);  // came to rest before end_time
+  EXPECT_LT(std::abs(solver.phase_volume() - V0) / V0, 5e-3);
+}
