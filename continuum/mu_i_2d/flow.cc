@@ -2,7 +2,8 @@
 //
 //   rho (u - u^n)/dt + rho (u^n . grad) u - div(2 eta D(u)) + grad p = rho g,   div u = 0,
 //   eta = c eta_g(|gamma_dot|, p) + (1 - c) eta_ambient,  rho = c rho_g + (1 - c) rho_ambient,
-// with eta_g from granular_viscosity.h evaluated on the previous iterate (u, p).
+// with eta_g from granular_viscosity.h evaluated on the previous iterate (u, p)
+// with the intrinsic granular pressure p/c (granular_pressure).
 // Weak form (Taylor-Hood Q2/Q1): (rho/dt u, v) + (rho (u^n.grad)u, v) + (2 eta D(u), D(v))
 //   - (p, div v) - (q, div u) + <beta u_x, v_x>_bottom = (rho g, v) + (rho/dt u^n, v),
 // beta = mu_w p/max(|u_x|, u_reg) for the Coulomb bottom (regularised, lagged). The top is
