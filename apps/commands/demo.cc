@@ -52,7 +52,7 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
        {{"calibrate", {"shear_cell/max_wall_time=150"}},  // calibrate's default sweep, 150 s per cell at most
         {"collapse-mu-i-2d",
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
-          "mu_i_2d/cells_per_height=16", "mu_i_2d/adaptive_levels=1", "mu_i_2d/end_time=0.5"}},
+          "mu_i_2d/cells_per_height=16", "mu_i_2d/adaptive_levels=1", "mu_i_2d/end_time=1.5"}},  // ends at rest before
         {"collapse-depth-averaged",
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05"}},
         {"collapse-dem",
