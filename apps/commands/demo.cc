@@ -52,7 +52,10 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
        {{"calibrate", {"shear_cell/max_wall_time=150"}},  // calibrate's default sweep, 150 s per cell at most
         {"collapse-mu-i-2d",
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
-          "mu_i_2d/cells_per_height=16", "mu_i_2d/adaptive_levels=1", "mu_i_2d/end_time=1.5"}},  // ends at rest before
+          "mu_i_2d/cells_per_height=16", "mu_i_2d/adaptive_levels=1", "mu_i_2d/end_time=1.5",
+          // at rest by the DEM's own test, 0.1 sqrt(g d_mean) = 9.9 mm/s for the FAM's 1 mm
+          // (dem_collapse/rest_speed): both deposits are compared at the same definition of rest
+          "mu_i_2d/rest_speed=0.0099"}},
         {"collapse-depth-averaged",
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05"}},
         {"collapse-dem",
