@@ -68,6 +68,22 @@ TEST(ShearCell, TinyDryCellIsSteadyAndServoHolds)
   EXPECT_TRUE(j["measured"]["St"]["value"].is_null());  // dry: St infinite
 }
 
+TEST(ShearCell, WithoutPrecompactionTheCellStartsFromTheGeneratedPacking)
+{
+  // The packing generator's own target (0.35 by default) is what the cell starts from when the
+  // pre-compaction is off; no overlap. A short run: only the start is checked.
+  ShearCellSettings s = tiny(0.1, 0);
+  s.precompact = false;
+  s.strain_budget = 0.06;
+  s.min_steady_strain = 0.05;
+  s.sample_strain = 0.0025;
+  s.check_strain = 0.05;
+  const ShearCellResult r = run_shear_cell(s, paper_material());
+  EXPECT_EQ(r.precompaction_steps, 0);
+  EXPECT_LT(r.initial_max_overlap, 0.0);
+  EXPECT_NEAR(r.initial_solid_fraction, 0.35, 0.02);
+}
+
 TEST(ShearCell, LubricatedCellSplitsTheWallStress)
 {
   // Not run to steady state (strain 1): the split and the controls are what is checked.
