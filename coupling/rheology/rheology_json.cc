@@ -49,14 +49,17 @@ double number(const nlohmann::json& j, const std::string& key, const std::string
     throw InputError(where + ": " + key + ": must be finite");
   return v;
 }
-std::string usable_mu_names()
+/// The registry friction laws a continuum solver can use, comma separated.
+std::string registry_mu_names()
 {
-  std::string out = "paper_eq_3_1a, paper_eq_3_1b, coulomb";
+  std::string out;
   for (const calibration::LawId id : calibration::all_laws())
     if (usable_mu_law(id))
-      out += std::string(", ") + calibration::law_info(id).name;
+      out += (out.empty() ? "" : ", ") + std::string(calibration::law_info(id).name);
   return out;
 }
+
+std::string usable_mu_names() { return "paper_eq_3_1a, paper_eq_3_1b, coulomb, " + registry_mu_names(); }
 
 /// A registry law by name, or nothing.
 bool registry_law(const std::string& name, calibration::LawId& id)
@@ -292,7 +295,7 @@ nlohmann::json picked_law_json(const nlohmann::json& j, const std::string& pick,
   calibration::LawId mu_id;
   if (!registry_law(pick, mu_id) || !usable_mu_law(mu_id))
     throw InputError(key + ": '" + pick + "' is not a usable friction law (chosen, or one of " +
-                     usable_mu_names().substr(std::string("paper_eq_3_1a, paper_eq_3_1b, coulomb, ").size()) + ")");
+                     registry_mu_names() + ")");
   if (!j.is_object() || !j.contains("other_laws") || !j["other_laws"].is_object())
     throw InputError(key + ": " + origin + " has no other_laws to pick '" + pick + "' from");
   const nlohmann::json& others = j["other_laws"];

@@ -79,17 +79,13 @@ RheologyLaw::RheologyLaw(MuLaw law, const PaperParameters& p, const ValidityRang
   if (law == MuLaw::registry)
     throw std::logic_error("RheologyLaw: use from_registry for registry laws");
   mu_id = law == MuLaw::paper_3_1b ? LawId::eq3_1b_mu : LawId::eq3_1a_mu;
-  std::map<std::string, double> mu_named{{"mu_1c", p.mu_1c}, {"mu_2c", p.mu_2c}, {"I_c0", p.I_c0}};
-  if (law == MuLaw::paper_3_1b)
-    mu_named["phi_m"] = p.phi_m;
-  else
-  {
-    mu_named["mu_3v"] = p.mu_3v;
-    mu_named["I_v0"] = p.I_v0;
-  }
-  if (law == MuLaw::coulomb)  // evaluated as mu_1c; the vector is kept valid for completeness
-    mu_named = {{"mu_1c", p.mu_1c}, {"mu_2c", p.mu_1c}, {"I_c0", 1}, {"mu_3v", 0}, {"I_v0", 1}};
-  mu_p = vector_of(mu_id, mu_named, "friction", false);
+  if (law == MuLaw::paper_3_1a)
+    mu_p = vector_of(mu_id, {{"mu_1c", p.mu_1c}, {"mu_2c", p.mu_2c}, {"I_c0", p.I_c0},
+                             {"mu_3v", p.mu_3v}, {"I_v0", p.I_v0}}, "friction", false);
+  else if (law == MuLaw::paper_3_1b)
+    mu_p = vector_of(mu_id, {{"mu_1c", p.mu_1c}, {"mu_2c", p.mu_2c}, {"I_c0", p.I_c0},
+                             {"phi_m", p.phi_m}}, "friction", false);
+  // coulomb: mu() and mu_parameters() use mu_1c alone; mu_p is not read.
   phi_p = vector_of(LawId::eq3_2_phi, {{"phi_m", p.phi_m}, {"beta_c", p.beta_c}, {"beta_v", p.beta_v}},
                     "solid-fraction", false);
 }
