@@ -6,21 +6,41 @@
 
 namespace viscol::dem
 {
-void DemParameters::declare_lubrication_scheme(Parameters& prm, const std::string& s)
+void DemParameters::declare_fluid(Parameters& prm, const std::string& s)
 {
   if (prm.has(s + "/lubrication_integration"))
     return;  // already declared by another part of the same command
+  prm.declare(s + "/gap_min", "0.1", Pattern::real(1e-4, 1), "mean diameters",
+              "Lubrication: smallest gap (roughness); gaps below and overlaps use it");
+  prm.declare(s + "/gap_max", "1.0", Pattern::real(1e-3, 5), "mean diameters",
+              "Lubrication: rupture distance; no lubrication beyond it");
+  prm.declare(s + "/use_G_f", "true", Pattern::boolean(), "",
+              "Lubrication: reduction factor G_f of paper Eq. 2.5 (false: G_f = 1, paper Fig. 13)");
+  prm.declare(s + "/theta_c", "0.5", Pattern::real(0, 3.14159), "rad",
+              "Lubrication: contact angle in the effective volume V of Eq. 2.5");
   prm.declare(s + "/tangential_lubrication", "true", Pattern::boolean(), "",
               "Lubrication: tangential force of Eq. 2.3 and its torques (false: normal only)");
   prm.declare(s + "/lubrication_integration", "explicit", Pattern::choice({"explicit", "exact"}),
               "",
               "Lubrication pair damping: explicit forces in the Verlet kicks (step limited by the "
               "lubrication time) or exact pairwise decay over the step (unconditionally stable)");
+  prm.declare(s + "/drag", "false", Pattern::boolean(), "",
+              "Stokes drag 3 pi d eta_f (u_f - v) against the scene's fluid profile");
+  prm.declare(s + "/time_step_safety", "0.2", Pattern::real(1e-3, 1), "-",
+              "Stable step = safety x min(Rayleigh time, Hertz time / 10, lubrication time)");
+  prm.add_check([s](const Parameters& p) {
+    if (!(p.get_double(s + "/gap_max") > p.get_double(s + "/gap_min")))
+      throw InputError(s + "/gap_max: must be > " + s + "/gap_min");
+  });
 }
 
-void DemParameters::apply_lubrication_scheme(const Parameters& prm, Lubrication& l,
-                                             const std::string& s)
+void DemParameters::apply_fluid(const Parameters& prm, Lubrication& l, double d_mean,
+                                const std::string& s)
 {
+  l.gap_min = prm.get_double(s + "/gap_min") * d_mean;
+  l.gap_max = prm.get_double(s + "/gap_max") * d_mean;
+  l.use_G_f = prm.get_bool(s + "/use_G_f");
+  l.theta_c = prm.get_double(s + "/theta_c");
   l.tangential = prm.get_bool(s + "/tangential_lubrication");
   l.integration = prm.get(s + "/lubrication_integration") == "exact"
                       ? LubricationIntegration::exact
@@ -36,20 +56,8 @@ void DemParameters::declare(Parameters& prm, const std::string& s)
               "Tsuji damping coefficient eta = alpha sqrt(m_eff k) when damping_from = alpha");
   prm.declare(s + "/clip_attractive", "false", Pattern::boolean(), "",
               "End of contact: clip the attractive part of the damped normal force (max(F_n,0))");
-  prm.declare(s + "/gap_min", "0.1", Pattern::real(1e-4, 1), "mean diameters",
-              "Lubrication: smallest gap (roughness); gaps below and overlaps use it");
-  prm.declare(s + "/gap_max", "1.0", Pattern::real(1e-3, 5), "mean diameters",
-              "Lubrication: rupture distance; no lubrication beyond it");
-  prm.declare(s + "/use_G_f", "true", Pattern::boolean(), "",
-              "Lubrication: reduction factor G_f of paper Eq. 2.5 (false: G_f = 1)");
-  prm.declare(s + "/theta_c", "0.5", Pattern::real(0, 3.14159), "rad",
-              "Lubrication: contact angle in the effective volume V of Eq. 2.5");
-  declare_lubrication_scheme(prm, s);
-  prm.declare(s + "/drag", "false", Pattern::boolean(), "",
-              "Stokes drag 3 pi d eta_f (u_f - v) against the scene's fluid profile");
+  declare_fluid(prm, s);
   prm.declare(s + "/time_step", "2e-7", Pattern::real(1e-12, 1), "s", "DEM time step");
-  prm.declare(s + "/time_step_safety", "0.2", Pattern::real(1e-3, 1), "-",
-              "Stable step = safety x min(Rayleigh time, Hertz time / 10, lubrication time)");
   prm.declare(s + "/impact_speed", "0.5", Pattern::real(1e-6, 1e3), "m/s",
               "Largest expected impact speed (sets the Hertz contact time of the stable step)");
   prm.declare(s + "/allow_unstable_time_step", "false", Pattern::boolean(), "",
@@ -58,11 +66,6 @@ void DemParameters::declare(Parameters& prm, const std::string& s)
               "Verlet skin; the list is rebuilt when a grain has moved half of it");
   prm.declare(s + "/max_overlap_fraction", "0.2", Pattern::real(1e-3, 1), "-",
               "Blow-up detection: stop when an overlap exceeds this fraction of the smaller radius");
-  prm.add_check([s](const Parameters& p) {
-    const DemParameters d = parse(p, s);
-    if (!(d.gap_max > d.gap_min))
-      throw InputError(s + "/gap_max: must be > " + s + "/gap_min");
-  });
 }
 
 DemParameters DemParameters::parse(const Parameters& prm, const std::string& s)

@@ -31,12 +31,15 @@ struct DemParameters
 
   static void declare(Parameters& prm, const std::string& section = "dem");
   static DemParameters parse(const Parameters& prm, const std::string& section = "dem");
-  /// The lubrication switches alone (`tangential_lubrication`, `lubrication_integration`), for
-  /// scenes that build their own settings (shear cell): declared here once, skipped when the
-  /// command has declared them already.
-  static void declare_lubrication_scheme(Parameters& prm, const std::string& section = "dem");
-  static void apply_lubrication_scheme(const Parameters& prm, Lubrication& l,
-                                       const std::string& section = "dem");
+  /// The fluid keys (gap_min, gap_max, use_G_f, theta_c, tangential_lubrication,
+  /// lubrication_integration, drag) and time_step_safety, for scenes that build their own
+  /// settings (shear cell): declared here once, skipped when the command has declared them
+  /// already; declare() includes them.
+  static void declare_fluid(Parameters& prm, const std::string& section = "dem");
+  /// The lubrication regularisation and scheme of declare_fluid() into `l` (gaps in metres from
+  /// the mean diameter); eta_f is the caller's.
+  static void apply_fluid(const Parameters& prm, Lubrication& l, double d_mean,
+                          const std::string& section = "dem");
 };
 
 /// Settings for grains of `material` under this model: alpha(e) derived here (once), gaps in

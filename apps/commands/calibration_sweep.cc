@@ -112,7 +112,7 @@ std::vector<SweepPoint> sweep_points(const Parameters& prm)
   const dem::ShearCellSettings base = dem::ShearCellSettings::parse(prm);
   std::string common;
   for (const auto& path : prm.paths())
-    if (path.rfind("material/", 0) == 0 ||
+    if (path.rfind("material/", 0) == 0 || path.rfind("dem/", 0) == 0 ||
         (path.rfind("shear_cell/", 0) == 0 && path != "shear_cell/max_wall_time" &&
          path != "shear_cell/vtk_every_strain"))
       common += path + "=" + prm.get(path) + ";";

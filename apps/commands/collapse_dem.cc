@@ -26,6 +26,9 @@ namespace viscol::app
 void declare_collapse_dem(Parameters& prm)
 {
   dem::DemParameters::declare(prm);
+  // The collapse's own default for the core's step safety: 0.5, a twentieth of the Hertz contact
+  // time at dem/impact_speed (the shear cells keep 0.2; docs/dem_collapse.md).
+  prm.set_default("dem/time_step_safety", "0.5");
   dem::ColumnCollapseSpec::declare(prm);
   dem::CheckpointSettings::declare(prm);  // used by the dem model only
 }
@@ -101,7 +104,9 @@ void run_collapse_dem(RunContext& ctx)
   writer.finish(r.profiles);
   if (spec.vtk_every == 0)
     ctx.out.log("particles: initial state only (dem_collapse/vtk_every = 0)");
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Wall time of the whole run: the processes before a restart count too.
+  const double wall = checkpoint.earlier_wall_time() +
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   Json results;
   results["metrics"] = r.metrics.to_json();

@@ -77,7 +77,7 @@ Checkpointer::Checkpointer(const CheckpointSettings& settings, std::string path,
                            std::string fingerprint_, std::string restart_hint,
                            bool missing_is_error)
     : s(settings), file(std::move(path)), fingerprint(std::move(fingerprint_)),
-      hint(std::move(restart_hint)), last(std::chrono::steady_clock::now())
+      hint(std::move(restart_hint)), last(std::chrono::steady_clock::now()), born(last)
 {
   install_interrupt_handlers();
   if (!s.restart)
@@ -97,6 +97,8 @@ Checkpointer::Checkpointer(const CheckpointSettings& settings, std::string path,
     throw InputError("checkpoint/restart: " + file +
                      " was written with other parameters (" + diff + ")");
   resuming = true;
+  if (data.reals.count("run_wall_time"))
+    earlier_wall = data.real("run_wall_time");
 }
 
 void Checkpointer::write(Simulation* sim, SceneData scene)
@@ -104,6 +106,8 @@ void Checkpointer::write(Simulation* sim, SceneData scene)
   const auto t0 = std::chrono::steady_clock::now();
   scene.texts["fingerprint"] = fingerprint;
   scene.set_integer("threads", omp_get_max_threads());
+  scene.set("run_wall_time",
+            earlier_wall + std::chrono::duration<double>(t0 - born).count());
   write_checkpoint(sim, file, scene);
   last = std::chrono::steady_clock::now();
   last_write_seconds = std::chrono::duration<double>(last - t0).count();

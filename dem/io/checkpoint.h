@@ -48,6 +48,9 @@ public:
   /// The scene data of the checkpoint (restarting() only).
   const SceneData& restored() const { return data; }
   const std::string& path() const { return file; }
+  /// Wall seconds the earlier processes of this run spent (restarting(): what the checkpoint
+  /// recorded; 0 otherwise). Every write records earlier + this process's time so far.
+  double earlier_wall_time() const { return earlier_wall; }
 
   /// Writes when due (interval, signal, stop step); throws Interrupted after writing on a
   /// signal or at the stop step. `fill` adds the scene's state to the SceneData.
@@ -65,7 +68,8 @@ private:
   std::string file, fingerprint, hint;
   bool resuming = false;
   SceneData data;
-  std::chrono::steady_clock::time_point last;
+  std::chrono::steady_clock::time_point last, born;
+  double earlier_wall = 0;
 };
 
 }  // namespace viscol::dem

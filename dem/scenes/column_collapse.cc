@@ -69,6 +69,21 @@ struct Layout
   double floor_mu = 0.3, wall_mu = 0.3, side_mu = 0.3;
 };
 
+/// The layout of `column` under `spec` in a slice of `width` (top: set by the deposition).
+Layout make_layout(const ColumnGeometry& column, const ColumnCollapseSpec& spec,
+                   const SimulationSettings& model, double width)
+{
+  Layout l;
+  l.channel = column.channel_length;
+  l.width = width;
+  l.L0 = column.length;
+  l.periodic = spec.sides == ColumnCollapseSpec::Sides::periodic;
+  l.floor_mu = spec.base_mu;
+  l.wall_mu = model.contact.mu_p;
+  l.side_mu = spec.side_wall_mu;
+  return l;
+}
+
 Domain make_domain(const Layout& l, double d_max)
 {
   Domain d;
@@ -169,9 +184,6 @@ void ColumnCollapseSpec::declare(Parameters& prm, const std::string& s)
               "is reported");
   prm.declare(s + "/auto_time_step", "true", Pattern::boolean(), "",
               "Use the stable step estimate (dem time-step safety) instead of a fixed step");
-  prm.declare(s + "/time_step_safety", "0.5", Pattern::real(1e-3, 1), "-",
-              "Factor on the stable step estimate for this scene (replaces dem/time_step_safety; "
-              "0.5: a twentieth of the Hertz contact time at dem/impact_speed)");
   prm.declare(s + "/fill_fraction", "0.32", Pattern::real(0.05, 0.4), "-",
               "Solid fraction of the random loose fill that is settled into the column");
   prm.declare(s + "/fill_margin", "0.12", Pattern::real(0, 2), "-",
@@ -216,7 +228,7 @@ ColumnCollapseSpec ColumnCollapseSpec::parse(const Parameters& prm, const std::s
   c.auto_time_step = prm.get_bool(s + "/auto_time_step");
   c.fill_fraction = prm.get_double(s + "/fill_fraction");
   c.fill_margin = prm.get_double(s + "/fill_margin");
-  c.time_step_safety = prm.get_double(s + "/time_step_safety");
+  c.time_step_safety = prm.get_double("dem/time_step_safety");  // the scene default 0.5
   c.rest_speed = prm.get_double(s + "/rest_speed");
   c.rest_window = prm.get_double(s + "/rest_window");
   c.min_time = prm.get_double(s + "/min_time");
@@ -269,14 +281,7 @@ CollapseScene prepare_column(const ColumnGeometry& column, const ColumnCollapseS
   dry.lubrication.eta_f = 0;
   dry.drag.enabled = false;
 
-  Layout l;
-  l.channel = column.channel_length;
-  l.width = sc.width;
-  l.L0 = column.length;
-  l.periodic = spec.sides == ColumnCollapseSpec::Sides::periodic;
-  l.floor_mu = spec.base_mu;
-  l.wall_mu = model.contact.mu_p;
-  l.side_mu = spec.side_wall_mu;
+  Layout l = make_layout(column, spec, model, sc.width);
   check_periodic_width(l, full, d_max, sc.d_mean);
 
   RandomPacker packer(spec.seed, d_min, d_max, sc.width, l.periodic);
@@ -413,14 +418,7 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
   CollapseResult res;
   SimulationSettings s = collapse_settings(model, spec, sc.d_min, sc.rho);
   s.domain = sc.domain;
-  Layout l;
-  l.channel = column.channel_length;
-  l.width = sc.width;
-  l.L0 = column.length;
-  l.periodic = spec.sides == ColumnCollapseSpec::Sides::periodic;
-  l.floor_mu = spec.base_mu;
-  l.wall_mu = model.contact.mu_p;
-  l.side_mu = spec.side_wall_mu;
+  Layout l = make_layout(column, spec, model, sc.width);
   check_periodic_width(l, s, sc.d_max, sc.d_mean);
 
   Simulation sim(s);

@@ -184,6 +184,7 @@ SimulationSettings make_cell_settings(const ShearCellSettings& cs, const Materia
     s.lubrication.gap_min = cs.gap_min * m.d_mean();
     s.lubrication.gap_max = cs.gap_max * m.d_mean();
     s.lubrication.use_G_f = cs.use_G_f;
+    s.lubrication.theta_c = cs.lubrication_scheme.theta_c;
     s.lubrication.tangential = cs.lubrication_scheme.tangential;
     s.lubrication.integration = cs.lubrication_scheme.integration;
   }

@@ -49,7 +49,7 @@ struct ShearCellSettings
   bool drag = false;               // Stokes drag against the linear fluid profile (paper 4.2)
   bool use_G_f = true;             // gap-dependent lubrication factor G_f; false: G_f = 1
   double gap_min = 0.1, gap_max = 1.0;  // mean diameters, lubrication cut-offs (paper defaults)
-  Lubrication lubrication_scheme;  // tangential switch and integration (dem/..., DemParameters)
+  Lubrication lubrication_scheme;  // theta_c, tangential switch, integration (dem/..., DemParameters)
   double strain_budget = 40;       // -, largest total strain U_w t / h
   double min_steady_strain = 3;    // -, shortest steady window
   double tolerance_mu = 0.01;      // -, target standard error of mu_eff

@@ -17,7 +17,7 @@ void ShearCellSettings::validate() const
                      " is below shear_cell/min_stiffness_number (" +
                      std::to_string(min_stiffness_number) + "); lower that bound explicitly");
   if (gap_max <= gap_min)
-    throw InputError("shear_cell/gap_max: must be larger than shear_cell/gap_min");
+    throw InputError("dem/gap_max: must be larger than dem/gap_min");
   if (min_steady_strain >= strain_budget)
     throw InputError("shear_cell/min_steady_strain: must be below shear_cell/strain_budget");
   if (sample_strain * 20 > min_steady_strain)
@@ -49,7 +49,7 @@ void ShearCellSettings::validate_box(const Material& m, bool lubricated) const
 
 void ShearCellSettings::declare(Parameters& prm, const std::string& s)
 {
-  DemParameters::declare_lubrication_scheme(prm);
+  DemParameters::declare_fluid(prm);  // dem/gap_min, gap_max, use_G_f, drag, time_step_safety, ...
   prm.declare(s + "/control", "dimensionless", Pattern::choice({"dimensional", "dimensionless"}),
               "-", "dimensional: sigma, wall_velocity and material/eta_f; dimensionless: "
               "sigma, inertial_number and viscous_number choose U_w and eta_f");
@@ -76,14 +76,6 @@ void ShearCellSettings::declare(Parameters& prm, const std::string& s)
               "kappa = (E/sigma)^(2/3): E = min(material E, sigma kappa^1.5)");
   prm.declare(s + "/min_stiffness_number", "1e4", Pattern::real(10, 1e9), "-",
               "Smallest kappa accepted (guards against too soft grains)");
-  prm.declare(s + "/drag", "false", Pattern::boolean(), "-",
-              "Stokes drag 3 pi d eta_f (u_f - v) against the linear fluid profile (paper 4.2)");
-  prm.declare(s + "/use_G_f", "true", Pattern::boolean(), "-",
-              "Gap-dependent lubrication factor G_f (paper Eq. 2.2); false: G_f = 1 (Fig. 13 study)");
-  prm.declare(s + "/gap_min", "0.1", Pattern::real(1e-4, 1), "mean diameters",
-              "Lubrication gap cut-off (roughness)");
-  prm.declare(s + "/gap_max", "1", Pattern::real(1e-3, 5), "mean diameters",
-              "Lubrication rupture distance");
   prm.declare(s + "/strain_budget", "40", Pattern::real(0.1, 1e5), "-",
               "Largest total strain U_w t / h before the run stops");
   prm.declare(s + "/min_steady_strain", "3", Pattern::real(0.05, 1e5), "-",
@@ -102,8 +94,6 @@ void ShearCellSettings::declare(Parameters& prm, const std::string& s)
               "t_r in units of d sqrt(rho_p/sigma); servo damping c = M / t_r");
   prm.declare(s + "/bulk_exclusion", "3", Pattern::real(0, 20), "mean diameters",
               "Layer next to each wall left out of bulk phi_s, shear rate, Z_c, T_g");
-  prm.declare(s + "/time_step_safety", "0.2", Pattern::real(0.01, 1), "-",
-              "Fraction of the stable step used (dem/timestep.h)");
   prm.declare(s + "/max_wall_time", "0", Pattern::real(0, 1e7), "s",
               "Stop after this wall-clock time (0: unlimited)");
   prm.declare(s + "/seed", "1", Pattern::integer(0, 1000000000), "-", "Packing random seed");
@@ -126,13 +116,13 @@ ShearCellSettings ShearCellSettings::parse(const Parameters& prm, const std::str
   c.initial_solid_fraction = prm.get_double(s + "/initial_solid_fraction");
   c.stiffness_number = prm.get_double(s + "/stiffness_number");
   c.min_stiffness_number = prm.get_double(s + "/min_stiffness_number");
-  c.drag = prm.get_bool(s + "/drag");
+  c.drag = prm.get_bool("dem/drag");
   c.precompact = prm.get_bool(s + "/precompact");
   c.precompact_shear_strain = prm.get_double(s + "/precompact_shear_strain");
-  c.use_G_f = prm.get_bool(s + "/use_G_f");
-  c.gap_min = prm.get_double(s + "/gap_min");
-  c.gap_max = prm.get_double(s + "/gap_max");
-  DemParameters::apply_lubrication_scheme(prm, c.lubrication_scheme);
+  c.use_G_f = prm.get_bool("dem/use_G_f");
+  c.gap_min = prm.get_double("dem/gap_min");
+  c.gap_max = prm.get_double("dem/gap_max");
+  DemParameters::apply_fluid(prm, c.lubrication_scheme, 1.0);  // gaps in mean diameters here
   c.strain_budget = prm.get_double(s + "/strain_budget");
   c.min_steady_strain = prm.get_double(s + "/min_steady_strain");
   c.tolerance_mu = prm.get_double(s + "/tolerance_mu");
@@ -142,7 +132,7 @@ ShearCellSettings ShearCellSettings::parse(const Parameters& prm, const std::str
   c.servo_mass = prm.get_double(s + "/servo_mass");
   c.servo_response_time = prm.get_double(s + "/servo_response_time");
   c.bulk_exclusion = prm.get_double(s + "/bulk_exclusion");
-  c.time_step_safety = prm.get_double(s + "/time_step_safety");
+  c.time_step_safety = prm.get_double("dem/time_step_safety");
   c.max_wall_time = prm.get_double(s + "/max_wall_time");
   c.seed = static_cast<unsigned>(prm.get_integer(s + "/seed"));
   c.vtk_every_strain = prm.get_double(s + "/vtk_every_strain");
