@@ -1,6 +1,15 @@
 # GoogleTest suites mirror the source tree: every folder tests/<room>[/<part>] with .cc files
 # becomes one executable test_<room>[_<part>], linked against the libraries its room needs.
 include(GoogleTest)
+# The MPI launcher for tests that run the viscol binary on several ranks (empty: those skip).
+if(MPIEXEC_EXECUTABLE)
+  set(VISCOL_MPIEXEC "${MPIEXEC_EXECUTABLE}")
+else()
+  find_program(VISCOL_MPIEXEC NAMES mpiexec mpirun)
+  if(NOT VISCOL_MPIEXEC)
+    set(VISCOL_MPIEXEC "")
+  endif()
+endif()
 option(VISCOL_TESTS_BUILD_BINARY "Every test target also builds the viscol executable" ON)
 function(viscol_test_dir dir)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cc)
@@ -12,7 +21,8 @@ function(viscol_test_dir dir)
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE
-    VISCOL_BINARY="$<TARGET_FILE:viscol>" VISCOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    VISCOL_BINARY="$<TARGET_FILE:viscol>" VISCOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    VISCOL_MPIEXEC="${VISCOL_MPIEXEC}")
   viscol_target_defaults(${target})
   if(VISCOL_TESTS_BUILD_BINARY)
     add_dependencies(${target} viscol)  # tests may run the executable (VISCOL_BINARY)
