@@ -27,7 +27,7 @@ void declare_collapse_dem(Parameters& prm)
 {
   dem::DemParameters::declare(prm);
   dem::ColumnCollapseSpec::declare(prm);
-  dem::CheckpointSettings::declare(prm);  // used by the dem model only
+  dem::CheckpointSettings::declare(prm);  // used by the dem and mu-i-2d models
 }
 
 void run_collapse_dem(RunContext& ctx)

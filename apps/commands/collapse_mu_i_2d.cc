@@ -9,6 +9,7 @@
 #include "coupling/common/summary.h"
 #include "coupling/common/parameters.h"
 #include "coupling/rheology/rheology_json.h"
+#include "dem/io/checkpoint.h"  // the checkpoint/* parameters, shared with the DEM runs
 
 #include <iostream>
 #include <sstream>
@@ -36,6 +37,15 @@ void run_collapse_mu_i_2d(RunContext& ctx)
   mu_i_2d::CollapseIO io;
   if (settings.vtu_interval > 0)
     io.vtu_directory = ctx.out.directory();
+  // Checkpoints (docs/checkpoints.md): the same checkpoint/* parameters and behaviour as the DEM
+  // runs; the folder OUTPUT/checkpoint instead of checkpoint.h5 (deal.II's own mesh files).
+  const dem::CheckpointSettings cks = dem::CheckpointSettings::parse(ctx.prm);
+  io.checkpoint.directory = ctx.out.path("checkpoint");
+  io.checkpoint.interval = cks.interval;
+  io.checkpoint.restart = cks.restart;
+  io.checkpoint.stop_at_step = cks.stop_at_step;
+  io.checkpoint.fingerprint = dem::parameter_fingerprint(ctx.prm, {"checkpoint/"});
+  io.checkpoint.hint = "continue with the same command and --set checkpoint/restart=true";
   if (root)
   {
     io.log = [&ctx](const std::string& line) { ctx.out.log(line); };

@@ -1,13 +1,18 @@
 #include "continuum/mu_i_2d/collapse.h"
 
+#include "continuum/mu_i_2d/checkpoint.h"
 #include "continuum/mu_i_2d/two_phase_solver.h"
+#include "coupling/common/interrupt.h"
 #include "coupling/common/parameters.h"
 
 #include <deal.II/base/mpi.h>
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cmath>
+#include <filesystem>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
@@ -86,47 +91,119 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
   cfg.flowing_shear_rate = s.flowing_shear_rate;
 
   TwoPhaseSolver solver(cfg, comm);
+  const CheckpointControl& ck = io.checkpoint;
+  const bool checkpoints = !ck.directory.empty();
+  if (checkpoints)
+    install_interrupt_handlers();
+  const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
   rheology::RangeTally local_range(law.validity());
   if (io.monitor_range)
     solver.set_range_tally(&local_range);
   const double L0 = column.length, H0 = column.height;
-  solver.setup([L0, H0](double x, double z) { return column_distance(x, z, L0, H0); });
 
   CollapseRun run;
+  run.range = rheology::RangeTally(law.validity());
+  LoopState loop;
+  loop.next_profile = s.profile_interval;
+  loop.next_vtu = s.vtu_interval;
+  std::string restart_from;
+  if (checkpoints && ck.restart)
+  {
+    // Every rank reads the (small) state file; the mesh and fields come through deal.II.
+    restart_from = checkpoint_to_read(ck);
+    read_checkpoint_state(restart_from, ck, run, loop);
+    solver.load(restart_from + "/mesh");
+    if (root)
+      local_range = run.range;  // the summed tally so far, carried on by rank 0
+  }
+  else
+    solver.setup([L0, H0](double x, double z) { return column_distance(x, z, L0, H0); });
+
   run.h_fine = solver.finest_cell_size();
   run.interface_eps = solver.interface_eps();
   run.bulk_density = cfg.rho_granular;
   run.ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
   const unsigned int n_columns =
       static_cast<unsigned int>(std::ceil(column.channel_length / (0.5 * run.h_fine)));
-  const double V0 = solver.phase_volume();
   auto record = [&](double t) {
     run.history.push_back(solver.surface_profile(n_columns, t));
     const double V = solver.phase_volume();
     run.phase_volume.push_back(V);
-    run.max_phase_volume_error = std::max(run.max_phase_volume_error, std::abs(V - V0) / V0);
+    run.max_phase_volume_error =
+        std::max(run.max_phase_volume_error, std::abs(V - loop.V0) / loop.V0);
   };
-  unsigned int vtu_index = 0;
   auto write_fields = [&](double t) {
     if (io.vtu_directory.empty() || s.vtu_interval <= 0)
       return;
-    run.vtu_files.emplace_back(t, solver.write_vtu(io.vtu_directory, vtu_index++));
+    run.vtu_files.emplace_back(t, solver.write_vtu(io.vtu_directory, loop.vtu_index++));
   };
-  record(0);
-  write_fields(0);
+  if (restart_from.empty())
+  {
+    loop.V0 = solver.phase_volume();
+    record(0);
+    write_fields(0);
+    run.max_cells = solver.n_cells();
+    run.max_flow_dofs = solver.n_flow_dofs();
+  }
   {
     std::ostringstream m;
     m << "mu_i_2d: " << solver.n_cells() << " cells, " << solver.n_flow_dofs()
       << " flow dofs, finest h " << run.h_fine << " m, eps " << run.interface_eps << " m, rho "
       << cfg.rho_granular << " kg/m^3, " << run.ranks << " rank(s)";
+    if (!restart_from.empty())
+      m << "; restart from " << restart_from << " at step " << run.steps << ", t " << loop.t << " s";
     log(m.str());
   }
 
+  // Wall-clock checkpoints (rank 0's clock), signals (any rank's) and the stop step, agreed by
+  // one reduction per step so that every rank writes and stops together.
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  auto poll_checkpoint = [&] {
+    int want[2] = {interrupt_signal(), 0};
+    if (root && ck.interval > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
+            ck.interval)
+      want[1] = 1;
+    if (ck.stop_at_step >= 0 && long(run.steps) >= ck.stop_at_step)
+      want[1] = 1;
+    MPI_Allreduce(MPI_IN_PLACE, want, 2, MPI_INT, MPI_MAX, comm);
+    if (!want[0] && !want[1])
+      return;
+    const auto t0 = std::chrono::steady_clock::now();
+    run.range = reduce_tally(local_range, comm);
+    LoopState saved = loop;
+    saved.wall_before += std::chrono::duration<double>(t0 - start).count();
+    saved.time_assemble += solver.timings().assemble;
+    saved.time_solve += solver.timings().solve;
+    saved.time_phase += solver.timings().phase;
+    saved.time_adapt += solver.timings().adapt;
+    saved.flow_solves += solver.solver_stats().solves;
+    saved.flow_iterations += solver.solver_stats().iterations;
+    saved.flow_max_iterations = std::max(saved.flow_max_iterations, solver.solver_stats().max_iterations);
+    const unsigned long bytes = write_checkpoint(solver, run, saved, ck, comm);
+    last_checkpoint = std::chrono::steady_clock::now();
+    {
+      std::ostringstream m;
+      m << std::setprecision(3) << "checkpoint: " << ck.directory << " at step " << run.steps
+        << ", t " << loop.t << " s (" << bytes / 1e6 << " MB, "
+        << std::chrono::duration<double>(last_checkpoint - t0).count() << " s)";
+      log(m.str());
+    }
+    const bool stop_step = ck.stop_at_step >= 0 && long(run.steps) >= ck.stop_at_step;
+    if (want[0] || stop_step)
+    {
+      const int sig = want[0] ? want[0] : SIGTERM;
+      const std::string why =
+          want[0] ? "interrupted by " + signal_name(sig) : "stopped at checkpoint/stop_at_step";
+      throw Interrupted(why + " at step " + std::to_string(run.steps) + ": checkpoint written to " +
+                            ck.directory + "; " + ck.hint,
+                        sig);
+    }
+  };
+
   // Free-fall time of the column: the deposit is not declared at rest before a few of these.
   const double t_fall = std::sqrt(H0 / standard_gravity);
-  double t = 0, next_profile = s.profile_interval, next_vtu = s.vtu_interval, peak_speed = 0;
-  run.max_cells = solver.n_cells();
-  run.max_flow_dofs = solver.n_flow_dofs();
+  double& t = loop.t;
   while (t < s.end_time - 1e-12)
   {
     const double dt = std::min({s.max_time_step, solver.advective_time_step(s.cfl), s.end_time - t});
@@ -136,22 +213,22 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
     if (!solver.finite())
       throw std::runtime_error("mu_i_2d: NaN at t = " + std::to_string(t) +
                                " s; lower mu_i_2d/cfl or mu_i_2d/max_time_step");
-    peak_speed = std::max(peak_speed, info.max_speed);
+    loop.peak_speed = std::max(loop.peak_speed, info.max_speed);
     if (run.steps % s.refine_interval == 0)
     {
       solver.adapt_mesh();
       run.max_cells = std::max(run.max_cells, solver.n_cells());
       run.max_flow_dofs = std::max(run.max_flow_dofs, solver.n_flow_dofs());
     }
-    if (t >= next_profile - 1e-12)
+    if (t >= loop.next_profile - 1e-12)
     {
       record(t);
-      next_profile += s.profile_interval;
+      loop.next_profile += s.profile_interval;
     }
-    if (s.vtu_interval > 0 && t >= next_vtu - 1e-12)
+    if (s.vtu_interval > 0 && t >= loop.next_vtu - 1e-12)
     {
       write_fields(t);
-      next_vtu += s.vtu_interval;
+      loop.next_vtu += s.vtu_interval;
     }
     if (io.progress)
       io.progress(t, s.end_time);
@@ -162,42 +239,38 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
         << info.max_speed << " m/s, " << solver.n_cells() << " cells";
       log(m.str());
     }
-    if (t > 3 * t_fall && peak_speed > 10 * s.rest_speed && info.max_speed < s.rest_speed)
+    if (t > 3 * t_fall && loop.peak_speed > 10 * s.rest_speed && info.max_speed < s.rest_speed)
     {
       run.reached_rest = true;
       break;
     }
+    if (checkpoints && t < s.end_time - 1e-12)
+      poll_checkpoint();
   }
   if (run.history.back().time < t)
     record(t);
-  if (vtu_index == 0 || run.vtu_files.back().first < t)
+  if (loop.vtu_index == 0 || run.vtu_files.back().first < t)
     write_fields(t);
+  // Sum the ranks' tallies (deal.II MPI sums; every rank gets the same numbers).
+  run.range = reduce_tally(local_range, comm);
+  if (checkpoints)
   {
-    // Sum the ranks' tallies (deal.II MPI sums; every rank gets the same numbers).
-    namespace mpi = dealii::Utilities::MPI;
-    rheology::RangeTally& r = run.range;
-    r = local_range;
-    r.flowing = mpi::sum(local_range.flowing, comm);
-    r.outside = mpi::sum(local_range.outside, comm);
-    for (int b = 0; b < rheology::n_range_bounds; ++b)
-      r.by_bound[b] = mpi::sum(local_range.by_bound[b], comm);
-    r.unconfined = mpi::sum(local_range.unconfined, comm);
-    r.samples = static_cast<long>(mpi::sum(static_cast<double>(local_range.samples), comm));
-    r.Ic_min = mpi::min(local_range.Ic_min, comm);
-    r.Ic_max = mpi::max(local_range.Ic_max, comm);
-    r.Iv_min = mpi::min(local_range.Iv_min, comm);
-    r.Iv_max = mpi::max(local_range.Iv_max, comm);
+    // A finished run needs no checkpoint (as the DEM runs).
+    MPI_Barrier(comm);
+    if (root)
+      for (const std::string& d : {ck.directory, ck.directory + ".old", ck.directory + ".tmp"})
+        std::filesystem::remove_all(d);
   }
   run.final_time = t;
   run.final_cells = solver.n_cells();
-  run.time_assemble = solver.timings().assemble;
-  run.time_solve = solver.timings().solve;
-  run.time_phase = solver.timings().phase;
-  run.time_adapt = solver.timings().adapt;
-  run.flow_solves = solver.solver_stats().solves;
-  run.flow_iterations = solver.solver_stats().iterations;
-  run.flow_max_iterations = solver.solver_stats().max_iterations;
-  run.wall_seconds =
+  run.time_assemble = loop.time_assemble + solver.timings().assemble;
+  run.time_solve = loop.time_solve + solver.timings().solve;
+  run.time_phase = loop.time_phase + solver.timings().phase;
+  run.time_adapt = loop.time_adapt + solver.timings().adapt;
+  run.flow_solves = loop.flow_solves + solver.solver_stats().solves;
+  run.flow_iterations = loop.flow_iterations + solver.solver_stats().iterations;
+  run.flow_max_iterations = std::max(loop.flow_max_iterations, solver.solver_stats().max_iterations);
+  run.wall_seconds = loop.wall_before +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.wall_seconds = dealii::Utilities::MPI::max(run.wall_seconds, comm);
   return run;

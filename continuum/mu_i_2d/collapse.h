@@ -38,9 +38,22 @@ struct CollapseRun
   rheology::RangeTally range;
 };
 
+/// Checkpoints and restart (docs/checkpoints.md): the user-facing checkpoint/* parameters of the
+/// DEM runs, handed in by apps/ (this library does not include dem/).
+struct CheckpointControl
+{
+  std::string directory;    // the checkpoint folder (OUTPUT/checkpoint); empty: no checkpoints
+  double interval = 300;    // s of wall-clock time between checkpoints (0: only on signals)
+  bool restart = false;     // continue from `directory`
+  long stop_at_step = -1;   // testing: checkpoint and stop (exit 143) at this step (-1: never)
+  std::string fingerprint;  // "path=value" lines that must match on restart
+  std::string hint;         // how to continue, appended to the interruption message
+};
+
 /// Where a collapse writes its fields and what it tells the user while it runs.
 struct CollapseIO
 {
+  CheckpointControl checkpoint;
   std::string vtu_directory;                      // empty: no VTU output
   std::function<void(const std::string&)> log;    // rank 0 only; may be empty
   std::function<void(double t, double t_end)> progress;  // may be empty
@@ -51,6 +64,10 @@ struct CollapseIO
 void validate(const Settings& s, const ColumnGeometry& column, const Material& material);
 
 /// Runs the collapse on `comm` (every rank calls it; results are identical on every rank).
+/// With io.checkpoint.directory set: checkpoints every `interval` s of wall time, and on
+/// SIGINT/SIGTERM (any rank's) or at `stop_at_step` a checkpoint and then Interrupted on every
+/// rank; with `restart` it continues from the checkpoint instead of the initial column. A
+/// finished run removes its checkpoint.
 CollapseRun run_collapse(const Settings& s, const Material& material, const ColumnGeometry& column,
                          const rheology::RheologyLaw& law, MPI_Comm comm, const CollapseIO& io);
 

@@ -53,9 +53,8 @@ TwoPhaseSolver::~TwoPhaseSolver()
 
 unsigned long TwoPhaseSolver::n_cells() const { return tria.n_global_active_cells(); }
 
-void TwoPhaseSolver::setup(const std::function<double(double, double)>& signed_distance)
+void TwoPhaseSolver::make_coarse_mesh()
 {
-  initial_distance = signed_distance;
   GridGenerator::subdivided_hyper_rectangle(tria, {cfg.coarse_nx, cfg.coarse_nz}, Point<2>(0, 0),
                                             Point<2>(cfg.length, cfg.height), true);
   if (cfg.periodic_x)
@@ -67,6 +66,41 @@ void TwoPhaseSolver::setup(const std::function<double(double, double)>& signed_d
   h_fine = std::min(cfg.length / cfg.coarse_nx, cfg.height / cfg.coarse_nz) /
            std::pow(2.0, cfg.adaptive_levels);
   eps = cfg.interface_width_cells * h_fine;
+}
+
+void TwoPhaseSolver::save(const std::string& prefix) const
+{
+  // The transfers attach u, p and c to the cells; save() writes them with the forest. Both
+  // vectors are ghosted, as prepare_for_serialization wants.
+  parallel::distributed::SolutionTransfer<2, TrilinosWrappers::MPI::Vector> flow_transfer(dof_flow);
+  parallel::distributed::SolutionTransfer<2, TrilinosWrappers::MPI::Vector> phase_transfer(dof_phase);
+  flow_transfer.prepare_for_serialization(solution);
+  phase_transfer.prepare_for_serialization(phase);
+  tria.save(prefix);
+}
+
+void TwoPhaseSolver::load(const std::string& prefix)
+{
+  make_coarse_mesh();
+  tria.load(prefix);
+  setup_dofs();
+  TrilinosWrappers::MPI::Vector u(flow_owned, comm), c(phase_owned, comm);
+  parallel::distributed::SolutionTransfer<2, TrilinosWrappers::MPI::Vector> flow_transfer(dof_flow);
+  parallel::distributed::SolutionTransfer<2, TrilinosWrappers::MPI::Vector> phase_transfer(dof_phase);
+  flow_transfer.deserialize(u);  // same order as in save()
+  phase_transfer.deserialize(c);
+  flow_constraints.distribute(u);
+  phase_constraints.distribute(c);
+  solution = u;
+  old_solution = u;
+  phase = c;
+  have_iterate = true;  // the stored u, p are the last iterate: lag the viscosity from them
+}
+
+void TwoPhaseSolver::setup(const std::function<double(double, double)>& signed_distance)
+{
+  initial_distance = signed_distance;
+  make_coarse_mesh();
 
   auto init_phase = [&] {
     TrilinosWrappers::MPI::Vector c(phase_owned, comm);

@@ -90,6 +90,14 @@ public:
   /// c0 = 1/(1 + exp(-s/eps)), s(x, z) the signed distance (> 0 inside the granular phase).
   void setup(const std::function<double(double, double)>& signed_distance);
 
+  /// Checkpoint (collective): the mesh and the fields u, p, c through deal.II's own
+  /// serialization (parallel::distributed::Triangulation::save with SolutionTransfer data), into
+  /// the files `prefix`, `prefix`.info and `prefix`_fixed.data.
+  void save(const std::string& prefix) const;
+  /// Instead of setup(): the coarse mesh, then the mesh and fields written by save() (any
+  /// number of ranks; the same number gives the same partition).
+  void load(const std::string& prefix);
+
   /// One time step of size dt (s); dt = 0: one Picard iterate of the steady Stokes problem.
   StepInfo step(double dt);
   /// Picard iteration of the steady problem until the relative velocity change < tol.
@@ -141,6 +149,7 @@ public:
   MPI_Comm communicator() const { return comm; }
 
 private:
+  void make_coarse_mesh();
   void setup_dofs();
   void assemble_flow(double dt);
   void solve_flow();

@@ -3,15 +3,20 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 namespace fs = std::filesystem;
 
@@ -95,5 +100,192 @@ TEST(MuI2dMpi, TwoRanksGiveTheRunoutOfOne)
   const auto first = l.find("mu-i-2d: runout");
   ASSERT_NE(first, std::string::npos) << l;
   EXPECT_EQ(l.find("mu-i-2d: runout", first + 1), std::string::npos) << l;
+  fs::remove_all(dir);
+}
+
+namespace
+{
+std::string read_text(const fs::path& p)
+{
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Compares two JSON values: numbers to a relative `tol`, everything else exactly.
+void expect_close(const nlohmann::json& a, const nlohmann::json& b, double tol, const std::string& where)
+{
+  if (a.is_number() && b.is_number())
+  {
+    const double x = a.get<double>(), y = b.get<double>();
+    EXPECT_NEAR(x, y, tol * std::max(std::abs(x), 1e-12)) << where;
+    return;
+  }
+  ASSERT_EQ(a.type(), b.type()) << where;
+  if (a.is_array())
+  {
+    ASSERT_EQ(a.size(), b.size()) << where;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      expect_close(a[i], b[i], tol, where + "[" + std::to_string(i) + "]");
+  }
+  else if (a.is_object())
+  {
+    ASSERT_EQ(a.size(), b.size()) << where;
+    for (auto it = a.begin(); it != a.end(); ++it)
+    {
+      ASSERT_TRUE(b.contains(it.key())) << where << "/" << it.key();
+      expect_close(it.value(), b[it.key()], tol, where + "/" + it.key());
+    }
+  }
+  else
+    EXPECT_EQ(a, b) << where;
+}
+
+/// Every line of a one-line error ends the output: exactly one line.
+int lines(const std::string& s)
+{
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
+}  // namespace
+
+TEST(MuI2dCheckpoint, StoppedRunRestartsToTheSameResult)
+{
+  const fs::path dir = temp("ckpt");
+  // 0.06 s, 30 steps, fields every 0.02 s (the .pvd series is rebuilt from the checkpoint).
+  const std::string args = tiny + "--set mu_i_2d/end_time=0.06 --set mu_i_2d/vtu_interval=0.02 ";
+  const Result ref = run("", args + "--output " + (dir / "ref").string(), dir / "ref");
+  ASSERT_EQ(ref.code, 0) << ref.output;
+
+  const fs::path out = dir / "cut";
+  const Result stop = run("", args + "--set checkpoint/stop_at_step=13 --output " + out.string(), out);
+  EXPECT_EQ(stop.code, 143) << stop.output;
+  EXPECT_NE(stop.output.find("stopped at checkpoint/stop_at_step at step 13: checkpoint written to"),
+            std::string::npos) << stop.output;
+  EXPECT_EQ(lines(stop.output), 1) << stop.output;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  EXPECT_TRUE(fs::exists(out / "checkpoint" / "state.json"));
+  EXPECT_TRUE(fs::exists(out / "checkpoint" / "mesh"));
+
+  // Other physics: refused with one line naming the parameter; the checkpoint stays.
+  const Result other = run("", args + "--set material/eta_f=0.2 --set checkpoint/restart=true --output " +
+                                   out.string(), out);
+  EXPECT_EQ(other.code, 2) << other.output;
+  EXPECT_NE(other.output.find("material/eta_f = '0.12' there, '0.2' here"), std::string::npos)
+      << other.output;
+  EXPECT_EQ(lines(other.output), 1) << other.output;
+
+  const Result again = run("", args + "--set checkpoint/restart=true --output " + out.string(), out);
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_FALSE(fs::exists(out / "checkpoint"));  // a finished run removes its checkpoint
+  auto a = summary(dir / "ref")["results"], b = summary(out)["results"];
+  EXPECT_EQ(a["solver"]["steps"], b["solver"]["steps"]);
+  for (auto* j : {&a, &b})
+  {
+    (*j)["solver"].erase("wall_seconds");
+    (*j)["solver"].erase("wall_seconds_split");
+  }
+  // The same mesh, fields and history: the continuation reproduces the uninterrupted run to
+  // round-off (the restarted mesh's cell order, hence the assembly order, may differ).
+  expect_close(a, b, 1e-9, "results");
+  std::printf("runout: uninterrupted %.15g m, restarted %.15g m\n",
+              a["metrics"]["runout_m"].get<double>(), b["metrics"]["runout_m"].get<double>());
+  EXPECT_EQ(read_text(dir / "ref" / "mu_i_2d.pvd"), read_text(out / "mu_i_2d.pvd"));
+  fs::remove_all(dir);
+}
+
+TEST(MuI2dCheckpoint, RestartWithoutCheckpointIsRefused)
+{
+  const fs::path dir = temp("nockpt");
+  const Result r = run("", tiny + "--set checkpoint/restart=true --output " + dir.string(), dir);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("no checkpoint"), std::string::npos) << r.output;
+  EXPECT_EQ(lines(r.output), 1) << r.output;
+  fs::remove_all(dir);
+}
+
+namespace
+{
+/// Starts `viscol args` in the background (output to dir/console.txt); returns its pid.
+pid_t start(const std::string& args, const fs::path& dir)
+{
+  fs::create_directories(dir);
+  const std::string cmd = "exec " + std::string(VISCOL_BINARY) + " " + args + " > " +
+                          (dir / "console.txt").string() + " 2>&1";
+  const pid_t pid = ::fork();
+  if (pid == 0)
+  {
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+/// Waits (up to 120 s) until `file` holds `count` occurrences of `text`.
+bool wait_for(const fs::path& file, const std::string& text, int count)
+{
+  for (int k = 0; k < 12000; ++k)
+  {
+    const std::string s = read_text(file);
+    int n = 0;
+    for (auto p = s.find(text); p != std::string::npos; p = s.find(text, p + 1))
+      ++n;
+    if (n >= count)
+      return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+int wait_exit(pid_t pid)
+{
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
+}
+}  // namespace
+
+TEST(MuI2dCheckpoint, TerminatedOrKilledRunRestartsToTheSameResult)
+{
+  const fs::path dir = temp("signal");
+  // 0.3 s: 150 steps, long enough to be signalled while it runs.
+  const std::string args = tiny + "--set mu_i_2d/end_time=0.3 ";
+  const Result ref = run("", args + "--output " + (dir / "ref").string(), dir / "ref");
+  ASSERT_EQ(ref.code, 0) << ref.output;
+  auto a = summary(dir / "ref")["results"];
+  a["solver"].erase("wall_seconds");
+  a["solver"].erase("wall_seconds_split");
+  const auto same_as_ref = [&](const fs::path& out) {
+    auto b = summary(out)["results"];
+    b["solver"].erase("wall_seconds");
+    b["solver"].erase("wall_seconds_split");
+    expect_close(a, b, 1e-9, "results");
+    EXPECT_FALSE(fs::exists(out / "checkpoint"));
+  };
+
+  // SIGTERM once the run is under way: a checkpoint, exit 143, one line; the restart finishes it.
+  const fs::path term = dir / "term";
+  pid_t pid = start(args + "--output " + term.string(), term);
+  ASSERT_TRUE(wait_for(term / "log.txt", "mu_i_2d: step 50 ", 1));
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(wait_exit(pid), 143);
+  const std::string said = read_text(term / "console.txt");
+  EXPECT_NE(said.find("interrupted by SIGTERM at step "), std::string::npos) << said;
+  EXPECT_EQ(lines(said), 1) << said;
+  ASSERT_TRUE(fs::exists(term / "checkpoint" / "state.json"));
+  const Result t2 = run("", args + "--set checkpoint/restart=true --output " + term.string(), term);
+  ASSERT_EQ(t2.code, 0) << t2.output;
+  same_as_ref(term);
+
+  // Wall-clock checkpoints (every 0.05 s), then SIGKILL: the restart starts from the last one.
+  const fs::path kill = dir / "kill";
+  pid = start(args + "--set checkpoint/interval=0.05 --output " + kill.string(), kill);
+  ASSERT_TRUE(wait_for(kill / "log.txt", "checkpoint: ", 2));
+  ::kill(pid, SIGKILL);
+  EXPECT_EQ(wait_exit(pid), 128 + SIGKILL);
+  EXPECT_FALSE(fs::exists(kill / "summary.json"));
+  const Result k2 = run("", args + "--set checkpoint/restart=true --output " + kill.string(), kill);
+  ASSERT_EQ(k2.code, 0) << k2.output;
+  same_as_ref(kill);
   fs::remove_all(dir);
 }
