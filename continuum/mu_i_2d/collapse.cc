@@ -38,7 +38,7 @@ void validate(const Settings& s, const ColumnGeometry& column, const Material& m
   material.validate();
   const double h_fine = column.height / s.cells_per_height;
   const double h_coarse = h_fine * std::pow(2.0, s.adaptive_levels);
-  if (h_coarse > column.height * s.domain_height_factor)
+  if (s.mesh_file.empty() && h_coarse > column.height * s.domain_height_factor)
     throw InputError("mu_i_2d/adaptive_levels: the coarse cells (" + std::to_string(h_coarse) +
                      " m) would exceed the domain height; lower it or raise cells_per_height");
   if (h_fine < 0.25 * material.d_mean())
@@ -66,6 +66,9 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
   cfg.coarse_nx = static_cast<unsigned int>(std::ceil(cfg.length / h_coarse - 1e-9));
   cfg.coarse_nz = static_cast<unsigned int>(std::ceil(cfg.height / h_coarse - 1e-9));
   cfg.adaptive_levels = s.adaptive_levels;
+  cfg.mesh_file = s.mesh_file;
+  cfg.mesh_max_cell = h_coarse;
+  cfg.mesh_min_height = column.height;
   const double slope = column.slope_deg * pi / 180;
   cfg.gx = standard_gravity * std::sin(slope);
   cfg.gz = -standard_gravity * std::cos(slope);
@@ -120,11 +123,14 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
     solver.setup([L0, H0](double x, double z) { return column_distance(x, z, L0, H0); });
 
   run.h_fine = solver.finest_cell_size();
+  if (run.h_fine < 0.25 * material.d_mean())  // a mesh file may be finer than cells_per_height
+    throw InputError("mu_i_2d/mesh_file: its finest cells (" + std::to_string(run.h_fine) +
+                     " m after adaptive_levels) are below d/4; use a coarser mesh");
   run.interface_eps = solver.interface_eps();
   run.bulk_density = cfg.rho_granular;
   run.ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
   const unsigned int n_columns =
-      static_cast<unsigned int>(std::ceil(column.channel_length / (0.5 * run.h_fine)));
+      static_cast<unsigned int>(std::ceil(column.channel_length / (0.5 * run.h_fine) - 1e-9));
   auto record = [&](double t) {
     run.history.push_back(solver.surface_profile(n_columns, t));
     const double V = solver.phase_volume();

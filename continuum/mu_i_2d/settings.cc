@@ -8,6 +8,9 @@ void Settings::declare(Parameters& prm, const std::string& s)
               "Finest cells across the column height H0 (the interface and flowing layer get them)");
   prm.declare(s + "/adaptive_levels", "2", Pattern::integer(0, 6), "-",
               "Refinement levels between the coarse mesh (deposit at rest, ambient) and the finest");
+  prm.declare(s + "/mesh_file", "", Pattern::text(), "",
+              "Coarse mesh of the channel, read with deal.II GridIn (e.g. meshes/channel_step.msh; "
+              "ids 0/1 wall, 2 bed, 3 open top, docs/mu_i_2d.md); empty: the generated rectangle");
   prm.declare(s + "/domain_height_factor", "1.25", Pattern::real(1.05, 10), "-",
               "Domain height as a multiple of H0; the light ambient phase fills the space above");
   prm.declare(s + "/viscosity_cap", "1e4", Pattern::real(1e-2, 1e12), "Pa s",
@@ -58,6 +61,7 @@ Settings Settings::parse(const Parameters& prm, const std::string& s)
   Settings r;
   r.cells_per_height = static_cast<unsigned int>(prm.get_integer(s + "/cells_per_height"));
   r.adaptive_levels = static_cast<unsigned int>(prm.get_integer(s + "/adaptive_levels"));
+  r.mesh_file = prm.get(s + "/mesh_file");
   r.domain_height_factor = prm.get_double(s + "/domain_height_factor");
   r.viscosity_cap = prm.get_double(s + "/viscosity_cap");
   r.ambient_density = prm.get_double(s + "/ambient_density");

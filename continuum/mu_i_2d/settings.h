@@ -12,6 +12,7 @@ struct Settings
 {
   unsigned int cells_per_height = 16;  // finest cells across the column height H0
   unsigned int adaptive_levels = 2;    // levels between the coarse mesh and the finest cells
+  std::string mesh_file;               // empty: generated rectangle; else a GridIn mesh (channel_mesh.h)
   double domain_height_factor = 1.25;  // domain height / H0 (the ambient phase fills the rest)
   double viscosity_cap = 1e4;          // Pa s, eta_max
   double ambient_density = 1.2;        // kg/m^3

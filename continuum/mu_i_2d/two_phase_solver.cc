@@ -2,6 +2,8 @@
 // The flow solve is in flow.cc, the level set in phase.cc.
 #include "continuum/mu_i_2d/two_phase_solver.h"
 
+#include "continuum/mu_i_2d/channel_mesh.h"
+
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/utilities.h>
 #include <deal.II/distributed/grid_refinement.h>
@@ -55,6 +57,24 @@ unsigned long TwoPhaseSolver::n_cells() const { return tria.n_global_active_cell
 
 void TwoPhaseSolver::make_coarse_mesh()
 {
+  if (!cfg.mesh_file.empty())
+  {
+    ChannelMeshSpec spec;
+    spec.file = cfg.mesh_file;
+    spec.length = cfg.length;
+    spec.min_height = cfg.mesh_min_height;
+    spec.max_cell = cfg.mesh_max_cell;
+    spec.walls_free_slip = cfg.side_walls_free_slip;
+    Triangulation<2> coarse;
+    cfg.height = read_channel_mesh(spec, coarse);
+    tria.copy_triangulation(coarse);
+    double smallest = std::numeric_limits<double>::max();
+    for (const auto& cell : tria.active_cell_iterators())
+      smallest = std::min({smallest, cell->extent_in_direction(0), cell->extent_in_direction(1)});
+    h_fine = smallest / std::pow(2.0, cfg.adaptive_levels);
+    eps = cfg.interface_width_cells * h_fine;
+    return;
+  }
   GridGenerator::subdivided_hyper_rectangle(tria, {cfg.coarse_nx, cfg.coarse_nz}, Point<2>(0, 0),
                                             Point<2>(cfg.length, cfg.height), true);
   if (cfg.periodic_x)

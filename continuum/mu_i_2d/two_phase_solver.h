@@ -51,6 +51,10 @@ struct FlowConfig
   // Domain [0, length] x [0, height]; boundary ids 0 x = 0, 1 x = length, 2 bottom, 3 top.
   double length = 0.2, height = 0.05;  // m
   unsigned int coarse_nx = 20, coarse_nz = 5;
+  // Or a coarse mesh from a file (channel_mesh.h: ids 0/1 walls, 2 bed, 3 open top), refined
+  // globally until no cell side exceeds mesh_max_cell; its top sets `height`.
+  std::string mesh_file;
+  double mesh_max_cell = 0.01, mesh_min_height = 0.04;  // m
   unsigned int adaptive_levels = 2;    // refinement levels above the coarse mesh
   bool periodic_x = false;             // periodic in x (incline layer) instead of side walls
   bool side_walls_free_slip = false;
