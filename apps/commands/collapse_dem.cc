@@ -30,7 +30,7 @@ void declare_collapse_dem(Parameters& prm)
   // time at dem/impact_speed (the shear cells keep 0.2; docs/dem_collapse.md).
   prm.set_default("dem/time_step_safety", "0.5");
   dem::ColumnCollapseSpec::declare(prm);
-  dem::CheckpointSettings::declare(prm);  // used by the dem model only
+  dem::CheckpointSettings::declare(prm);  // used by the dem and mu-i-2d models
 }
 
 void run_collapse_dem(RunContext& ctx)

@@ -51,6 +51,10 @@ struct FlowConfig
   // Domain [0, length] x [0, height]; boundary ids 0 x = 0, 1 x = length, 2 bottom, 3 top.
   double length = 0.2, height = 0.05;  // m
   unsigned int coarse_nx = 20, coarse_nz = 5;
+  // Or a coarse mesh from a file (channel_mesh.h: ids 0/1 walls, 2 bed, 3 open top), refined
+  // globally until no cell side exceeds mesh_max_cell; its top sets `height`.
+  std::string mesh_file;
+  double mesh_max_cell = 0.01, mesh_min_height = 0.04;  // m
   unsigned int adaptive_levels = 2;    // refinement levels above the coarse mesh
   bool periodic_x = false;             // periodic in x (incline layer) instead of side walls
   bool side_walls_free_slip = false;
@@ -89,6 +93,14 @@ public:
   /// Coarse mesh, then `adaptive_levels` refinements around the interface of the initial phase
   /// c0 = 1/(1 + exp(-s/eps)), s(x, z) the signed distance (> 0 inside the granular phase).
   void setup(const std::function<double(double, double)>& signed_distance);
+
+  /// Checkpoint (collective): the mesh and the fields u, p, c through deal.II's own
+  /// serialization (parallel::distributed::Triangulation::save with SolutionTransfer data), into
+  /// the files `prefix`, `prefix`.info and `prefix`_fixed.data.
+  void save(const std::string& prefix) const;
+  /// Instead of setup(): the coarse mesh, then the mesh and fields written by save() (any
+  /// number of ranks; the same number gives the same partition).
+  void load(const std::string& prefix);
 
   /// One time step of size dt (s); dt = 0: one Picard iterate of the steady Stokes problem.
   StepInfo step(double dt);
@@ -141,6 +153,7 @@ public:
   MPI_Comm communicator() const { return comm; }
 
 private:
+  void make_coarse_mesh();
   void setup_dofs();
   void assemble_flow(double dt);
   void solve_flow();
