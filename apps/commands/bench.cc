@@ -1,5 +1,6 @@
 // viscol bench: the DEM reference scene (issue #3), particle-steps per second per configuration.
 #include "apps/command.h"
+#include "apps/commands/bench_stability.h"
 #include "coupling/common/material.h"
 #include "coupling/common/summary.h"
 #include "dem/dem_parameters.h"
@@ -177,9 +178,13 @@ Command bench_command()
   c.summary = "Benchmarks: particle-steps per second, error against cost";
   c.description =
       "viscol bench --target dem runs the DEM reference scene (dense bed under 50 g between flat "
-      "walls, periodic in x and y), dry and lubricated, for each thread count.";
+      "walls, periodic in x and y), dry and lubricated, for each thread count. viscol bench "
+      "--target stability maps the largest stable step of the DEM, depth-averaged and 2-D "
+      "solvers (stability_map.md/json, docs/stability.md).";
   c.declare = [](Parameters& prm) {
-    prm.declare("bench/target", "dem", Pattern::choice({"dem"}), "", "Which benchmark to run");
+    prm.declare("bench/target", "dem", Pattern::choice({"dem", "stability"}), "",
+                "Which benchmark to run: dem (particle-steps per second) or stability (the largest "
+                "stable step of each solver, docs/stability.md)");
     prm.declare("bench/particles", "6400", Pattern::integer(10, 10000000), "-",
                 "Grains in the reference bed");
     prm.declare("bench/steps", "20000", Pattern::integer(1, 100000000), "-",
@@ -205,8 +210,14 @@ Command bench_command()
     prm.set("material/mu_p", "0.1", "bench default");
     prm.set("material/eta_f", "0", "bench default");
     dem::DemParameters::declare(prm);
+    declare_stability_bench(prm);
   };
-  c.run = [](RunContext& ctx) { run_dem_bench(ctx); };
+  c.run = [](RunContext& ctx) {
+    if (ctx.prm.get("bench/target") == "stability")
+      run_stability_bench(ctx);
+    else
+      run_dem_bench(ctx);
+  };
   c.shortcuts = {{"--target", "bench/target", "", "benchmark to run"},
                  {"--quick", "bench/steps", "1000", "1000 timed steps per configuration"}};
   return c;

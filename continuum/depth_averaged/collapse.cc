@@ -226,6 +226,7 @@ CollapseRun run_collapse(const DepthAveragedSettings& s, const ColumnGeometry& c
   }
   run.n_cells = solver.n_cells();
   run.n_steps = solver.n_steps();
+  run.retries = solver.n_retries();
   run.stop_time = solver.time();
   run.mass_error = std::abs(solver.mass() + solver.mass_out() - m0) / m0;
   run.metrics = measure_collapse(column, run.history, metrics);

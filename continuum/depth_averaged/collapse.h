@@ -42,6 +42,7 @@ struct CollapseRun
   std::vector<SurfaceProfile> history;
   int n_cells = 0;        // at the end (adaptive meshes change)
   long n_steps = 0;
+  long retries = 0;       // steps halved by the positivity guard (SchemeSettings)
   double stop_time = 0;   // s, when the run ended
   bool stopped = false;   // true: the flow stopped; false: the end-time cap ended it
   double mass_error = 0;  // relative, |V_end + V_out - V_0| / V_0 of the cell averages

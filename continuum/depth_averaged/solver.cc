@@ -41,7 +41,7 @@ void ShallowProblem::validate() const
 
 void SchemeSettings::validate() const
 {
-  if (!(cfl > 0 && cfl <= positivity_cfl))
+  if (!(cfl > 0 && (cfl <= positivity_cfl || !positivity_guard)))
     throw InputError("depth_averaged/cfl: must lie in (0, 0.5], the positivity limit of a "
                      "MUSCL-HLL stage");
   if (!(max_dt > 0))
@@ -221,7 +221,11 @@ double Solver::euler_stage(const std::vector<double>& h, const std::vector<doubl
     if (hn < 0)
     {
       if (hn < -roundoff * std::max(h[k], dry))
-        return -1;  // the caller retries with a smaller step
+      {
+        if (sch.positivity_guard)
+          return -1;  // the caller retries with a smaller step
+        clipped -= hn * dx[k];
+      }
       hn = 0;
     }
     h_out[k] = hn;
@@ -240,12 +244,14 @@ double Solver::step(double t_stop)
   for (int attempt = 0; attempt <= max_retries; ++attempt)
   {
     double m1 = 0, m2 = 0;
+    const bool guard = sch.positivity_guard;
     const double c1 = euler_stage(depth, discharge, dt, h1, q1, m1);
-    const double c2 = c1 < 0 || c1 > positivity_cfl * (1 + roundoff)
+    const double c2 = guard && (c1 < 0 || c1 > positivity_cfl * (1 + roundoff))
                           ? -1.0
                           : euler_stage(h1, q1, dt, h2, q2, m2);
-    if (c2 < 0 || c2 > positivity_cfl * (1 + roundoff))
+    if (guard && (c2 < 0 || c2 > positivity_cfl * (1 + roundoff)))
     {
+      ++retries;
       dt *= 0.5;  // a stage broke the positivity limit (reconstructed speeds, or stage 2 faster)
       continue;
     }

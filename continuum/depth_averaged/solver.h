@@ -56,6 +56,11 @@ struct SchemeSettings
   int max_refinement = 2;  // levels above the initial mesh
   int adapt_interval = 5;  // steps between adaptations
   double refine_fraction = 0.05;  // refine where |jump of h| > this fraction of max h
+  /// true (always, in a collapse): a stage above the positivity limit or with a negative depth
+  /// is retried with half the step. false only for the stability map (viscol bench --target
+  /// stability): cfl may exceed 0.5, no retry, negative depths are clipped to 0 and the clipped
+  /// volume counted (clipped_volume()), so a too large step shows as lost mass conservation.
+  bool positivity_guard = true;
 
   void validate() const;
 };
@@ -80,6 +85,10 @@ public:
   /// Volume per unit width in the channel, sum h dx (m^2), and what left through outflow ends.
   double mass() const;
   double mass_out() const { return outflow_mass; }
+  /// Volume (m^2) added by clipping negative depths; always 0 with the positivity guard.
+  double clipped_volume() const { return clipped; }
+  /// Stage retries of the positivity guard so far (each halves the step once).
+  long n_retries() const { return retries; }
   /// Largest |u| over cells deeper than `min_depth`.
   double max_velocity(double min_depth) const;
   /// h(x) now: the finest cells' centres and both channel ends (its trapezoid integral is sum h dx).
@@ -96,8 +105,8 @@ private:
   SchemeSettings sch;
   Mesh1D mesh;
   std::vector<double> depth, discharge;
-  double t = 0, outflow_mass = 0, G = 0, g_sin = 0, kG = 0;
-  long steps = 0;
+  double t = 0, outflow_mass = 0, G = 0, g_sin = 0, kG = 0, clipped = 0;
+  long steps = 0, retries = 0;
   // work arrays (sized once per mesh change; no allocation in the step loop)
   std::vector<double> h1, q1, h2, q2, face_mass, face_mom, u_c, slope_h, slope_u;
   std::vector<char> stuck;

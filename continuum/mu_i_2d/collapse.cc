@@ -39,7 +39,7 @@ void validate(const Settings& s, const ColumnGeometry& column, const Material& m
   if (h_fine < 0.25 * material.d_mean())
     throw InputError("mu_i_2d/cells_per_height: finest cells below d/4 leave the continuum "
                      "limit; lower it");
-  if (s.cfl > 1.0)
+  if (s.cfl > 1.0 && !s.allow_large_cfl)
     throw InputError("mu_i_2d/cfl: the explicit level-set transport is unstable above 1");
 }
 

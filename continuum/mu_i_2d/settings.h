@@ -34,6 +34,9 @@ struct Settings
   bool side_walls_free_slip = false;
   double profile_interval = 0.01;      // s, h(x, t) sampling
   double vtu_interval = 0.1;           // s, 0: no VTU output
+  /// Not a parameter: true only in the stability map (viscol bench --target stability), where
+  /// validate() lets cfl exceed 1 so that the map can show where the step really fails.
+  bool allow_large_cfl = false;
 
   static void declare(Parameters& prm, const std::string& section = "mu_i_2d");
   static Settings parse(const Parameters& prm, const std::string& section = "mu_i_2d");
