@@ -486,7 +486,16 @@ void run_stability_bench(RunContext& ctx)
         for (const DemCase& c : cases)
         {
           const dem::PackingProbe probe(dem_settings(prm, c, 0.9 * d, 1.1 * d), bed, spec);
-          add(dem_row("agitated packing", c, probe, resolution, default_safety));
+          MapRow row = dem_row("agitated packing", c, probe, resolution, default_safety);
+          if (c.eta > 0)
+          {
+            // The lubrication stiffness of the bed, per pair and summed per grain.
+            const auto damping = probe.lubrication_damping();
+            row.setting_json["lubricated_pairs_per_grain"] = damping.pairs_per_grain;
+            row.setting_json["pair_damping_time_s"] = damping.pair_time;
+            row.setting_json["grain_damping_time_s"] = damping.grain_time;
+          }
+          add(std::move(row));
         }
       }
 

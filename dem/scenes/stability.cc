@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -237,6 +238,47 @@ StepProbe PackingProbe::operator()(double ratio) const
   out.finished = out.failure.empty();
   out.seconds = seconds_since(t0);
   return out;
+}
+
+PackingProbe::Damping PackingProbe::lubrication_damping() const
+{
+  Damping d;
+  const double inf = std::numeric_limits<double>::infinity();
+  if (!base.lubrication.active())
+  {
+    d.pair_time = d.grain_time = inf;
+    return d;
+  }
+  Simulation sim = make_bed_simulation(bed, spec, at_ratio(base, 0.05, est.stable));
+  sim.initialise();
+  const auto& p = sim.particles();
+  const double V = base.lubrication.volume();
+  std::vector<double> sum(p.size(), 0.0);
+  double pair_rate = 0;
+  long n = 0;
+  for (const PairRecord& r : sim.pairs())
+  {
+    const double gap = -r.overlap;
+    if (!(gap < base.lubrication.gap_max))
+      continue;
+    ++n;
+    const double Ri = p.radius[r.i], Rj = p.radius[r.j];
+    const LubricationCoefficients c =
+        lubrication_coefficients(base.lubrication, V, Ri * Rj / (Ri + Rj), gap);
+    // Modes of one pair: normal 1/m_n = 1/m_i + 1/m_j, tangential 1/m_t adds R^2/I (lever arms
+    // ~R); a glued or wall grain has zero inverse mass and inertia.
+    const double im_i = p.inv_mass[r.i], im_j = p.inv_mass[r.j];
+    const double ir_i = Ri * Ri * p.inv_inertia[r.i], ir_j = Rj * Rj * p.inv_inertia[r.j];
+    pair_rate = std::max({pair_rate, c.normal * (im_i + im_j),
+                          c.tangential * (im_i + im_j + ir_i + ir_j)});
+    sum[r.i] += c.normal * im_i + c.tangential * (im_i + ir_i);
+    sum[r.j] += c.normal * im_j + c.tangential * (im_j + ir_j);
+  }
+  const double grain_rate = *std::max_element(sum.begin(), sum.end());
+  d.pair_time = pair_rate > 0 ? 1 / pair_rate : inf;
+  d.grain_time = grain_rate > 0 ? 1 / grain_rate : inf;
+  d.pairs_per_grain = 2.0 * n / p.size();
+  return d;
 }
 
 }  // namespace viscol::dem

@@ -54,6 +54,19 @@ public:
   StepSearchSettings search_settings() const;
   StepProbe operator()(double ratio) const;
 
+  /// Lubrication stiffness of the initial bed (no lubrication: infinite times, zero counts).
+  struct Damping
+  {
+    double pair_time = 0;   // s, 1 / max over pairs of c/m_eff (normal and tangential modes)
+    double grain_time = 0;  // s, 1 / max over grains of the sum over their lubricated pairs
+    double pairs_per_grain = 0;  // lubricated pairs (surface gap < gap_max) per grain
+  };
+  /// The explicit pair check allows c dt / m_eff <= 2 per pair; a grain's velocity is damped by
+  /// the sum over its pairs (Gershgorin: the largest rate is at most twice the largest row sum
+  /// of diagonal terms), so the explicit scheme needs about dt < grain_time (see
+  /// docs/stability.md).
+  Damping lubrication_damping() const;
+
 private:
   SimulationSettings base;
   const Bed& bed;
