@@ -392,7 +392,10 @@ Json conclusions(const std::vector<MapRow>& rows, std::ostream& md)
   std::map<std::string, const MapRow*> worst;
   for (const MapRow& r : rows)
   {
-    const std::string key = r.solver + " / " + r.scene;
+    std::string key = r.solver + " / " + r.scene;
+    if (r.solver == "DEM")  // dry and exact apart from explicit lubrication
+      key += r.setting_json.value("lubrication_integration", "-") == "explicit" ? " / explicit"
+                                                                              : " / dry or exact";
     if (!worst.count(key) || r.search.largest_stable < worst[key]->search.largest_stable)
       worst[key] = &r;
   }
