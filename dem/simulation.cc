@@ -353,6 +353,13 @@ void Simulation::blow_up(const std::string& what, std::size_t i) const
       << i << ", id " << p.id[i] << ", at " << p.x[i] << " " << p.y[i] << " " << p.z[i]
       << " m, v " << p.vx[i] << " " << p.vy[i] << " " << p.vz[i]
       << " m/s); reduce the time step or check the set-up";
+  if (s.lubrication.active() &&
+      s.lubrication.integration == LubricationIntegration::explicit_forces &&
+      what.rfind("explicit lubrication", 0) != 0)
+    msg << " (explicit lubrication: the pair damping of a grain's ~30 lubricated neighbours adds "
+           "up to several times one pair's, so a dense wet packing can blow up below the pair "
+           "limit of the stable step; dem/lubrication_integration = exact is unconditionally "
+           "stable, docs/stability.md)";
   throw std::runtime_error(msg.str());
 }
 
