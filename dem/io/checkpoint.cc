@@ -13,10 +13,12 @@ namespace viscol::dem
 void CheckpointSettings::declare(Parameters& prm, const std::string& s)
 {
   prm.declare(s + "/interval", "300", Pattern::real(0, 1e9), "s",
-              "Wall-clock time between checkpoints (OUTPUT/checkpoint.h5, written atomically); "
+              "Wall-clock time between checkpoints (OUTPUT/checkpoint.h5; mu-i-2d: the folder "
+              "OUTPUT/checkpoint; written atomically); "
               "0: only on SIGINT/SIGTERM");
   prm.declare(s + "/restart", "false", Pattern::boolean(), "",
-              "Continue from OUTPUT/checkpoint.h5 (the parameters must be those of the "
+              "Continue from OUTPUT/checkpoint.h5 (mu-i-2d: OUTPUT/checkpoint; the parameters must be "
+              "those of the "
               "interrupted run)");
   prm.declare(s + "/stop_at_step", "-1", Pattern::integer(-1, 4000000000000000000L), "-",
               "Testing: write a checkpoint at the first consistent point at or after this step "
