@@ -115,7 +115,16 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
     // Every rank reads the (small) state file; the mesh and fields come through deal.II.
     restart_from = checkpoint_to_read(ck);
     read_checkpoint_state(restart_from, ck, run, loop);
-    solver.load(restart_from + "/mesh");
+    try
+    {
+      solver.load(restart_from + "/mesh");
+    }
+    catch (const std::exception&)
+    {
+      // deal.II's own message is many lines; the file set is what the user must know about.
+      throw InputError("checkpoint/restart: " + restart_from +
+                       "/mesh is not a usable checkpoint (damaged or missing mesh/field files)");
+    }
     if (root)
       local_range = run.range;  // the summed tally so far, carried on by rank 0
   }
