@@ -436,6 +436,25 @@ void declare_stability_bench(Parameters& prm)
               "Grains of the agitated packing");
   prm.declare("stability/resolution", "0.05", Pattern::real(1e-3, 1), "-",
               "Relative width of the final bisection bracket");
+  // The lists are checked with the other parameters, before the output folder exists.
+  prm.add_check([](const Parameters& p) {
+    for (const auto& s : parse_word_list(p.get("stability/scenes")))
+      if (s != "collision" && s != "packing" && s != "depth-averaged" && s != "mu-i-2d")
+        throw InputError("stability/scenes: unknown part '" + s +
+                         "' (allowed: collision, packing, depth-averaged, mu-i-2d)");
+    auto positive = [&](const std::string& key, double hi, bool zero_ok) {
+      for (double v : parse_number_list(p.get(key), key))
+        if (!(zero_ok ? v >= 0 : v > 0) || v > hi)
+          throw InputError(key + ": " + std::to_string(v) + " is outside " +
+                           (zero_ok ? "[0, " : "(0, ") + std::to_string(hi) + "]");
+    };
+    positive("stability/youngs_moduli", 1e13, false);
+    positive("stability/restitutions", 1, false);
+    positive("stability/viscosities", 1e3, true);
+    positive("stability/diameters", 1, false);
+    positive("stability/gap_min", 1, false);
+    (void)dem_cases(p, 1e-3, 1e9);  // the scheme list
+  });
 }
 
 void run_stability_bench(RunContext& ctx)
