@@ -23,30 +23,6 @@ namespace
 constexpr const char* format_tag = "viscol.mu_i_2d.checkpoint/1";
 constexpr double infinity = std::numeric_limits<double>::infinity();
 
-/// The first line that differs between two fingerprints, as "key = 'A' there, 'B' here".
-std::string first_difference(const std::string& there, const std::string& here)
-{
-  std::istringstream a(there), b(here);
-  std::string la, lb;
-  while (true)
-  {
-    const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
-    if (!ga && !gb)
-      return "";
-    if (!ga || !gb || la != lb)
-    {
-      const auto key = [](const std::string& l) { return l.substr(0, l.find('=')); };
-      const auto val = [](const std::string& l) {
-        const auto e = l.find('=');
-        return e == std::string::npos ? std::string("(absent)") : "'" + l.substr(e + 1) + "'";
-      };
-      if (ga && gb && key(la) == key(lb))
-        return key(la) + " = " + val(la) + " there, " + val(lb) + " here";
-      return "parameter " + key(ga ? la : lb) + " differs";
-    }
-  }
-}
-
 /// JSON has no infinity: an empty range (no samples) keeps its +-inf as null.
 Json finite_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 double from_finite_or_null(const Json& j, double fallback)
@@ -202,7 +178,7 @@ void read_checkpoint_state(const std::string& folder, const CheckpointControl& c
     if (j.at("format").get<std::string>() != format_tag)
       throw InputError("checkpoint/restart: " + file + " is of another format (" +
                        j.at("format").get<std::string>() + ")");
-    const std::string diff = first_difference(j.at("fingerprint").get<std::string>(), control.fingerprint);
+    const std::string diff = fingerprint_difference(j.at("fingerprint").get<std::string>(), control.fingerprint);
     if (!diff.empty())
       throw InputError("checkpoint/restart: " + folder + " was written with other parameters (" +
                        diff + ")");

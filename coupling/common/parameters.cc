@@ -540,4 +540,41 @@ std::string Parameters::to_json() const
   return j.dump(2);
 }
 
+std::string parameter_fingerprint(const Parameters& prm, const std::vector<std::string>& excluded)
+{
+  std::string f;
+  for (const auto& path : prm.paths())
+  {
+    bool skip = false;
+    for (const auto& e : excluded)
+      skip = skip || path.rfind(e, 0) == 0;
+    if (!skip)
+      f += path + "=" + prm.get(path) + "\n";
+  }
+  return f;
+}
+
+/// See parameters.h.
+std::string fingerprint_difference(const std::string& there, const std::string& here)
+{
+  std::istringstream a(there), b(here);
+  std::string la, lb;
+  while (true)
+  {
+    const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
+    if (!ga && !gb)
+      return "";
+    if (!ga || !gb || la != lb)
+    {
+      const auto key = [](const std::string& l) { return l.substr(0, l.find('=')); };
+      const auto val = [](const std::string& l) {
+        const auto e = l.find('=');
+        return e == std::string::npos ? std::string("(absent)") : "'" + printable(l.substr(e + 1)) + "'";
+      };
+      if (ga && gb && key(la) == key(lb))
+        return key(la) + " = " + val(la) + " there, " + val(lb) + " here";
+      return "parameter " + printable(key(ga ? la : lb)) + " differs";
+    }
+  }
+}
 }  // namespace viscol

@@ -90,4 +90,11 @@ private:
   std::unique_ptr<Impl> impl;
 };
 
+/// "path=value\n" for every parameter except those under the `excluded` prefixes: what must
+/// match when a run continues from a checkpoint (DEM and continuum alike).
+std::string parameter_fingerprint(const Parameters& prm, const std::vector<std::string>& excluded);
+/// The first line that differs between two fingerprints, as "key = 'A' there, 'B' here"
+/// (printable); empty when they are equal.
+std::string fingerprint_difference(const std::string& there, const std::string& here);
+
 }  // namespace viscol

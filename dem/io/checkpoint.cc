@@ -34,47 +34,6 @@ CheckpointSettings CheckpointSettings::parse(const Parameters& prm, const std::s
   return c;
 }
 
-std::string parameter_fingerprint(const Parameters& prm, const std::vector<std::string>& excluded)
-{
-  std::string f;
-  for (const auto& path : prm.paths())
-  {
-    bool skip = false;
-    for (const auto& e : excluded)
-      skip = skip || path.rfind(e, 0) == 0;
-    if (!skip)
-      f += path + "=" + prm.get(path) + "\n";
-  }
-  return f;
-}
-
-namespace
-{
-/// The first line that differs between two fingerprints, as "key: A there, B here".
-std::string first_difference(const std::string& there, const std::string& here)
-{
-  std::istringstream a(there), b(here);
-  std::string la, lb;
-  while (true)
-  {
-    const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
-    if (!ga && !gb)
-      return "";
-    if (!ga || !gb || la != lb)
-    {
-      const auto key = [](const std::string& l) { return l.substr(0, l.find('=')); };
-      const auto val = [](const std::string& l) {
-        const auto e = l.find('=');
-        return e == std::string::npos ? std::string("(absent)") : "'" + printable(l.substr(e + 1)) + "'";
-      };
-      if (ga && gb && key(la) == key(lb))
-        return key(la) + " = " + val(la) + " there, " + val(lb) + " here";
-      return "parameter " + printable(key(ga ? la : lb)) + " differs";
-    }
-  }
-}
-}  // namespace
-
 Checkpointer::Checkpointer(const CheckpointSettings& settings, std::string path,
                            std::string fingerprint_, std::string restart_hint,
                            bool missing_is_error)
@@ -94,7 +53,7 @@ Checkpointer::Checkpointer(const CheckpointSettings& settings, std::string path,
   data = read_scene_data(file);
   if (!data.has_text("fingerprint"))
     throw InputError(file + ": not a usable checkpoint: no parameter fingerprint");
-  const std::string diff = first_difference(data.text("fingerprint"), fingerprint);
+  const std::string diff = fingerprint_difference(data.text("fingerprint"), fingerprint);
   if (!diff.empty())
     throw InputError("checkpoint/restart: " + file +
                      " was written with other parameters (" + diff + ")");

@@ -32,8 +32,7 @@ struct CheckpointSettings
   static CheckpointSettings parse(const Parameters& prm, const std::string& section = "checkpoint");
 };
 
-/// "path=value\n" for every parameter except those under the `excluded` prefixes.
-std::string parameter_fingerprint(const Parameters& prm, const std::vector<std::string>& excluded);
+using ::viscol::parameter_fingerprint;  // coupling/common/parameters.h
 
 class Checkpointer
 {
