@@ -24,6 +24,10 @@ void DemParameters::declare_fluid(Parameters& prm, const std::string& s)
               "",
               "Lubrication pair damping: explicit forces in the Verlet kicks (step limited by the "
               "lubrication time) or exact pairwise decay over the step (unconditionally stable)");
+  prm.declare(s + "/lubrication_far_interval", "20", Pattern::integer(1, 1000), "steps",
+              "Explicit lubrication: largest number of steps between evaluations of the "
+              "lubrication-only pairs (gap > skin at the last list build), whose forces are held "
+              "in between; fewer when their damping rate asks (far rate x interval x dt <= 0.1)");
   prm.declare(s + "/drag", "false", Pattern::boolean(), "",
               "Stokes drag 3 pi d eta_f (u_f - v) against the scene's fluid profile");
   prm.declare(s + "/time_step_safety", "0.2", Pattern::real(1e-3, 1), "-",
@@ -45,6 +49,7 @@ void DemParameters::apply_fluid(const Parameters& prm, Lubrication& l, double d_
   l.integration = prm.get(s + "/lubrication_integration") == "exact"
                       ? LubricationIntegration::exact
                       : LubricationIntegration::explicit_forces;
+  l.far_interval = static_cast<int>(prm.get_integer(s + "/lubrication_far_interval"));
 }
 
 void DemParameters::declare(Parameters& prm, const std::string& s)
@@ -80,6 +85,7 @@ DemParameters DemParameters::parse(const Parameters& prm, const std::string& s)
   d.theta_c = prm.get_double(s + "/theta_c");
   d.tangential_lubrication = prm.get_bool(s + "/tangential_lubrication");
   d.exact_lubrication = prm.get(s + "/lubrication_integration") == "exact";
+  d.lubrication_far_interval = static_cast<int>(prm.get_integer(s + "/lubrication_far_interval"));
   d.drag = prm.get_bool(s + "/drag");
   d.time_step = prm.get_double(s + "/time_step");
   d.time_step_safety = prm.get_double(s + "/time_step_safety");
@@ -116,6 +122,7 @@ SimulationSettings make_settings(const Material& m, const DemParameters& d)
   s.lubrication.tangential = d.tangential_lubrication;
   s.lubrication.integration = d.exact_lubrication ? LubricationIntegration::exact
                                                   : LubricationIntegration::explicit_forces;
+  s.lubrication.far_interval = d.lubrication_far_interval;
   s.drag.enabled = d.drag;
   s.drag.eta_f = m.eta_f;
   s.dt = d.time_step;

@@ -21,6 +21,7 @@ struct DemParameters
   double theta_c = 0.5;                  // rad
   bool tangential_lubrication = true;    // Eq. 2.3 on (false: normal lubrication only)
   bool exact_lubrication = false;        // lubrication_integration = exact (lubrication.h)
+  int lubrication_far_interval = 20;     // steps, Lubrication::far_interval
   bool drag = false;                     // Stokes drag against the imposed fluid profile
   double time_step = 2e-7;               // s
   double time_step_safety = 0.2;         // -
@@ -32,7 +33,7 @@ struct DemParameters
   static void declare(Parameters& prm, const std::string& section = "dem");
   static DemParameters parse(const Parameters& prm, const std::string& section = "dem");
   /// The fluid keys (gap_min, gap_max, use_G_f, theta_c, tangential_lubrication,
-  /// lubrication_integration, drag) and time_step_safety, for scenes that build their own
+  /// lubrication_integration, lubrication_far_interval, drag) and time_step_safety, for scenes that build their own
   /// settings (shear cell): declared here once, skipped when the command has declared them
   /// already; declare() includes them.
   static void declare_fluid(Parameters& prm, const std::string& section = "dem");

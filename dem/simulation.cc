@@ -17,6 +17,7 @@ namespace viscol::dem
 namespace
 {
 constexpr std::size_t min_grains_per_thread = 1000;
+constexpr double far_interval_accuracy = 0.1;  // far c / m_eff x interval x dt (simulation.h)
 constexpr double explicit_lubrication_limit = 2;  // c dt / m of one pair (see check_blow_up)
 }
 
@@ -95,7 +96,11 @@ void Simulation::allocate_buffers()
   const std::size_t n = p.size();
   // Small systems run on one thread: forking costs more than it gains below ~1000 grains.
   n_threads = n >= min_grains_per_thread ? std::max(1, omp_get_max_threads()) : 1;
-  buffers.assign(n_threads, std::vector<double>(9 * n, 0.0));
+  const bool explicit_lub = s.lubrication.active() &&
+                            s.lubrication.integration == LubricationIntegration::explicit_forces;
+  buffers.assign(n_threads, std::vector<double>((explicit_lub ? 17 : 9) * n, 0.0));
+  if (far_held.size() != (explicit_lub ? 6 * n : 0))  // kept when resuming from a checkpoint
+    far_held.assign(explicit_lub ? 6 * n : 0, 0.0);
   overlap_flags.assign(n_threads, {});
   wall_hist.resize(walls.size());
   for (auto& h : wall_hist)
@@ -230,6 +235,7 @@ void Simulation::rebuild()
     ref_x[3 * i + 2] = p.z[i];
   }
   update_pair_constants();  // after ref_x: the near/far split uses the reference positions
+  far_wait = 0;             // the far pairs changed: evaluate them at the next force call
   for (std::size_t w = 0; w < walls.size(); ++w)
   {
     wall_ref[w] = walls[w].point;
@@ -311,7 +317,43 @@ void Simulation::drift()
 
 void Simulation::compute_forces()
 {
+  far_now = far_wait <= 0;
   (this->*pair_kernel)();
+  if (!far_held.empty())
+  {
+    if (far_now)
+    {
+      // Per grain, the summed damping rates of its far and of all its lubricated pairs (the
+      // threads' partial sums): the largest far sum sets the next interval, at most
+      // far_interval steps and short enough that the held far damping of any grain lags by
+      // < 10 % of its decay (rate k dt <= 0.1); the largest total is checked in check_blow_up.
+      const std::size_t n = p.size();
+      double rate = 0;
+      grain_rate = 0;
+      grain_rate_i = 0;
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        double sf = 0, sn = 0;
+        for (const auto& b : buffers)
+        {
+          sf += b[15 * n + i];
+          sn += b[16 * n + i];
+        }
+        rate = std::max(rate, sf);
+        if (sf + sn > grain_rate)
+        {
+          grain_rate = sf + sn;
+          grain_rate_i = i;
+        }
+      }
+      const long cap = s.lubrication.far_interval;
+      const double by_rate = rate > 0 ? far_interval_accuracy / (rate * s.dt) : double(cap);
+      far_k = std::max(1L, std::min(cap, static_cast<long>(std::min(by_rate, double(cap)))));
+      far_wait = far_k - 1;
+    }
+    else
+      --far_wait;
+  }
   reduce_and_sum_groups();
   wall_forces();
   (this->*body_kernel)();
@@ -378,6 +420,17 @@ void Simulation::check_blow_up() const
                   "dem/lubrication_integration = exact or reduce the time step",
               f.lub_i);
   }
+  // Explicit lubrication, per grain: a grain's velocity and spin are damped by the sum of its
+  // ~30 lubricated pairs' rates S_i = sum_k [(c_n + c_t)/m_i + c_t a_i^2/I_i] (10-20 times one
+  // pair's). M^-1 C has its eigenvalues below 2 max S_i (Gershgorin), so dt S_i < 1 is stable;
+  // dt S_i > 2 lets that grain's damped velocity overshoot and reverse every step (blow-ups in
+  // docs/stability.md lie at dt S = 1.6 to 4). Updated at every far-pair evaluation.
+  if (grain_rate * s.dt > explicit_lubrication_limit)
+    blow_up("explicit lubrication is unstable: dt x the summed damping rate of this grain's "
+                "lubricated pairs = " + std::to_string(grain_rate * s.dt) +
+                " > 2 (a dense wet packing: ~30 lubricated neighbours per grain); set "
+                "dem/lubrication_integration = exact or reduce the time step",
+            grain_rate_i);
   const double lim2 = s.max_speed * s.max_speed;
   const std::size_t n = p.size();
   // A cheap scan (no branch taken in a healthy run); NaN fails the comparison too.

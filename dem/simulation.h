@@ -105,8 +105,12 @@ public:
     std::vector<double>& reference_x;  // positions at the last rebuild (x, y, z interleaved)
     std::vector<std::vector<double>>& wall_history;  // per flat wall: 3 per grain
     std::vector<Vec3>& wall_reference;  // wall points at the last rebuild
+    std::vector<double>& far_held;  // 6 n: held far-pair lubrication force (3 n) and torque (3 n)
+    long& far_wait;                 // force evaluations left that reuse far_held
   };
-  State state() { return {t, n_steps, list, ref_x, wall_hist, wall_ref}; }
+  State state() { return {t, n_steps, list, ref_x, wall_hist, wall_ref, far_held, far_wait}; }
+  /// Steps between the last two evaluations of the far lubrication pairs (1 without them).
+  long far_interval_in_use() const { return far_k; }
   /// After restoring a state (io/hdf5): re-derive buffers; neither rebuilds nor evaluates.
   void resume();
 
@@ -154,9 +158,21 @@ private:
   // indices into the list.
   std::vector<std::uint32_t> near_offset, near_entry, far_offset, far_entry;
   std::vector<double> sweep_force;  // 3 n, exact lubrication: impulse / dt of the last sweep
+  // Multiple time stepping of the far pairs (explicit lubrication): they are evaluated when
+  // far_wait reaches 0 (and after every rebuild), into per-thread buffers reduced into far_held
+  // (per grain: lubrication force x, y, z, then torque x, y, z), which every evaluation adds to
+  // the forces. The interval far_k = min(far_interval, 0.1 / (dt x S_far)), S_far the largest
+  // per-grain sum of the far pairs' damping rates: a held damping force lags the velocities by
+  // < far_k dt, in which that damping alone changes a grain's velocity by < 10 %.
+  std::vector<double> far_held;
+  long far_wait = 0, far_k = 1;
+  bool far_now = true;
+  double grain_rate = 0;  // 1/s, largest per-grain sum of lubrication damping rates (last far call)
+  std::size_t grain_rate_i = 0;
 
-  // Per-thread force buffers: 9 arrays (f, torque, lubrication force) of n each; thread 0
-  // writes f and torque directly into the particle arrays.
+  // Per-thread force buffers: 9 arrays (f, torque, lubrication force) of n each, with explicit
+  // lubrication 6 more (far-pair force and torque); thread 0 writes f and torque directly into
+  // the particle arrays.
   int n_threads = 1;
   std::vector<std::vector<double>> buffers;
   struct OverlapFlag

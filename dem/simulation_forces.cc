@@ -91,6 +91,8 @@ void Simulation::pair_forces()
   const double* vx = p.vx.data(); const double* vy = p.vy.data(); const double* vz = p.vz.data();
   const double* wx = p.wx.data(); const double* wy = p.wy.data(); const double* wz = p.wz.data();
   const double* rad = p.radius.data();
+  const double* im = p.inv_mass.data();
+  const double* ii = p.inv_inertia.data();
   const double* pk = pair_kn.data();
   const double* pe = pair_eta_n.data();
   const double* pr = pair_r_eff.data();
@@ -107,6 +109,7 @@ void Simulation::pair_forces()
   const HertzMindlinCoefficients hmc = hm;
   const double V = lub_volume, dt = s.dt, gap_max = lub.gap_max, gap_min = lub.gap_min;
   const double frac = s.max_overlap_fraction;
+  const bool far = far_now;  // evaluate the far pairs in this call (else their held forces count)
 
 #pragma omp parallel if (n_threads > 1) num_threads(n_threads)
   {
@@ -121,10 +124,22 @@ void Simulation::pair_forces()
     double* Lx = buf + 6 * n;
     double* Ly = buf + 7 * n;
     double* Lz = buf + 8 * n;
+    double* GLx = buf + 9 * n;  // far pairs (lubricated, when evaluated): force, torque
+    double* GLy = buf + 10 * n;
+    double* GLz = buf + 11 * n;
+    double* GTx = buf + 12 * n;
+    double* GTy = buf + 13 * n;
+    double* GTz = buf + 14 * n;
+    double* SF = buf + 15 * n;  // per grain: summed damping rates of its far / near pairs (1/s)
+    double* SN = buf + 16 * n;
     std::fill(Fx, Fx + n, 0.0); std::fill(Fy, Fy + n, 0.0); std::fill(Fz, Fz + n, 0.0);
     std::fill(Tx, Tx + n, 0.0); std::fill(Ty, Ty + n, 0.0); std::fill(Tz, Tz + n, 0.0);
     if constexpr (Lubricated)
+    {
       std::fill(Lx, Lx + 3 * n, 0.0);
+      if (far)
+        std::fill(GLx, GLx + 8 * n, 0.0);
+    }
     OverlapFlag flag;
 
 #pragma omp for schedule(static) nowait
@@ -132,7 +147,9 @@ void Simulation::pair_forces()
     {
       const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
       const double vxi = vx[i], vyi = vy[i], vzi = vz[i], wxi = wx[i], wyi = wy[i], wzi = wz[i];
+      const double imi = im[i], iii = ii[i];
       double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0, lxi = 0, lyi = 0, lzi = 0;
+      double sni = 0;  // summed damping rate of i's near pairs (far-evaluation calls only)
       for (std::uint32_t k = off[i]; k < off[i + 1]; ++k)
       {
         const std::uint32_t e = Indexed ? idx[k] : k;
@@ -171,19 +188,29 @@ void Simulation::pair_forces()
             flag.lub_rate = rate;
             flag.lub_i = i;
           }
+          if (far)
+          {
+            // Grain damping rates (Gershgorin row of M^-1 C, see check_blow_up): translation of
+            // both modes plus the spin of the tangential one.
+            const double cs = o.lub.normal + o.lub.tangential;
+            sni += cs * imi + o.lub.tangential * o.ai * o.ai * iii;
+            SN[j] += cs * im[j] + o.lub.tangential * o.aj * o.aj * ii[j];
+          }
         }
         txi -= o.ai * o.n_cross_ft.x; tyi -= o.ai * o.n_cross_ft.y; tzi -= o.ai * o.n_cross_ft.z;
         Tx[j] -= o.aj * o.n_cross_ft.x; Ty[j] -= o.aj * o.n_cross_ft.y;
         Tz[j] -= o.aj * o.n_cross_ft.z;
       }
-      if constexpr (Lubricated)
+      if (Lubricated && far)
       {
         // Lubrication-only pairs (never in contact before the next rebuild): Eq. 2.2/2.3 from the
         // cached constants, no contact kernel, no history. Branch-free (pairs past gap_max are
         // weighted by 0) so that the row vectorises; the j of one row are distinct (a periodic
-        // box is at least 3 cut-offs long), so the scatter has no conflicts.
+        // box is at least 3 cut-offs long), so the scatter has no conflicts. Into the far
+        // buffers (held between evaluations, see simulation.h).
         double rate_row = 0;
-#pragma omp simd reduction(+ : lxi, lyi, lzi, txi, tyi, tzi) reduction(max : rate_row)
+        double glx = 0, gly = 0, glz = 0, gtx = 0, gty = 0, gtz = 0, sfi = 0;
+#pragma omp simd reduction(+ : glx, gly, glz, gtx, gty, gtz, sfi) reduction(max : rate_row)
         for (std::uint32_t k = far_off[i]; k < far_off[i + 1]; ++k)
         {
           const std::uint32_t e = far_idx[k];
@@ -215,6 +242,8 @@ void Simulation::pair_forces()
             rate_row = std::max(rate_row, std::max(cn * kc.inv_m_n, ct * kc.inv_m_t));
             // Contact-point velocity: lever arms a = R + gap/2 (= R - overlap/2).
             const double ai = ri + 0.5 * gap, aj = rj + 0.5 * gap;
+            sfi += (cn + ct) * imi + ct * ai * ai * iii;
+            SF[j] += (cn + ct) * im[j] + ct * aj * aj * ii[j];
             const double sx = ai * wxi + aj * wx[j], sy = ai * wyi + aj * wy[j],
                          sz = ai * wzi + aj * wz[j];
             ux -= sy * nz - sz * ny;
@@ -225,21 +254,27 @@ void Simulation::pair_forces()
             const double ftx = -ct * tx, fty = -ct * ty, ftz = -ct * tz;
             const double fx = -cn * un * nx + ftx, fy = -cn * un * ny + fty,
                          fz = -cn * un * nz + ftz;
-            lxi += fx; lyi += fy; lzi += fz;
-            Lx[j] -= fx; Ly[j] -= fy; Lz[j] -= fz;
+            glx += fx; gly += fy; glz += fz;
+            GLx[j] -= fx; GLy[j] -= fy; GLz[j] -= fz;
             const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz,
                          cz = nx * fty - ny * ftx;  // n x F_t
-            txi -= ai * cx; tyi -= ai * cy; tzi -= ai * cz;
-            Tx[j] -= aj * cx; Ty[j] -= aj * cy; Tz[j] -= aj * cz;
+            gtx -= ai * cx; gty -= ai * cy; gtz -= ai * cz;
+            GTx[j] -= aj * cx; GTy[j] -= aj * cy; GTz[j] -= aj * cz;
           }
           else
           {
             rate_row = std::max(rate_row, cn * kc.inv_m_n);
+            sfi += cn * imi;
+            SF[j] += cn * im[j];
             const double fn = -cn * (ux * nx + uy * ny + uz * nz);
-            lxi += fn * nx; lyi += fn * ny; lzi += fn * nz;
-            Lx[j] -= fn * nx; Ly[j] -= fn * ny; Lz[j] -= fn * nz;
+            glx += fn * nx; gly += fn * ny; glz += fn * nz;
+            GLx[j] -= fn * nx; GLy[j] -= fn * ny; GLz[j] -= fn * nz;
           }
         }
+        GLx[i] += glx; GLy[i] += gly; GLz[i] += glz;
+        GTx[i] += gtx; GTy[i] += gty; GTz[i] += gtz;
+        SF[i] += sfi;
+        SN[i] += sni;
         if (rate_row > flag.lub_rate)
         {
           flag.lub_rate = rate_row;
@@ -344,6 +379,8 @@ void Simulation::reduce_and_sum_groups()
   const bool lub = s.lubrication.active() && sweep_force.empty();  // explicit lubrication forces
   const int T = n_threads;
   double* l0 = buffers[0].data() + 6 * n;
+  double* held = far_held.data();
+  const bool refresh = far_now;
   if (T > 1 || lub)  // one thread and dry: the forces are already in place
   {
 #pragma omp parallel for schedule(static) if (n_threads > 1) num_threads(n_threads)
@@ -358,12 +395,27 @@ void Simulation::reduce_and_sum_groups()
           f[c] += b[c * n + i];
       }
       if (lub)
+      {
         for (int t = 0; t < T; ++t)
         {
           const double* b = buffers[t].data() + 6 * n;
           for (int c = 0; c < 3; ++c)
             l[c] += b[c * n + i];
         }
+        if (refresh)  // the far pairs were evaluated: hold their sum
+          for (int c = 0; c < 6; ++c)
+          {
+            double g = 0;
+            for (int t = 0; t < T; ++t)
+              g += buffers[t][(9 + c) * n + i];
+            held[c * n + i] = g;
+          }
+        for (int c = 0; c < 3; ++c)
+        {
+          l[c] += held[c * n + i];
+          f[3 + c] += held[(3 + c) * n + i];
+        }
+      }
       p.fx[i] = f[0] + l[0]; p.fy[i] = f[1] + l[1]; p.fz[i] = f[2] + l[2];
       p.tx[i] = f[3]; p.ty[i] = f[4]; p.tz[i] = f[5];
       if (lub)

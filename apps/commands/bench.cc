@@ -145,7 +145,11 @@ void run_dem_bench(RunContext& ctx)
            << " steps in " << sec << " s, " << rate << " particle-steps/s (CPU " << cpu
            << " s over all threads; list "
            << sim.neighbour_list().n_entries() << " entries, "
-           << sim.neighbour_list().n_builds() - builds0 << " rebuilds, contacts/grain "
+           << sim.neighbour_list().n_builds() - builds0 << " rebuilds, "
+           << (lubricated ? "far pairs every " + std::to_string(sim.far_interval_in_use()) +
+                                " steps, "
+                          : std::string())
+           << "contacts/grain "
            << state.mean_contacts << ", solid fraction " << state.solid_fraction
            << "; load average " << load_before << ")";
       say(line.str());
@@ -160,6 +164,7 @@ void run_dem_bench(RunContext& ctx)
                          {"particle_steps_per_second", rate},
                          {"list_entries", sim.neighbour_list().n_entries()},
                          {"rebuilds", sim.neighbour_list().n_builds() - builds0},
+                         {"far_lubrication_interval_steps", lubricated ? sim.far_interval_in_use() : 0},
                          {"contacts_per_grain", state.mean_contacts},
                          {"solid_fraction", state.solid_fraction},
                          {"load_average_before", load_before},

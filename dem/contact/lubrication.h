@@ -38,6 +38,10 @@ struct Lubrication
   bool use_G_f = true;   // false: G_f = 1 (as in Trulsson et al. 2012)
   bool tangential = true;  // false: normal lubrication only (Eq. 2.3 and its torques off)
   LubricationIntegration integration = LubricationIntegration::explicit_forces;
+  // Explicit scheme: the lubrication-only (far) pairs are re-evaluated every `far_interval`
+  // steps at most and their per-grain forces and torques held in between (multiple time
+  // stepping; fewer steps when the far pairs' damping rate asks, see simulation.h). 1: every step.
+  int far_interval = 1;
 
   bool active() const { return eta_f > 0; }
   double volume() const { return std::pow(gap_max / (1.0 + 0.5 * theta_c), 3); }

@@ -23,6 +23,8 @@ void Lubrication::validate() const
     throw std::invalid_argument("lubrication: eta_f must be >= 0");
   if (!(gap_min > 0 && gap_max > gap_min))
     throw std::invalid_argument("lubrication: need 0 < gap_min < gap_max");
+  if (far_interval < 1)
+    throw std::invalid_argument("lubrication: far_interval must be >= 1");
 }
 
 }  // namespace viscol::dem

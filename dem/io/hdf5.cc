@@ -277,6 +277,8 @@ void write_simulation(hid_t file, Simulation& sim)
   write(file, "/state/dt", std::vector<double>{sim.settings().dt}, "s");
   write(file, "/state/youngs_modulus", std::vector<double>{sim.settings().contact.youngs_modulus}, "Pa");
   write(file, "/state/reference_positions", st.reference_x, "m");
+  write(file, "/state/far_lubrication", st.far_held, "N (3 n), N m (3 n)");
+  write(file, "/state/far_wait", std::vector<std::int64_t>{st.far_wait}, "steps");
   write(file, "/list/offset", st.list.offset, "-");
   write(file, "/list/neighbour", st.list.neighbour, "-");
   write(file, "/list/image", st.list.image, "-");
@@ -346,6 +348,18 @@ void read_simulation(hid_t file, const std::string& path, Simulation& sim)
   if (!(dt[0] > 0) || !(E[0] > 0) || steps[0] < 0 || !std::isfinite(time[0]))
     bad(path, "bad time, step, time step or modulus");
   read(file, path, "/state/reference_positions", ref, 3 * n);
+  const Lubrication& lub = sim.settings().lubrication;
+  const bool explicit_lub =
+      lub.active() && lub.integration == LubricationIntegration::explicit_forces;
+  std::vector<double> far;
+  std::vector<std::int64_t> far_wait;
+  read(file, path, "/state/far_lubrication", far, explicit_lub ? 6 * n : 0);
+  read(file, path, "/state/far_wait", far_wait, 1);
+  for (double x : far)
+    if (!std::isfinite(x))
+      bad(path, "a held far-pair lubrication force is not finite");
+  if (far_wait[0] < 0 || far_wait[0] > lub.far_interval)
+    bad(path, "/state/far_wait is outside 0 .. dem/lubrication_far_interval");
   NeighbourList list;
   read(file, path, "/list/offset", list.offset, n + 1);
   if (list.offset.front() != 0)
@@ -395,6 +409,8 @@ void read_simulation(hid_t file, const std::string& path, Simulation& sim)
   sim.mutable_settings().dt = dt[0];
   sim.mutable_settings().contact.youngs_modulus = E[0];
   st.reference_x = std::move(ref);
+  st.far_held = std::move(far);
+  st.far_wait = far_wait[0];
   st.list.offset = std::move(list.offset);
   st.list.neighbour = std::move(list.neighbour);
   st.list.image = std::move(list.image);

@@ -180,13 +180,11 @@ SimulationSettings make_cell_settings(const ShearCellSettings& cs, const Materia
   s.contact.alpha = alpha_from_restitution(m.restitution, false);
   if (eta_f > 0)
   {
+    s.lubrication = cs.lubrication_scheme;  // theta_c, tangential, integration, far_interval
     s.lubrication.eta_f = eta_f;
     s.lubrication.gap_min = cs.gap_min * m.d_mean();
     s.lubrication.gap_max = cs.gap_max * m.d_mean();
     s.lubrication.use_G_f = cs.use_G_f;
-    s.lubrication.theta_c = cs.lubrication_scheme.theta_c;
-    s.lubrication.tangential = cs.lubrication_scheme.tangential;
-    s.lubrication.integration = cs.lubrication_scheme.integration;
   }
   if (cs.drag && eta_f > 0)
   {
@@ -716,6 +714,7 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   res.total_strain = strain;
   res.steady_start_strain = S.strain[b];
   res.steps = sim.step_count();
+  res.far_lubrication_interval = sim.far_interval_in_use();
   res.n_samples = S.t.size();
   res.n_steady_samples = S.t.size() - b;
   res.mu_eff = measured(S.mu, b);

@@ -49,7 +49,7 @@ struct ShearCellSettings
   bool drag = false;               // Stokes drag against the linear fluid profile (paper 4.2)
   bool use_G_f = true;             // gap-dependent lubrication factor G_f; false: G_f = 1
   double gap_min = 0.1, gap_max = 1.0;  // mean diameters, lubrication cut-offs (paper defaults)
-  Lubrication lubrication_scheme;  // theta_c, tangential switch, integration (dem/..., DemParameters)
+  Lubrication lubrication_scheme;  // theta_c, tangential switch, integration, far interval (dem/...)
   double strain_budget = 40;       // -, largest total strain U_w t / h
   double min_steady_strain = 3;    // -, shortest steady window
   double tolerance_mu = 0.01;      // -, target standard error of mu_eff
@@ -85,6 +85,7 @@ struct ShearCellResult
   double sigma = 0, wall_velocity = 0, eta_f = 0;  // Pa, m/s, Pa s
   double youngs_modulus = 0, stiffness_number = 0;  // Pa, -
   double time_step = 0;                             // s
+  long far_lubrication_interval = 1;  // steps between far-pair evaluations at the end (explicit)
   std::size_t n_particles = 0, n_wall_particles = 0;
   double lateral_size = 0, gap = 0;                 // m; gap: mean wall-plane distance h
   double initial_solid_fraction = 0;                // -, of the generated packing

@@ -177,7 +177,8 @@ nlohmann::ordered_json ShearCellResult::to_json() const
   nlohmann::ordered_json j;
   j["controls"] = {{"sigma", sigma}, {"U_w", wall_velocity}, {"eta_f", eta_f}};
   j["model"] = {{"youngs_modulus", youngs_modulus}, {"stiffness_number", stiffness_number},
-                {"time_step", time_step}, {"n_particles", n_particles},
+                {"time_step", time_step}, {"far_lubrication_interval", far_lubrication_interval},
+                {"n_particles", n_particles},
                 {"n_wall_particles", n_wall_particles}, {"lateral_size", lateral_size},
                 {"gap", gap}, {"initial_solid_fraction", initial_solid_fraction},
                 {"initial_max_overlap", initial_max_overlap},
@@ -197,6 +198,7 @@ nlohmann::ordered_json ShearCellResult::to_json() const
   j["profiles"] = {{"x", profile_x}, {"phi", profile_phi}, {"u_z", profile_uz}};
   j["units"] = {{"sigma", "Pa"}, {"U_w", "m/s"}, {"eta_f", "Pa s"}, {"tau", "Pa"},
                 {"T_g", "Pa"}, {"shear_rate", "1/s"}, {"gap", "m"}, {"time_step", "s"},
+                {"far_lubrication_interval", "steps"},
                 {"wall_time", "s"}, {"profiles.x", "m (from the bottom wall plane)"},
                 {"profiles.u_z", "m/s"}};
   return j;

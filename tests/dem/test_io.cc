@@ -1,4 +1,5 @@
-// Checkpoint/restart bit for bit, rigid servo group, VTK output (tests/dem).
+// Checkpoint/restart bit for bit, held far-pair lubrication (multiple time stepping), rigid servo
+// group, VTK output (tests/dem).
 
 #include "dem/io/hdf5.h"
 #include "dem/io/vtk.h"
@@ -17,13 +18,14 @@ namespace
 {
 /// A small shear-cell-like scene: periodic in y and z, a rough wall of glued grains at each x
 /// end (one moving in z, one servo in x under a normal force), lubricated, under gravity.
-Simulation scene()
+Simulation scene(int far_interval = 1, double eta_f = 0.05)
 {
   SimulationSettings s = two_sphere_settings(0.9, 1e-7);
   s.domain.lo = {0, 0, 0};
   s.domain.hi = {0.02, 0.014, 0.014};
   s.domain.periodic = {false, true, true};
-  s.lubrication.eta_f = 0.05;
+  s.lubrication.eta_f = eta_f;
+  s.lubrication.far_interval = far_interval;
   s.lubrication.gap_min = 2e-4;
   s.lubrication.gap_max = 2e-3;
   s.gravity = {0, 0, -9.81};
@@ -58,6 +60,15 @@ Simulation scene()
   return sim;
 }
 }  // namespace
+
+double kinetic_energy(const Simulation& sim)
+{
+  const auto& p = sim.particles();
+  double e = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    e += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+  return e;
+}
 
 TEST(Checkpoint, RestartIsBitForBit)
 {
@@ -126,4 +137,63 @@ TEST(Vtk, WritesParticlesContactsAndSeries)
   EXPECT_GT(std::filesystem::file_size(dir / "grains_00001.vtp"), 1000u);
   EXPECT_TRUE(std::filesystem::exists(dir / "grains_contacts_00001.vtp"));
   std::filesystem::remove_all(dir);
+}
+
+TEST(Checkpoint, RestartWithHeldFarLubricationIsBitForBit)
+{
+  // Far pairs evaluated every 7 steps, checkpoint at a step that is not a multiple of 7: the held
+  // forces and the countdown are part of the checkpoint.
+  const std::string file =
+      (std::filesystem::temp_directory_path() / "viscol_dem_ckpt_far.h5").string();
+  Simulation a = scene(7);
+  a.run(1503);
+  write_checkpoint(a, file);
+  a.run(1500);
+  Simulation b = scene(7);
+  read_checkpoint(b, file);
+  b.run(1500);
+  EXPECT_EQ(a.far_interval_in_use(), 7);
+  const auto& pa = a.particles();
+  const auto& pb = b.particles();
+  for (std::size_t i = 0; i < pa.size(); ++i)
+  {
+    ASSERT_EQ(pa.x[i], pb.x[i]) << i;
+    ASSERT_EQ(pa.vz[i], pb.vz[i]) << i;
+    ASSERT_EQ(pa.wx[i], pb.wx[i]) << i;
+  }
+  EXPECT_EQ(a.rigid_group(1).lubrication_force.x, b.rigid_group(1).lubrication_force.x);
+  std::filesystem::remove(file);
+}
+
+TEST(Lubrication, HeldFarPairsFollowTheEveryStepRun)
+{
+  // The same agitated wet scene with the far pairs every step and every 10 steps: after 3000
+  // steps (several collisions per grain) the states agree to a small fraction of a grain.
+  Simulation a = scene(1), b = scene(10);
+  a.run(3000);
+  b.run(3000);
+  EXPECT_EQ(a.far_interval_in_use(), 1);
+  EXPECT_EQ(b.far_interval_in_use(), 10);
+  const auto& pa = a.particles();
+  const auto& pb = b.particles();
+  double dx = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i)
+    dx = std::max(dx, std::abs(pa.x[i] - pb.x[i]) + std::abs(pa.y[i] - pb.y[i]) +
+                          std::abs(pa.z[i] - pb.z[i]));
+  std::printf("held far pairs: largest position difference %.3e m, kinetic energy %.6e vs %.6e J, "
+              "servo lubrication force %.4e vs %.4e N\n",
+              dx, kinetic_energy(a), kinetic_energy(b), a.rigid_group(1).lubrication_force.x,
+              b.rigid_group(1).lubrication_force.x);
+  EXPECT_LT(dx, 2e-7);  // 2e-4 of a grain radius
+  EXPECT_NEAR(kinetic_energy(b) / kinetic_energy(a), 1.0, 1e-4);
+}
+
+TEST(Lubrication, FarIntervalShrinksWhenTheFarDampingIsStiff)
+{
+  // eta_f 5 Pa s: a grain's far pairs damp it at ~1e5 /s; 0.1 / (dt x that) is a few steps.
+  Simulation sim = scene(50, 5.0);
+  sim.run(20);
+  std::printf("far interval in use at eta_f 5 Pa s: %ld\n", sim.far_interval_in_use());
+  EXPECT_GE(sim.far_interval_in_use(), 1);
+  EXPECT_LT(sim.far_interval_in_use(), 50);
 }

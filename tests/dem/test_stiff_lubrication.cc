@@ -213,3 +213,51 @@ TEST(StiffLubrication, ExactApproachFollowsTheOde)
     EXPECT_NEAR(u, u0 - A * std::log(gap0 / gap), 1e-3 * u0) << target;
   }
 }
+
+TEST(StiffLubrication, ExplicitGrainSumCheckStopsWhereEveryPairPasses)
+{
+  // A grain inside a 3 x 3 x 3 cluster: 26 lubricated neighbours (gap_min to 0.8 d). At a step
+  // where every pair has c dt / m_eff = 1 (the pair check passes, < 2), the centre grain's
+  // summed damping rate times dt is ~10: the run stops at once, naming the summed rate. At a
+  // twentieth of that step it runs.
+  const double eta = 1.0, gap = d / 10;
+  const double m = m_grain(), I = 0.4 * m * R * R;
+  Lubrication l;
+  l.eta_f = eta;
+  l.gap_min = d / 10;
+  l.gap_max = d;
+  l.use_G_f = false;
+  const LubricationCoefficients c = lubrication_coefficients(l, l.volume(), 0.5 * R, gap);
+  const double a = R + 0.5 * gap;
+  const double pair_rate =
+      std::max(c.normal * 2 / m, c.tangential * (2 / m + 2 * a * a / I));  // what the pair check sees
+  auto make = [&](double dt) {
+    SimulationSettings s = stiff_settings(eta, LubricationIntegration::explicit_forces, dt);
+    s.allow_unstable_time_step = true;
+    auto sim = std::make_unique<Simulation>(s);
+    for (int i = -1; i <= 1; ++i)
+      for (int j = -1; j <= 1; ++j)
+        for (int k = -1; k <= 1; ++k)
+          sim->particles().add((d + gap) * Vec3{double(i), double(j), double(k)}, R, rho_grain);
+    return sim;
+  };
+  auto big = make(1.0 / pair_rate);
+  EXPECT_THROW(
+      {
+        try
+        {
+          big->run(10);
+        }
+        catch (const std::runtime_error& e)
+        {
+          const std::string what = e.what();
+          EXPECT_NE(what.find("summed damping rate"), std::string::npos) << what;
+          EXPECT_NE(what.find("at step 1,"), std::string::npos) << what;
+          EXPECT_NE(what.find("particle 13,"), std::string::npos) << what;  // the centre grain
+          throw;
+        }
+      },
+      std::runtime_error);
+  auto small = make(0.05 / pair_rate);
+  EXPECT_NO_THROW(small->run(200));
+}
