@@ -118,6 +118,7 @@ void run_collapse_dem(RunContext& ctx)
   results["deposition_steps"] = scene.deposition_steps;
   results["time_step_s"] = r.time_step;
   results["time_step_limited_by"] = r.time_step_limited_by;
+  results["far_lubrication_interval_steps"] = r.far_lubrication_interval;
   results["youngs_modulus_pa"] = spec.youngs_modulus > 0 ? spec.youngs_modulus : material.youngs_modulus;
   results["kappa"] = r.kappa;
   results["n_particles"] = r.n_free;
