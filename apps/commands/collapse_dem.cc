@@ -53,16 +53,11 @@ void run_collapse_dem(RunContext& ctx)
   checkpoint.log = hooks.log;
   hooks.checkpoint = &checkpoint;
   hooks.progress = [&](const std::string& stage, double t, double fraction) {
-    // The deposition has no checkpoint of its own (its end has): a signal stops it at once.
-    if (stage == "deposition" && interrupt_signal())
-      throw Interrupted("interrupted by " + signal_name(interrupt_signal()) +
-                            " during the deposition (no checkpoint yet); rerun the same command",
-                        interrupt_signal());
     // Deposition counts for the first third of the bar.
     progress.update(stage == "deposition" ? fraction / 3 : 1.0 / 3 + 2.0 / 3 * fraction, t, -1, "");
   };
   dem::CollapseScene scene;
-  if (checkpoint.restarting())
+  if (checkpoint.restarting() && checkpoint.restored().text("stage") != "depositing")
   {
     scene = dem::load_collapse_scene(checkpoint.restored());
     ctx.out.log("restart: the deposited column comes from " + checkpoint.path());

@@ -324,7 +324,19 @@ CollapseScene prepare_column(const ColumnGeometry& column, const ColumnCollapseS
   add_channel_walls(sim, l);
   if (spec.gate == ColumnCollapseSpec::Gate::instant)
     sim.add_flat_wall(wall({column.length, 0, 0}, {-1, 0, 0}, model.contact.mu_p));
-  sim.initialise();
+  // Restart inside the deposition: the set-up above is deterministic (seeded packer, same
+  // parameters: the checkpoint's fingerprint), so the same scene is rebuilt and its state read.
+  Checkpointer* ck = hooks.checkpoint;
+  const bool restart = ck && ck->restarting() && ck->restored().text("stage") == "depositing";
+  if (restart)
+  {
+    read_checkpoint(sim, ck->path());
+    if (hooks.log)
+      hooks.log("restart from " + ck->path() + " in the deposition at step " +
+                std::to_string(sim.step_count()) + ", t = " + fmt(sim.time()) + " s");
+  }
+  else
+    sim.initialise();
 
   const long every = std::max(1L, std::lround(spec.output_interval / sim.settings().dt));
   const double M = total_mass(sim.particles());
@@ -352,6 +364,11 @@ CollapseScene prepare_column(const ColumnGeometry& column, const ColumnCollapseS
                                fmt(spec.max_deposition_time) + " s (E_k/(M g d) = " +
                                fmt(ek / (M * standard_gravity * sc.d_mean)) +
                                "); raise dem_collapse/max_deposition_time");
+    // Wall-clock / signal checkpoints between output intervals (the loop's only state is the
+    // simulation's); the step counts the whole run (deposition, then collapse).
+    if (ck)
+      ck->poll(&sim, sim.step_count(),
+               [](SceneData& d) { d.texts["stage"] = "depositing"; });
   }
   sc.deposition_time = sim.time();
   sc.deposition_steps = sim.step_count();
@@ -540,7 +557,7 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
       break;
     }
     if (ck)
-      ck->poll(&sim, sim.step_count(), save);
+      ck->poll(&sim, sc.deposition_steps + sim.step_count(), save);
   }
   res.collapse_time = sim.time();
   res.collapse_steps = sim.step_count();

@@ -180,8 +180,25 @@ TEST(CheckpointRestart, CollapseStoppedOrTerminatedRestartsBitForBit)
   const std::string ref = scratch("collapse_reference");
   ASSERT_EQ(run(collapse_args, ref), 0) << slurp(ref + ".err");
 
+  // Steps count the whole run: 3000 lies in the deposition (18590 steps), deposition + 3000 in
+  // the collapse stage.
+  const long deposition_steps = results(ref).value("deposition_steps", 0L);
+  ASSERT_GT(deposition_steps, 3000);
+  const std::string dep = scratch("collapse_stop_deposition");
+  ASSERT_EQ(run(collapse_args, dep, " --set checkpoint/stop_at_step=3000"), 143)
+      << slurp(dep + ".err");
+  EXPECT_TRUE(fs::exists(dep + "/checkpoint.h5"));
+  EXPECT_FALSE(fs::exists(dep + "/summary.json"));
+  ASSERT_EQ(run(collapse_args, dep, " --set checkpoint/restart=true"), 0) << slurp(dep + ".err");
+  EXPECT_NE(slurp(dep + "/log.txt").find("in the deposition at step 3"), std::string::npos);
+  EXPECT_EQ(results(dep), results(ref));
+  expect_same_files(dep, ref, "surface.csv");
+  expect_same_files(dep, ref, "particles.pvd");
+
   const std::string dir = scratch("collapse_stop");
-  ASSERT_EQ(run(collapse_args, dir, " --set checkpoint/stop_at_step=3000"), 143)
+  ASSERT_EQ(run(collapse_args, dir,
+                " --set checkpoint/stop_at_step=" + std::to_string(deposition_steps + 3000)),
+            143)
       << slurp(dir + ".err");
   EXPECT_TRUE(fs::exists(dir + "/checkpoint.h5"));
   EXPECT_FALSE(fs::exists(dir + "/summary.json"));
