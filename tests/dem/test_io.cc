@@ -61,13 +61,30 @@ Simulation scene(int far_interval = 1, double eta_f = 0.05)
 }
 }  // namespace
 
-double kinetic_energy(const Simulation& sim)
+static double kinetic_energy(const Simulation& sim)
 {
   const auto& p = sim.particles();
   double e = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
     e += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
   return e;
+}
+
+/// Bit-for-bit equality of two runs of scene(): grains, the servo group, time.
+static void expect_same_state(const Simulation& a, const Simulation& b)
+{
+  const auto& pa = a.particles();
+  const auto& pb = b.particles();
+  for (std::size_t i = 0; i < pa.size(); ++i)
+  {
+    ASSERT_EQ(pa.x[i], pb.x[i]) << i;
+    ASSERT_EQ(pa.vz[i], pb.vz[i]) << i;
+    ASSERT_EQ(pa.wx[i], pb.wx[i]) << i;
+    ASSERT_EQ(pa.fy[i], pb.fy[i]) << i;
+  }
+  EXPECT_EQ(a.rigid_group(1).velocity.x, b.rigid_group(1).velocity.x);
+  EXPECT_EQ(a.rigid_group(1).lubrication_force.x, b.rigid_group(1).lubrication_force.x);
+  EXPECT_EQ(a.time(), b.time());
 }
 
 TEST(Checkpoint, RestartIsBitForBit)
@@ -82,17 +99,7 @@ TEST(Checkpoint, RestartIsBitForBit)
   EXPECT_EQ(b.step_count(), 1500);
   b.run(1500);
   ASSERT_GT(a.neighbour_list().n_builds(), 2u);
-  const auto& pa = a.particles();
-  const auto& pb = b.particles();
-  for (std::size_t i = 0; i < pa.size(); ++i)
-  {
-    ASSERT_EQ(pa.x[i], pb.x[i]) << i;
-    ASSERT_EQ(pa.vz[i], pb.vz[i]) << i;
-    ASSERT_EQ(pa.wx[i], pb.wx[i]) << i;
-    ASSERT_EQ(pa.fy[i], pb.fy[i]) << i;
-  }
-  EXPECT_EQ(a.rigid_group(1).velocity.x, b.rigid_group(1).velocity.x);
-  EXPECT_EQ(a.time(), b.time());
+  expect_same_state(a, b);
   std::filesystem::remove(file);
 }
 
@@ -153,15 +160,7 @@ TEST(Checkpoint, RestartWithHeldFarLubricationIsBitForBit)
   read_checkpoint(b, file);
   b.run(1500);
   EXPECT_EQ(a.far_interval_in_use(), 7);
-  const auto& pa = a.particles();
-  const auto& pb = b.particles();
-  for (std::size_t i = 0; i < pa.size(); ++i)
-  {
-    ASSERT_EQ(pa.x[i], pb.x[i]) << i;
-    ASSERT_EQ(pa.vz[i], pb.vz[i]) << i;
-    ASSERT_EQ(pa.wx[i], pb.wx[i]) << i;
-  }
-  EXPECT_EQ(a.rigid_group(1).lubrication_force.x, b.rigid_group(1).lubrication_force.x);
+  expect_same_state(a, b);
   std::filesystem::remove(file);
 }
 
