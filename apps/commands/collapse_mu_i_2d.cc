@@ -11,6 +11,7 @@
 #include "coupling/rheology/rheology_json.h"
 #include "dem/io/checkpoint.h"  // the checkpoint/* parameters, shared with the DEM runs
 
+#include <algorithm>
 #include <iostream>
 #include <sstream>
 
@@ -105,6 +106,18 @@ void run_collapse_mu_i_2d(RunContext& ctx)
   solver["max_flow_dofs"] = run.max_flow_dofs;
   solver["phase_volume_error"] = run.max_phase_volume_error;
   solver["rheology"] = law.name();
+  solver["surface_profile"] = settings.surface_profile;
+  {
+    // The final deposit read every way (mu_i_2d/surface_profile), same front threshold;
+    // volume error against the column L0 H0.
+    const double V0 = column.length * column.height;
+    Json by_method;
+    for (const auto& [name, p] : run.final_profiles)
+      by_method[name] = {{"runout_m", front_position(p, metrics_settings.front_threshold)},
+                         {"final_height_m", *std::max_element(p.h.begin(), p.h.end())},
+                         {"volume_error_vs_column", std::abs(profile_volume(p) - V0) / V0}};
+    solver["final_profile_by_method"] = by_method;
+  }
   Json results;
   results["model"] = "mu-i-2d";
   results["metrics"] = metrics.to_json();

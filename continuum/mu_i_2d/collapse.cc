@@ -140,8 +140,16 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
   run.ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
   const unsigned int n_columns =
       static_cast<unsigned int>(std::ceil(column.channel_length / (0.5 * run.h_fine) - 1e-9));
+  const std::pair<const char*, ProfileMethod> methods[] = {
+      {"thickness", ProfileMethod::thickness},
+      {"depth-integral", ProfileMethod::depth_integral},
+      {"contour", ProfileMethod::contour}};
+  ProfileMethod method = ProfileMethod::thickness;
+  for (const auto& [name, m] : methods)
+    if (s.surface_profile == name)
+      method = m;
   auto record = [&](double t) {
-    run.history.push_back(solver.surface_profile(n_columns, t));
+    run.history.push_back(solver.surface_profile(n_columns, t, method));
     const double V = solver.phase_volume();
     run.phase_volume.push_back(V);
     run.max_phase_volume_error =
@@ -264,6 +272,10 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
   }
   if (run.history.back().time < t)
     record(t);
+  run.final_profiles.emplace_back(s.surface_profile, run.history.back());
+  for (const auto& [name, m] : methods)
+    if (m != method)
+      run.final_profiles.emplace_back(name, solver.surface_profile(n_columns, t, m));
   if (loop.vtu_index == 0 || run.vtu_files.back().first < t)
     write_fields(t);
   // Sum the ranks' tallies (deal.II MPI sums; every rank gets the same numbers).

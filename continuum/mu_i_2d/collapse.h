@@ -23,6 +23,9 @@ struct CollapseRun
 {
   std::vector<SurfaceProfile> history;  // first: the initial column, last: the final deposit
   std::vector<double> phase_volume;     // m^2, int c over the domain at each profile
+  /// The final state read with every Settings::surface_profile method (for comparison):
+  /// (method name, profile), the run's own method first.
+  std::vector<std::pair<std::string, SurfaceProfile>> final_profiles;
   double max_phase_volume_error = 0;    // relative, max |V(t) - V(0)|/V(0)
   double final_time = 0, wall_seconds = 0;
   unsigned long steps = 0, max_cells = 0, final_cells = 0, max_flow_dofs = 0;

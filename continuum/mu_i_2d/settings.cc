@@ -52,6 +52,10 @@ void Settings::declare(Parameters& prm, const std::string& s)
               "Free slip (instead of no slip) on the back wall and the outflow-end wall");
   prm.declare(s + "/profile_interval", "0.01", Pattern::real(1e-5, 100), "s",
               "Interval between surface profiles h(x, t) handed to the collapse metrics");
+  prm.declare(s + "/surface_profile", "thickness",
+              Pattern::choice({"thickness", "depth-integral", "contour"}), "",
+              "h(x) for the metrics: thickness (sharp layer holding int c dz on the bed), "
+              "depth-integral (int c dz) or contour (highest z where c = 1/2)");
   prm.declare(s + "/vtu_interval", "0.1", Pattern::real(0, 100), "s",
               "Interval between VTU/PVD field outputs (0: none)");
 }
@@ -84,6 +88,7 @@ Settings Settings::parse(const Parameters& prm, const std::string& s)
   r.side_walls_free_slip = prm.get_bool(s + "/side_walls_free_slip");
   r.profile_interval = prm.get_double(s + "/profile_interval");
   r.vtu_interval = prm.get_double(s + "/vtu_interval");
+  r.surface_profile = prm.get(s + "/surface_profile");
   return r;
 }
 

@@ -34,6 +34,7 @@ struct Settings
   double friction_slip_velocity = 1e-4;  // m/s
   bool side_walls_free_slip = false;
   double profile_interval = 0.01;      // s, h(x, t) sampling
+  std::string surface_profile = "thickness";  // thickness | depth-integral | contour: h(x) from c
   double vtu_interval = 0.1;           // s, 0: no VTU output
   /// Not a parameter: true only in the stability map (viscol bench --target stability), where
   /// validate() lets cfl exceed 1 so that the map can show where the step really fails.

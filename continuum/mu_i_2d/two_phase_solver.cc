@@ -384,13 +384,31 @@ bool TwoPhaseSolver::finite() const
   return std::isfinite(u.l2_norm()) && std::isfinite(c.l2_norm());
 }
 
-SurfaceProfile TwoPhaseSolver::surface_profile(unsigned int n, double time) const
+SurfaceProfile TwoPhaseSolver::surface_profile(unsigned int n, double time, ProfileMethod method) const
 {
+  // contour: c sampled at samples_per_cell + 1 heights per cell, the c = 1/2 crossing by linear
+  // interpolation. depth_integral: m_j = sum over the cells crossed by x = x_j of
+  // int c(x_j, z) dz; the cells are axis-aligned rectangles, so at fixed x the Q2 phase is a
+  // quadratic in z and the 2-point Gauss rule (3 here, for safety) integrates it exactly.
+  // thickness: the equilibrium profile of the re-initialisation on the bed (z = 0) under a
+  // surface at z = t is c = 1/(1 + exp((z - t)/eps)), whose integral over z >= 0 is
+  // m = eps ln(1 + exp(t/eps)); inverted, t = eps ln(exp(m/eps) - 1)
+  //   = m + eps ln(1 - exp(-m/eps)), and t = 0 for m <= eps ln 2 (a halo, no layer).
+  // t -> m for m >> eps; a film of sharp thickness 0 still holds m = eps ln 2 (docs/mu_i_2d.md).
   constexpr unsigned int samples_per_cell = 4;  // z samples inside each cell (Q2 phase)
+  const QGauss<1> z_rule(3);
+  const bool integral = method != ProfileMethod::contour;
   std::vector<double> h(n, 0.0);
   const double dx = cfg.length / n;
   Vector<double> c_local(fe_phase.n_dofs_per_cell());
   double c_z[samples_per_cell + 1];
+  const auto c_at = [&](double xi, double eta) {
+    const Point<2> unit(xi, eta);
+    double v = 0;
+    for (unsigned int i = 0; i < c_local.size(); ++i)
+      v += c_local[i] * fe_phase.shape_value(i, unit);
+    return v;
+  };
   for (const auto& cell : dof_phase.active_cell_iterators())
   {
     if (!cell->is_locally_owned())
@@ -404,14 +422,16 @@ SurfaceProfile TwoPhaseSolver::surface_profile(unsigned int n, double time) cons
     for (long j = j0; j <= j1; ++j)
     {
       const double xi = ((j + 0.5) * dx - lo[0]) / (hi[0] - lo[0]);
-      for (unsigned int k = 0; k <= samples_per_cell; ++k)
+      if (integral)
       {
-        const Point<2> unit(xi, double(k) / samples_per_cell);
         double v = 0;
-        for (unsigned int i = 0; i < c_local.size(); ++i)
-          v += c_local[i] * fe_phase.shape_value(i, unit);
-        c_z[k] = v;
+        for (unsigned int q = 0; q < z_rule.size(); ++q)
+          v += z_rule.weight(q) * c_at(xi, z_rule.point(q)[0]);
+        h[j] += v * (hi[1] - lo[1]);
+        continue;
       }
+      for (unsigned int k = 0; k <= samples_per_cell; ++k)
+        c_z[k] = c_at(xi, double(k) / samples_per_cell);
       // Highest sample with c >= 1/2, then the crossing above it by linear interpolation.
       for (int k = samples_per_cell; k >= 0; --k)
         if (c_z[k] >= 0.5)
@@ -427,7 +447,16 @@ SurfaceProfile TwoPhaseSolver::surface_profile(unsigned int n, double time) cons
   }
   SurfaceProfile p;
   p.time = time;
-  MPI_Allreduce(MPI_IN_PLACE, h.data(), static_cast<int>(n), MPI_DOUBLE, MPI_MAX, comm);
+  // Each column point lies in exactly one cell of each layer (x_j in [lo, hi)): the thickness
+  // is the sum of the ranks' parts, the contour their maximum.
+  MPI_Allreduce(MPI_IN_PLACE, h.data(), static_cast<int>(n), MPI_DOUBLE, integral ? MPI_SUM : MPI_MAX,
+                comm);
+  if (method == ProfileMethod::thickness)
+  {
+    const double m_min = eps * std::log(2.0);
+    for (double& m : h)
+      m = m > m_min ? m + eps * std::log(-std::expm1(-m / eps)) : 0.0;
+  }
   p.h = h;
   p.x.resize(n);
   for (unsigned int j = 0; j < n; ++j)

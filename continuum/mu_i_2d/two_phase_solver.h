@@ -40,6 +40,15 @@
 
 namespace viscol::mu_i_2d
 {
+/// How surface_profile() reads h(x) off the phase field (docs/mu_i_2d.md, "Surface profile").
+enum class ProfileMethod
+{
+  thickness,       // h = eps ln(exp(m/eps) - 1), m = int c dz: the sharp layer whose
+                   // equilibrium profile on the bed holds m (0 where m <= eps ln 2)
+  depth_integral,  // h(x) = m = integral of c dz over the column at x
+  contour          // h(x) = the highest z where c = 1/2
+};
+
 enum class BottomCondition
 {
   no_slip,
@@ -116,8 +125,11 @@ public:
   double phase_volume() const;        // m^2: integral of c
   double max_granular_speed() const;  // m/s, max |u| where c >= 0.5
   bool finite() const;                // false if u, p or c hold NaN / Inf
-  /// For each of n columns (x_j = (j + 1/2) L/n), the largest z where c = 0.5.
-  SurfaceProfile surface_profile(unsigned int n_columns, double time) const;
+  /// For each of n columns (x_j = (j + 1/2) L/n): the sharp thickness of the depth integral
+  /// (thickness), the integral of c dz over the column (depth_integral) or the largest z where
+  /// c = 0.5 (contour).
+  SurfaceProfile surface_profile(unsigned int n_columns, double time,
+                                 ProfileMethod method = ProfileMethod::thickness) const;
   /// || u_x - exact(z) ||_L2 / || exact ||_L2 over the domain (incline tests).
   double relative_l2_error_ux(const std::function<double(double)>& exact) const;
   /// u_x at the point (x, z) (any rank may own it; every rank gets the value).

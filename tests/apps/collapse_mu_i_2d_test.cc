@@ -86,7 +86,15 @@ TEST(MuI2dMpi, TwoRanksGiveTheRunoutOfOne)
   const double ra = a["metrics"]["runout_m"].get<double>(), rb = b["metrics"]["runout_m"].get<double>();
   std::printf("runout: 1 rank %.12g m, 2 ranks %.12g m, relative difference %.2e\n", ra, rb,
               std::abs(ra - rb) / ra);
-  EXPECT_GT(ra, 0.042);  // the column (L0 = 0.04 m) has started to spread (0.0436 m)
+  // The column (L0 = 0.04 m) has started to spread: the c = 1/2 contour's front is 0.0436 m (the
+  // default thickness profile's 0.0548 m includes the diffuse halo of the face, eps = 6 mm here).
+  const auto& by_a = a["solver"]["final_profile_by_method"];
+  const auto& by_b = b["solver"]["final_profile_by_method"];
+  EXPECT_GT(by_a["contour"]["runout_m"].get<double>(), 0.042);
+  EXPECT_GE(ra, by_a["contour"]["runout_m"].get<double>());
+  for (const char* m : {"thickness", "depth-integral", "contour"})
+    EXPECT_NEAR(by_b[m]["runout_m"].get<double>(), by_a[m]["runout_m"].get<double>(),
+                1e-6 * by_a[m]["runout_m"].get<double>()) << m;
   EXPECT_NEAR(rb, ra, 0.01 * ra);
   EXPECT_NEAR(b["metrics"]["final_height_m"].get<double>(), a["metrics"]["final_height_m"].get<double>(),
               0.01 * a["metrics"]["final_height_m"].get<double>());

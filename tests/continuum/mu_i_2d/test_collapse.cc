@@ -51,6 +51,32 @@ TEST(MuI2dCollapse, DefaultColumnKeepsItsVolume)
     if (std::fmod(p.time + 1e-9, 0.1) < 0.011)
       std::printf("  t %.3f front %.4f\n", p.time, front(p, 1e-3));
   EXPECT_LT(r.max_phase_volume_error, 5e-3);
+  // The depth integral of c: its midpoint sum over the columns is int c (the Q2 phase varies
+  // within a cell, so the midpoint rule in x is not exact); the default thickness drops the
+  // halo (m <= eps ln 2) and keeps the rest; the c = 1/2 contour misses the thin front.
+  ASSERT_EQ(r.final_profiles.size(), 3u);
+  EXPECT_EQ(r.final_profiles[0].first, "thickness");
+  EXPECT_EQ(r.final_profiles[1].first, "depth-integral");
+  EXPECT_EQ(r.final_profiles[2].first, "contour");
+  const auto midpoint_volume = [](const SurfaceProfile& p) {
+    double v = 0;
+    for (double h : p.h)
+      v += h * (p.x[1] - p.x[0]);
+    return v;
+  };
+  const double V = r.phase_volume.back();
+  double e[3];
+  for (int k = 0; k < 3; ++k)
+    e[k] = std::abs(midpoint_volume(r.final_profiles[k].second) - V) / V;
+  std::printf("profile volume vs int c at %.2f s: thickness %.2e, depth integral %.2e, "
+              "c = 1/2 contour %.2e\n", r.final_time, e[0], e[1], e[2]);
+  EXPECT_LT(e[1], 1e-3);
+  EXPECT_LT(e[0], e[2]);
+  for (std::size_t j = 0; j < r.history.back().h.size(); ++j)
+  {
+    EXPECT_LE(r.final_profiles[0].second.h[j], r.final_profiles[1].second.h[j]);
+    EXPECT_GE(r.final_profiles[0].second.h[j], 0.0);
+  }
 }
 
 TEST(MuI2dCollapse, SettingsThatCannotWorkAreRefused)

@@ -65,12 +65,13 @@ TEST(MuI2dMesh, RectangleFromFileGivesTheGeneratedCollapse)
 
 TEST(MuI2dMesh, SillOnTheBedShortensTheRunout)
 {
-  // The flat bed's front at 0.3 s on this mesh is 0.0887 m (MuI2dCollapse.DefaultColumnKeepsItsVolume).
+  // The flat bed's front at 0.3 s is 0.0938 m (MuI2dCollapse.DefaultColumnKeepsItsVolume), with
+  // the sill 0.0762 m (default thickness profile; the c = 1/2 contour gave 0.0887 and 0.0713 m).
   Settings s = coarse(0.3);
   s.mesh_file = meshes + "channel_step.msh";
   const CollapseRun sill = collapse(s);
   const double xf_sill = front(sill.history.back());
-  std::printf("front at 0.3 s: 1 cm sill at 0.07-0.08 m %.4f m (flat bed 0.0887 m); int c error %.2e\n",
+  std::printf("front at 0.3 s: 1 cm sill at 0.07-0.08 m %.4f m (flat bed 0.0938 m); int c error %.2e\n",
               xf_sill, sill.max_phase_volume_error);
   EXPECT_LT(xf_sill, 0.085);  // held back by the sill
   EXPECT_GT(xf_sill, 0.07);   // but it reached it
