@@ -87,7 +87,7 @@ TEST(MuI2dMpi, TwoRanksGiveTheRunoutOfOne)
   std::printf("runout: 1 rank %.12g m, 2 ranks %.12g m, relative difference %.2e\n", ra, rb,
               std::abs(ra - rb) / ra);
   // The column (L0 = 0.04 m) has started to spread: the c = 1/2 contour's front is 0.0436 m (the
-  // default thickness profile's 0.0548 m includes the diffuse halo of the face, eps = 6 mm here).
+  // default thickness profile's 0.0548 m includes the diffuse halo of the face, eps = 5 mm here).
   const auto& by_a = a["solver"]["final_profile_by_method"];
   const auto& by_b = b["solver"]["final_profile_by_method"];
   EXPECT_GT(by_a["contour"]["runout_m"].get<double>(), 0.042);
