@@ -17,7 +17,7 @@ namespace viscol::dem
 namespace
 {
 constexpr std::size_t min_grains_per_thread = 1000;
-constexpr double far_interval_accuracy = 0.1;  // far c / m_eff x interval x dt (simulation.h)
+constexpr double far_interval_accuracy = 0.1;  // S_far x interval x dt, per grain (simulation.h)
 constexpr double explicit_lubrication_limit = 2;  // c dt / m of one pair (see check_blow_up)
 }
 
@@ -348,7 +348,7 @@ void Simulation::compute_forces()
       }
       const long cap = s.lubrication.far_interval;
       const double by_rate = rate > 0 ? far_interval_accuracy / (rate * s.dt) : double(cap);
-      far_k = std::max(1L, std::min(cap, static_cast<long>(std::min(by_rate, double(cap)))));
+      far_k = std::clamp(static_cast<long>(std::min(by_rate, double(cap))), 1L, cap);
       far_wait = far_k - 1;
     }
     else
