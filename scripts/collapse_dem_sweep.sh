@@ -3,7 +3,7 @@
 # angle, front speed and wall time against column size, slice width, stiffness and fluid.
 # Usage: [THREADS=n] scripts/collapse_dem_sweep.sh [BUILD_DIR] [OUT_DIR] [small|default] [CASES]
 #   small   (default): the 12 mm column (about 1060 grains per 8 d of width), ~2 min a case
-#   default: the 40 mm FAM column of the defaults (about 13 000 grains), ~1 h a case on this box
+#   default: the 25 mm FAM column of the defaults (about 4 800 grains), ~10 min CPU a case
 #   CASES: space-separated case names to run (default: all)
 #   THREADS: OpenMP threads per run (default 1: on a loaded 2-core box 2 threads are 20x slower)
 # Prints a Markdown table (scripts/collapse_dem_table.py); every run keeps its folder.

@@ -199,7 +199,7 @@ MapRow dem_row(const std::string& scene, const DemCase& c, const Probe& probe, d
 }
 
 // ---- continuum ------------------------------------------------------------------------------
-/// The collapse defaults (FAM material, default column, paper law), read from a fresh set of
+/// The collapse defaults (FAM material, the 40 mm column, paper law), read from a fresh set of
 /// the collapse's own declarations: `viscol collapse` with no input.
 struct CollapseDefaults
 {
@@ -218,6 +218,10 @@ struct CollapseDefaults
     mu_i_2d::Settings::declare(p);
     material = Material::parse(p);
     column = ColumnGeometry::parse(p);
+    // The map was measured on the 40 mm FAM column (docs/stability.md), the `column` default
+    // before it became 25 mm; keep its scenes.
+    column.length = column.height = 0.04;
+    column.channel_length = 0.2;
     metrics = MetricsSettings::parse(p, material.d_mean());
     da = depth_averaged::DepthAveragedSettings::parse(p);
     two_d = mu_i_2d::Settings::parse(p);

@@ -31,7 +31,8 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
   static const std::map<std::string, std::map<std::string, std::vector<std::string>>> table = {
       // quick: a 6 mm column (about 250 grains in the DEM, soft, stopped early) so that the chain
       // runs in seconds; a smoke run of every stage, not a measurement (docs/dem_collapse.md).
-      // default: a 12 mm column, the DEM run to rest (at most 1 s). full: the 40 mm column of `column`.
+      // default: a 12 mm column, the DEM run to rest (at most 1 s). full: a 40 mm column (the
+      // `column` default is 25 mm: the DEM default's size; 40 mm has 2.6x its grains).
       // Every collapse stage of one size uses the same column, so compare compares like with like.
       {"quick",
        {{"calibrate",  // four tiny dry cells; the viscous parameters stay the paper's
@@ -68,8 +69,13 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
           "shear_cell/strain_budget=40", "shear_cell/tolerance_mu=0.01",
           "shear_cell/tolerance_phi=0.002"}},
         {"collapse-mu-i-2d",
-         {"mu_i_2d/cells_per_height=16", "mu_i_2d/adaptive_levels=2", "mu_i_2d/end_time=1.5"}},
-        {"collapse-depth-averaged", {"depth_averaged/n_cells=800"}}}},
+         {"column/length=0.04", "column/height=0.04", "column/channel_length=0.2",
+          "mu_i_2d/cells_per_height=16", "mu_i_2d/adaptive_levels=2", "mu_i_2d/end_time=1.5"}},
+        {"collapse-depth-averaged",
+         {"column/length=0.04", "column/height=0.04", "column/channel_length=0.2",
+          "depth_averaged/n_cells=800"}},
+        {"collapse-dem",
+         {"column/length=0.04", "column/height=0.04", "column/channel_length=0.2"}}}},
   };
   const auto& by_stage = table.at(size);
   const auto it = by_stage.find(stage);
@@ -95,7 +101,7 @@ std::string size_note(const std::string& size)
     return "calibrate's default sweep (small soft cells: kappa 1e3, a few hundred grains; "
            "mu_eff to about +-0.015, phi_s to +-0.003 per point, cell-size effects of the order "
            "of 0.02 in mu, docs/shear_cell.md), a 12 mm column in every collapse model.";
-  return "2500-grain cells at kappa 1e4 and the 40 mm column of the `column` section.";
+  return "2500-grain cells at kappa 1e4 and a 40 mm column (12 500 DEM grains) in every collapse model.";
 }
 
 Json read_json_file(const std::string& path)

@@ -10,9 +10,9 @@ void ColumnGeometry::validate() const
 
 void ColumnGeometry::declare(Parameters& prm, const std::string& s)
 {
-  prm.declare(s + "/length", "0.04", Pattern::real(1e-4, 100), "m", "Initial column length L0");
-  prm.declare(s + "/height", "0.04", Pattern::real(1e-4, 100), "m", "Initial column height H0");
-  prm.declare(s + "/channel_length", "0.2", Pattern::real(1e-4, 1000), "m",
+  prm.declare(s + "/length", "0.025", Pattern::real(1e-4, 100), "m", "Initial column length L0");
+  prm.declare(s + "/height", "0.025", Pattern::real(1e-4, 100), "m", "Initial column height H0");
+  prm.declare(s + "/channel_length", "0.125", Pattern::real(1e-4, 1000), "m",
               "Channel length from the back wall (x = 0) to the outflow end");
   prm.declare(s + "/slope", "0", Pattern::real(-45, 45), "deg",
               "Bed inclination; positive slopes down in +x");

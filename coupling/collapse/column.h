@@ -9,9 +9,11 @@ namespace viscol
 {
 struct ColumnGeometry
 {
-  double length = 0.04;          // m, L0
-  double height = 0.04;          // m, H0
-  double channel_length = 0.2;   // m, domain length in x from the back wall
+  // Default: the 25 mm FAM column (docs/dem_collapse.md: its DEM collapse runs to rest in about
+  // 6.5 min on 2 cores; the earlier 40 mm default took 22 min), channel 5 L0.
+  double length = 0.025;          // m, L0
+  double height = 0.025;          // m, H0
+  double channel_length = 0.125;  // m, domain length in x from the back wall
   double slope_deg = 0;          // degrees, bed inclination (positive: downhill in +x)
 
   double aspect_ratio() const { return height / length; }

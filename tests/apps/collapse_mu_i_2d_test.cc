@@ -58,10 +58,11 @@ fs::path temp(const std::string& tag)
   return d;
 }
 
-/// The smallest meaningful collapse: 4 finest cells per H0 (10 mm), one adaptive level, 0.04 s
-/// (20 steps), no field output.
+/// The smallest meaningful collapse: the 40 mm column (the `column` default before it became
+/// 25 mm), 4 finest cells per H0 (10 mm), one adaptive level, 0.04 s (20 steps), no field output.
 const std::string tiny =
-    "collapse --model mu-i-2d --set mu_i_2d/cells_per_height=4 --set mu_i_2d/adaptive_levels=1 "
+    "collapse --model mu-i-2d --set column/length=0.04 --set column/height=0.04 "
+    "--set column/channel_length=0.2 --set mu_i_2d/cells_per_height=4 --set mu_i_2d/adaptive_levels=1 "
     "--set mu_i_2d/end_time=0.04 --set mu_i_2d/vtu_interval=0 ";
 }  // namespace
 

@@ -93,7 +93,7 @@ TEST(MuI2dCollapse, SettingsThatCannotWorkAreRefused)
   s.adaptive_levels = 6;
   s.cells_per_height = 8;  // coarse cells larger than the domain
   EXPECT_THROW(validate(s, column, material), InputError);
-  column.channel_length = 0.03;  // shorter than the column
+  column.channel_length = 0.9 * column.length;  // shorter than the column
   EXPECT_THROW(validate(Settings(), column, material), InputError);
 }
 

@@ -27,7 +27,17 @@ Settings coarse(double end_time)
   return s;
 }
 
-CollapseRun collapse(const Settings& s, const ColumnGeometry& column = ColumnGeometry())
+// The meshes of meshes/ are drawn for the 40 mm column's 0.2 m channel (the default column is
+// 25 mm in a 0.125 m channel since 2026-12-17).
+ColumnGeometry column40()
+{
+  ColumnGeometry c;
+  c.length = c.height = 0.04;
+  c.channel_length = 0.2;
+  return c;
+}
+
+CollapseRun collapse(const Settings& s, const ColumnGeometry& column = column40())
 {
   CollapseIO io;
   io.monitor_range = false;
@@ -82,10 +92,10 @@ TEST(MuI2dMesh, MeshesThatDoNotFitAreRefused)
 {
   Settings s = coarse(0.01);
   s.mesh_file = meshes + "channel_step.msh";
-  ColumnGeometry longer;
+  ColumnGeometry longer = column40();
   longer.channel_length = 0.3;  // the mesh ends at 0.2 m
   EXPECT_THROW(collapse(s, longer), InputError);
-  ColumnGeometry taller;
+  ColumnGeometry taller = column40();
   taller.height = 0.05;  // the mesh is 0.05 m high: no room above the column
   EXPECT_THROW(collapse(s, taller), InputError);
   s.mesh_file = meshes + "no_such_mesh.msh";

@@ -74,7 +74,8 @@ TEST(Metrics, FrontOfStepAndTriangle)
 
 TEST(Metrics, TriangleDepositGivesItsAngle)
 {
-  ColumnGeometry column;  // L0 = 0.04
+  ColumnGeometry column;
+  column.length = 0.04;  // L0
   MetricsSettings settings;
   settings.front_threshold = 1e-4;
   std::vector<SurfaceProfile> history{sample(0.1, 1000, 0, triangle), sample(0.1, 1000, 1.5, triangle)};
