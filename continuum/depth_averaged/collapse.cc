@@ -1,5 +1,7 @@
 #include "continuum/depth_averaged/collapse.h"
 
+#include "continuum/depth_averaged/checkpoint.h"
+#include "coupling/common/interrupt.h"
 #include "coupling/common/progress.h"
 
 #include <algorithm>
@@ -156,7 +158,8 @@ ShallowProblem collapse_problem(const DepthAveragedSettings& s, const ColumnGeom
 
 CollapseRun run_collapse(const DepthAveragedSettings& s, const ColumnGeometry& column,
                          const Material& material, const rheology::RheologyLaw& law,
-                         const MetricsSettings& metrics, RunOutput* out)
+                         const MetricsSettings& metrics, RunOutput* out,
+                         const CheckpointControl& checkpoint)
 {
   const auto start = std::chrono::steady_clock::now();
   Solver solver(collapse_problem(s, column, material, law), s.scheme);
@@ -166,18 +169,50 @@ CollapseRun run_collapse(const DepthAveragedSettings& s, const ColumnGeometry& c
   CollapseRun run;
   run.range = rheology::RangeTally(law.validity());
   const bool monitor = s.friction == Friction::full || s.friction == Friction::mu_i;
-  const double m0 = solver.mass();
   const bool write_vtu = out && s.vtu;
-  std::vector<std::pair<double, std::string>> records;
+  const bool checkpoints = !checkpoint.path.empty();
+  if (checkpoints)
+    install_interrupt_handlers();
+  LoopState loop;
   auto vtu_now = [&] {
-    const std::string name = vtu_name(static_cast<int>(records.size()));
+    const std::string name = vtu_name(static_cast<int>(loop.vtu_records.size()));
     out->write(name, solver.vtu());
-    records.emplace_back(solver.time(), name);
+    loop.vtu_records.emplace_back(solver.time(), name);
   };
-  run.history.push_back(solver.profile());
-  if (write_vtu)
-    vtu_now();
-  double next_profile = s.output_interval, next_vtu = s.vtu_interval, slow_since = -1;
+  if (checkpoints && checkpoint.restart)
+  {
+    // The same problem (the fingerprint), its state from the file; the VTU files written
+    // before the checkpoint are on disk already (later ones are rewritten, the same bytes).
+    Solver::State state;
+    read_checkpoint(checkpoint, state, run, loop);
+    if (!solver.restore(state))
+      throw InputError("checkpoint/restart: " + checkpoint.path +
+                       " is not a usable checkpoint (its cells or arrays do not fit this mesh)");
+    if (out)
+    {
+      std::ostringstream o;
+      o << std::setprecision(6) << "restart from " << checkpoint.path << " at step "
+        << solver.n_steps() << ", t = " << solver.time() << " s";
+      out->log(o.str());
+    }
+  }
+  else
+  {
+    loop.m0 = solver.mass();
+    loop.next_profile = s.output_interval;
+    loop.next_vtu = s.vtu_interval;
+    run.history.push_back(solver.profile());
+    if (write_vtu)
+      vtu_now();
+  }
+  const double m0 = loop.m0;
+  double& next_profile = loop.next_profile;
+  double& next_vtu = loop.next_vtu;
+  double& slow_since = loop.slow_since;
+  const auto seconds_since = [](std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  auto last_checkpoint = start;
   Progress progress("depth-averaged collapse");
   while (solver.time() < s.end_time)
   {
@@ -186,8 +221,7 @@ CollapseRun run_collapse(const DepthAveragedSettings& s, const ColumnGeometry& c
     {
       const auto m0_time = std::chrono::steady_clock::now();
       solver.tally_range(run.range, dt, s.stop_velocity);
-      run.range_wall_time +=
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - m0_time).count();
+      run.range_wall_time += seconds_since(m0_time);
     }
     const double t = solver.time();
     if (t >= next_profile)
@@ -214,15 +248,52 @@ CollapseRun run_collapse(const DepthAveragedSettings& s, const ColumnGeometry& c
     }
     else
       slow_since = -1;
+    // Between two steps the loop's state is consistent: poll the clock, the signal flag and
+    // the stop step (a clock read per step; a step costs 10-100 us at the default sizes).
+    const int sig = interrupt_signal();
+    if (!checkpoints)
+    {
+      if (sig)  // a run without checkpoints (the resolution benchmark's): stop at once
+        throw Interrupted("interrupted by " + signal_name(sig) + " at step " +
+                              std::to_string(solver.n_steps()) +
+                              " of a run without checkpoints (e.g. the resolution benchmark's);"
+                              " rerun the same command",
+                          sig);
+      continue;
+    }
+    const bool stop = checkpoint.stop_at_step >= 0 && solver.n_steps() >= checkpoint.stop_at_step;
+    const bool due = checkpoint.interval > 0 && seconds_since(last_checkpoint) >= checkpoint.interval;
+    if (!sig && !stop && !due)
+      continue;
+    const auto t0 = std::chrono::steady_clock::now();
+    LoopState saved = loop;
+    saved.wall_before = loop.wall_before + seconds_since(start);
+    const std::uintmax_t bytes = write_checkpoint(checkpoint, solver.state(), run, saved);
+    last_checkpoint = std::chrono::steady_clock::now();
+    if (out)
+    {
+      std::ostringstream o;
+      o << std::setprecision(3) << "checkpoint: " << checkpoint.path << " at step "
+        << solver.n_steps() << " (" << bytes / 1e6 << " MB, " << seconds_since(t0) << " s)";
+      out->log(o.str());
+    }
+    if (sig || stop)
+    {
+      const std::string why =
+          sig ? "interrupted by " + signal_name(sig) : "stopped at checkpoint/stop_at_step";
+      throw Interrupted(why + " at step " + std::to_string(solver.n_steps()) +
+                            ": checkpoint written to " + checkpoint.path + "; " + checkpoint.hint,
+                        sig ? sig : 15);
+    }
   }
   progress.finish();
   if (run.history.back().time < solver.time())
     run.history.push_back(solver.profile());
   if (write_vtu)
   {
-    if (records.back().first < solver.time())
+    if (loop.vtu_records.back().first < solver.time())
       vtu_now();
-    out->write("depth_averaged.pvd", Mesh1D::pvd(records));
+    out->write("depth_averaged.pvd", Mesh1D::pvd(loop.vtu_records));
   }
   run.n_cells = solver.n_cells();
   run.n_steps = solver.n_steps();
@@ -232,7 +303,7 @@ CollapseRun run_collapse(const DepthAveragedSettings& s, const ColumnGeometry& c
   run.metrics = measure_collapse(column, run.history, metrics);
   const double last_dx = solver.dx().back();
   run.reached_channel_end = run.metrics.runout >= column.channel_length - 2 * last_dx;
-  run.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.wall_time = loop.wall_before + seconds_since(start);
   if (out)
   {
     std::ostringstream log;

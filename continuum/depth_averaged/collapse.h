@@ -56,15 +56,32 @@ struct CollapseRun
   nlohmann::ordered_json to_json(const DepthAveragedSettings& s, const rheology::RheologyLaw& law) const;
 };
 
+/// Wall-clock and on-signal checkpoints of a run (docs/checkpoints.md): the same checkpoint/*
+/// parameters as the DEM and 2-D runs; one file, OUTPUT/checkpoint.json (checkpoint.h).
+struct CheckpointControl
+{
+  std::string path;         // the checkpoint file; empty: none (a signal then stops the run without one)
+  double interval = 300;    // s of wall-clock time between checkpoints (0: only on signals)
+  bool restart = false;     // continue from `path`
+  long stop_at_step = -1;   // testing: checkpoint and stop (exit 143) at this step (-1: never)
+  std::string fingerprint;  // "path=value" lines that must match on restart
+  std::string hint;         // how to continue, appended to the interruption message
+};
+
 /// The problem of a released column of `column` made of `material` with the friction of `law`.
 ShallowProblem collapse_problem(const DepthAveragedSettings& s, const ColumnGeometry& column,
                                 const Material& material, const rheology::RheologyLaw& law);
 
 /// Runs the collapse until it stops (max |u| < stop_velocity for stop_duration) or end_time.
-/// Writes VTU/PVD into `out` when it is not null and s.vtu is set.
+/// Writes VTU/PVD into `out` when it is not null and s.vtu is set. With checkpoint.path set:
+/// a checkpoint every `interval` s of wall time and, on SIGINT/SIGTERM or at `stop_at_step`, a
+/// checkpoint and then Interrupted (after the step the signal arrived in); with `restart` it
+/// continues from the checkpoint (the same summary as the uninterrupted run, bit for bit). The
+/// caller removes the checkpoint once the run's outputs are written.
 CollapseRun run_collapse(const DepthAveragedSettings& s, const ColumnGeometry& column,
                          const Material& material, const rheology::RheologyLaw& law,
-                         const MetricsSettings& metrics, RunOutput* out);
+                         const MetricsSettings& metrics, RunOutput* out,
+                         const CheckpointControl& checkpoint = {});
 
 /// The calibrated-range report of a run: weighting h dx dt over cells flowing faster than
 /// s.stop_velocity (the stop rule's speed); not checked for Coulomb or no friction.

@@ -29,18 +29,33 @@ struct Mesh1D::Impl
   DoFHandler<1> dof;
   std::vector<DoFHandler<1>::active_cell_iterator> cells;  // x order
   std::vector<types::global_dof_index> dof_of;              // x order -> DoF index
+  double x_min = 0, x_max = 0;  // the initial mesh (constructor arguments)
+  int n_cells = 0;
+  std::string mesh_file;
 };
 
 Mesh1D::Mesh1D(double x_min, double x_max, int n_cells, const std::string& mesh_file)
     : impl(std::make_unique<Impl>())
 {
+  impl->x_min = x_min;
+  impl->x_max = x_max;
+  impl->n_cells = n_cells;
+  impl->mesh_file = mesh_file;
+  make_initial();
+  impl->dof.reinit(impl->tria);
+  rebuild();
+}
+
+void Mesh1D::make_initial()
+{
+  const std::string& mesh_file = impl->mesh_file;
   if (mesh_file.empty())
   {
-    if (!(x_max > x_min) || n_cells < 1)
+    if (!(impl->x_max > impl->x_min) || impl->n_cells < 1)
       throw InputError("depth_averaged/n_cells: need at least one cell on a non-empty channel");
-    GridGenerator::subdivided_hyper_rectangle(impl->tria,
-                                              std::vector<unsigned int>{static_cast<unsigned>(n_cells)},
-                                              Point<1>(x_min), Point<1>(x_max));
+    GridGenerator::subdivided_hyper_rectangle(
+        impl->tria, std::vector<unsigned int>{static_cast<unsigned>(impl->n_cells)},
+        Point<1>(impl->x_min), Point<1>(impl->x_max));
   }
   else
   {
@@ -59,8 +74,53 @@ Mesh1D::Mesh1D(double x_min, double x_max, int n_cells, const std::string& mesh_
       throw InputError("depth_averaged/mesh_file: cannot read '" + mesh_file + "' as a 1-D mesh");
     }
   }
+}
+
+bool Mesh1D::refine_like(const std::vector<double>& centres, const std::vector<int>& levels)
+{
+  if (centres.size() != levels.size() || centres.empty())
+    return false;
+  {
+    auto fresh = std::make_unique<Impl>();  // a new triangulation (and DoFHandler on it)
+    fresh->x_min = impl->x_min;
+    fresh->x_max = impl->x_max;
+    fresh->n_cells = impl->n_cells;
+    fresh->mesh_file = impl->mesh_file;
+    impl = std::move(fresh);
+  }
+  make_initial();
   impl->dof.reinit(impl->tria);
   rebuild();
+  const int top = *std::max_element(levels.begin(), levels.end());
+  if (top > 30)
+    return false;
+  // Level by level: refine every active cell that holds a recorded cell of a finer level (the
+  // record is x-sorted; a cell holds the recorded centres inside it).
+  for (int pass = 0; pass < top; ++pass)
+  {
+    bool any = false;
+    std::size_t j = 0;
+    for (const auto& cell : impl->cells)
+    {
+      const double a = std::min(cell->vertex(0)[0], cell->vertex(1)[0]);
+      const double b = std::max(cell->vertex(0)[0], cell->vertex(1)[0]);
+      while (j < centres.size() && centres[j] < a)
+        ++j;
+      for (std::size_t i = j; i < centres.size() && centres[i] < b; ++i)
+        if (levels[i] > cell->level())
+        {
+          cell->set_refine_flag();
+          any = true;
+          break;
+        }
+    }
+    if (!any)
+      break;
+    impl->tria.prepare_coarsening_and_refinement();
+    impl->tria.execute_coarsening_and_refinement();
+    rebuild();
+  }
+  return centre == centres && level == levels;
 }
 
 Mesh1D::~Mesh1D() = default;

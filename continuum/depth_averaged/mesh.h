@@ -33,6 +33,12 @@ public:
   void adapt(const std::vector<int>& flags, const std::vector<std::vector<double>*>& fields,
              int max_level);
 
+  /// Rebuilds the initial mesh and refines it into the mesh whose active cells (x order) have
+  /// these centres and levels (a checkpoint of an adapted mesh; docs/checkpoints.md). Returns
+  /// false, leaving the rebuilt mesh as it came out, when those cells are not a refinement of
+  /// the initial mesh (another mesh or a damaged record).
+  bool refine_like(const std::vector<double>& centres, const std::vector<int>& levels);
+
   /// A VTU file (deal.II DataOut) of cell fields (x order), with the time in its field data.
   std::string vtu(const std::vector<std::pair<std::string, const std::vector<double>*>>& fields,
                   double time) const;
@@ -45,6 +51,7 @@ private:
   std::vector<double> centre, width;
   std::vector<int> level;
   double left = 0, right = 0;
+  void make_initial();  // the uniform or file mesh of the constructor
   void rebuild();
 };
 

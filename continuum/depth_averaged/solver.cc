@@ -359,6 +359,44 @@ void Solver::tally_range(rheology::RangeTally& tally, double dt, double min_spee
   }
 }
 
+Solver::State Solver::state() const
+{
+  State s;
+  s.t = t;
+  s.outflow_mass = outflow_mass;
+  s.clipped = clipped;
+  s.steps = steps;
+  s.retries = retries;
+  s.centres = mesh.centres();
+  s.levels = mesh.levels();
+  s.h = depth;
+  s.q = discharge;
+  return s;
+}
+
+bool Solver::restore(const State& s)
+{
+  if (!(s.centres == mesh.centres() && s.levels == mesh.levels()) &&
+      !mesh.refine_like(s.centres, s.levels))
+    return false;
+  const std::size_t n = mesh.n_cells();
+  if (s.h.size() != n || s.q.size() != n || !std::isfinite(s.t) || s.t < 0 || s.steps < 0 ||
+      s.retries < 0 || !std::isfinite(s.outflow_mass) || !std::isfinite(s.clipped))
+    return false;
+  for (std::size_t k = 0; k < n; ++k)
+    if (!(s.h[k] >= 0) || !std::isfinite(s.h[k]) || !std::isfinite(s.q[k]))
+      return false;
+  t = s.t;
+  outflow_mass = s.outflow_mass;
+  clipped = s.clipped;
+  steps = s.steps;
+  retries = s.retries;
+  depth = s.h;
+  discharge = s.q;
+  resize_work();
+  return true;
+}
+
 std::string Solver::vtu() const
 {
   const int n = mesh.n_cells();

@@ -100,6 +100,23 @@ public:
   /// VTU of h, u, q, mu_eff, I_c, I_v, refinement level.
   std::string vtu() const;
 
+  /// What a checkpoint holds of the solver (docs/checkpoints.md): the active cells (centres and
+  /// levels, x order), the cell averages h and q, the time and the counters. The work arrays
+  /// are rebuilt by every stage and hold nothing between steps.
+  struct State
+  {
+    double t = 0, outflow_mass = 0, clipped = 0;
+    long steps = 0, retries = 0;
+    std::vector<double> centres;
+    std::vector<int> levels;
+    std::vector<double> h, q;
+  };
+  State state() const;
+  /// Continues from `s`, written by a solver of the same problem and scheme: the next step is
+  /// the one that solver took next, bit for bit. False (this solver then unusable) when its
+  /// cells are not a refinement of this problem's initial mesh or its arrays do not fit them.
+  bool restore(const State& s);
+
 private:
   ShallowProblem prm;
   SchemeSettings sch;

@@ -21,52 +21,6 @@ using Json = nlohmann::json;
 namespace
 {
 constexpr const char* format_tag = "viscol.mu_i_2d.checkpoint/1";
-constexpr double infinity = std::numeric_limits<double>::infinity();
-
-/// JSON has no infinity: an empty range (no samples) keeps its +-inf as null.
-Json finite_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
-double from_finite_or_null(const Json& j, double fallback)
-{
-  return j.is_null() ? fallback : j.get<double>();
-}
-
-Json tally_to_json(const rheology::RangeTally& r)
-{
-  Json j;
-  j["flowing"] = r.flowing;
-  j["outside"] = r.outside;
-  j["by_bound"] = std::vector<double>(r.by_bound, r.by_bound + rheology::n_range_bounds);
-  j["unconfined"] = r.unconfined;
-  j["Ic_min"] = finite_or_null(r.Ic_min);
-  j["Ic_max"] = finite_or_null(r.Ic_max);
-  j["Iv_min"] = finite_or_null(r.Iv_min);
-  j["Iv_max"] = finite_or_null(r.Iv_max);
-  j["samples"] = r.samples;
-  j["Ic_hist"] = std::vector<double>(r.Ic_hist, r.Ic_hist + rheology::n_hist_bins);
-  j["Iv_hist"] = std::vector<double>(r.Iv_hist, r.Iv_hist + rheology::n_hist_bins);
-  return j;
-}
-
-void tally_from_json(const Json& j, rheology::RangeTally& r)
-{
-  r.flowing = j.at("flowing").get<double>();
-  r.outside = j.at("outside").get<double>();
-  const auto b = j.at("by_bound").get<std::vector<double>>();
-  const auto hc = j.at("Ic_hist").get<std::vector<double>>();
-  const auto hv = j.at("Iv_hist").get<std::vector<double>>();
-  if (b.size() != rheology::n_range_bounds || hc.size() != std::size_t(rheology::n_hist_bins) ||
-      hv.size() != std::size_t(rheology::n_hist_bins))
-    throw std::runtime_error("range tally of another size");
-  std::copy(b.begin(), b.end(), r.by_bound);
-  std::copy(hc.begin(), hc.end(), r.Ic_hist);
-  std::copy(hv.begin(), hv.end(), r.Iv_hist);
-  r.unconfined = j.at("unconfined").get<double>();
-  r.Ic_min = from_finite_or_null(j.at("Ic_min"), infinity);
-  r.Ic_max = from_finite_or_null(j.at("Ic_max"), -infinity);
-  r.Iv_min = from_finite_or_null(j.at("Iv_min"), infinity);
-  r.Iv_max = from_finite_or_null(j.at("Iv_max"), -infinity);
-  r.samples = j.at("samples").get<long>();
-}
 }  // namespace
 
 rheology::RangeTally reduce_tally(const rheology::RangeTally& local, MPI_Comm comm)
@@ -130,7 +84,7 @@ unsigned long write_checkpoint(const TwoPhaseSolver& solver, const CollapseRun& 
     for (const auto& [t, name] : run.vtu_files)
       vtu.push_back({{"time", t}, {"file", name}});
     j["vtu_files"] = vtu;
-    j["range"] = tally_to_json(run.range);
+    j["range"] = rheology::tally_state(run.range);
     {
       std::ofstream out(tmp / "state.json");
       out << j.dump();  // shortest round-trip doubles: the restart reads the same numbers
@@ -219,7 +173,7 @@ void read_checkpoint_state(const std::string& folder, const CheckpointControl& c
     run.vtu_files.clear();
     for (const auto& v : j.at("vtu_files"))
       run.vtu_files.emplace_back(v.at("time").get<double>(), v.at("file").get<std::string>());
-    tally_from_json(j.at("range"), run.range);
+    rheology::restore_tally_state(j.at("range"), run.range);
     if (run.history.empty() || run.history.size() != run.phase_volume.size() ||
         !std::isfinite(loop.t) || loop.t < 0 || loop.vtu_index != run.vtu_files.size())
       throw std::runtime_error("inconsistent");

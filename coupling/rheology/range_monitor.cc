@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <sstream>
+#include <vector>
 
 namespace viscol::rheology
 {
@@ -79,6 +80,55 @@ RangeSettings RangeSettings::parse(const Parameters& prm, const std::string& s)
   r.policy = p == "refuse" ? RangePolicy::refuse : p == "ignore" ? RangePolicy::ignore : RangePolicy::warn;
   r.max_fraction = prm.get_double(s + "/out_of_range_fraction");
   return r;
+}
+
+namespace
+{
+/// JSON has no infinity: an empty range (no samples) keeps its +-inf as null.
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+double from_finite_or_null(const nlohmann::json& j, double fallback)
+{
+  return j.is_null() ? fallback : j.get<double>();
+}
+}  // namespace
+
+nlohmann::json tally_state(const RangeTally& r)
+{
+  nlohmann::json j;
+  j["flowing"] = r.flowing;
+  j["outside"] = r.outside;
+  j["by_bound"] = std::vector<double>(r.by_bound, r.by_bound + n_range_bounds);
+  j["unconfined"] = r.unconfined;
+  j["Ic_min"] = finite_or_null(r.Ic_min);
+  j["Ic_max"] = finite_or_null(r.Ic_max);
+  j["Iv_min"] = finite_or_null(r.Iv_min);
+  j["Iv_max"] = finite_or_null(r.Iv_max);
+  j["samples"] = r.samples;
+  j["Ic_hist"] = std::vector<double>(r.Ic_hist, r.Ic_hist + n_hist_bins);
+  j["Iv_hist"] = std::vector<double>(r.Iv_hist, r.Iv_hist + n_hist_bins);
+  return j;
+}
+
+void restore_tally_state(const nlohmann::json& j, RangeTally& r)
+{
+  constexpr double infinity = std::numeric_limits<double>::infinity();
+  r.flowing = j.at("flowing").get<double>();
+  r.outside = j.at("outside").get<double>();
+  const auto b = j.at("by_bound").get<std::vector<double>>();
+  const auto hc = j.at("Ic_hist").get<std::vector<double>>();
+  const auto hv = j.at("Iv_hist").get<std::vector<double>>();
+  if (b.size() != n_range_bounds || hc.size() != std::size_t(n_hist_bins) ||
+      hv.size() != std::size_t(n_hist_bins))
+    throw std::runtime_error("range tally of another size");
+  std::copy(b.begin(), b.end(), r.by_bound);
+  std::copy(hc.begin(), hc.end(), r.Ic_hist);
+  std::copy(hv.begin(), hv.end(), r.Iv_hist);
+  r.unconfined = j.at("unconfined").get<double>();
+  r.Ic_min = from_finite_or_null(j.at("Ic_min"), infinity);
+  r.Ic_max = from_finite_or_null(j.at("Ic_max"), -infinity);
+  r.Iv_min = from_finite_or_null(j.at("Iv_min"), infinity);
+  r.Iv_max = from_finite_or_null(j.at("Iv_max"), -infinity);
+  r.samples = j.at("samples").get<long>();
 }
 
 void RangeTally::merge(const RangeTally& o)

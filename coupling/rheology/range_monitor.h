@@ -121,6 +121,13 @@ struct RangeTally
   void merge(const RangeTally& o);
 };
 
+/// The tally's sums as JSON for a checkpoint (an empty range's +-inf as null; the validity range
+/// itself is not stored: the restarted run has it from its parameters) and back. The reader
+/// throws std::exception (nlohmann's or std::runtime_error) for missing entries or arrays of
+/// another size; the checkpoint readers turn that into their one-line InputError.
+nlohmann::json tally_state(const RangeTally& t);
+void restore_tally_state(const nlohmann::json& j, RangeTally& t);
+
 /// The refusal of a run whose flow left the calibrated range (a failed run: exit code 1).
 class OutOfCalibratedRange : public std::runtime_error
 {

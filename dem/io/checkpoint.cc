@@ -62,7 +62,7 @@ Checkpointer::Checkpointer(const CheckpointSettings& settings, std::string path,
     earlier_wall = data.real("run_wall_time");
 }
 
-void Checkpointer::write(Simulation* sim, SceneData scene)
+void Checkpointer::write(Simulation* sim, SceneData scene, long step)
 {
   const auto t0 = std::chrono::steady_clock::now();
   scene.texts["fingerprint"] = fingerprint;
@@ -79,7 +79,7 @@ void Checkpointer::write(Simulation* sim, SceneData scene)
   {
     std::ostringstream o;
     o << std::setprecision(3) << "checkpoint: " << file << " at step "
-      << (sim ? sim->step_count() : 0) << " (" << last_size / 1e6 << " MB, " << last_write_seconds
+      << (step >= 0 ? step : sim ? sim->step_count() : 0) << " (" << last_size / 1e6 << " MB, " << last_write_seconds
       << " s)";
     log(o.str());
   }
@@ -96,7 +96,7 @@ void Checkpointer::poll(Simulation* sim, long step, const std::function<void(Sce
     return;
   SceneData d;
   fill(d);
-  write(sim, std::move(d));
+  write(sim, std::move(d), step);
   if (sig || stop)
   {
     const std::string why = sig ? "interrupted by " + signal_name(sig)

@@ -54,8 +54,9 @@ public:
   /// Writes when due (interval, signal, stop step); throws Interrupted after writing on a
   /// signal or at the stop step. `fill` adds the scene's state to the SceneData.
   void poll(Simulation* sim, long step, const std::function<void(SceneData&)>& fill);
-  /// Writes now (scene stage boundaries).
-  void write(Simulation* sim, SceneData scene);
+  /// Writes now (scene stage boundaries). `step`: the run's step count for the log line
+  /// (-1: the simulation's own).
+  void write(Simulation* sim, SceneData scene, long step = -1);
 
   std::function<void(const std::string&)> log;
   double last_write_seconds = 0;  // s, wall time of the last write

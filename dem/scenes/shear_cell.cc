@@ -3,7 +3,6 @@
 #include "dem/scenes/shear_cell.h"
 
 #include "coupling/common/hdf5_table.h"
-#include "coupling/common/interrupt.h"
 #include "coupling/common/output.h"
 #include "dem/io/checkpoint.h"
 #include "dem/io/hdf5.h"
@@ -239,9 +238,19 @@ struct Compaction
   bool settled = false, sheared = false;
 };
 
+/// Checkpoints of the pre-compaction (scene stage "precompacting", docs/checkpoints.md): the
+/// Checkpointer is polled once per inertial time with the step count of the pre-compaction;
+/// `stamp` adds the run's own entries (wall time used so far) to the scene data.
+struct CompactionCheckpoint
+{
+  Checkpointer* ck = nullptr;
+  std::function<void(SceneData&)> stamp;
+  std::function<void(const std::string&)> log;
+};
+
 Compaction precompact(const ShearCellSettings& cs, const Material& m, double E, const Cell& cell,
                       double h_expected, ParticleSet& p, std::size_t n_bottom, double t_inertial,
-                      double U_w, double dry_shear_strain)
+                      double U_w, double dry_shear_strain, const CompactionCheckpoint& io)
 {
   constexpr double max_inertial_times = 400;
   constexpr double settle_tolerance = 1e-4;  // relative change of h per inertial time
@@ -257,21 +266,68 @@ Compaction precompact(const ShearCellSettings& cs, const Material& m, double E, 
       std::max(2 * std::sqrt(sigma / m.rho_p), 2 * U_w / h_expected * m.d_max);
   const TimeStepEstimate est = sim.time_step_estimate();
   sim.mutable_settings().dt = est.stable;
-  sim.initialise();
   const long per = std::max(1L, static_cast<long>(std::lround(t_inertial / est.stable)));
   const RigidGroup& tp = sim.rigid_group(it);
+  // The loop's state (with the simulation's, all a "precompacting" checkpoint holds).
   Compaction c;
-  double h_prev = cell.x_top0;
-  for (int k = 1; k <= max_inertial_times; ++k)
+  int k_done = 0;                  // inertial times of pressing done
+  double h_prev = cell.x_top0;     // m, gap one inertial time earlier
+  bool pressed = false;            // the pressing has ended (settled or at max_inertial_times)
+  long shear_done = 0;             // steps of the dry shear done
+  double h0 = 0;                   // m, gap at the start of the dry shear
+  Checkpointer* ck = io.ck;
+  const bool restart =
+      ck && ck->restarting() && ck->restored().text("stage") == "precompacting";
+  if (restart)
+  {
+    const SceneData& R = ck->restored();
+    k_done = static_cast<int>(R.integer("precompact_k"));
+    h_prev = R.real("precompact_h_prev");
+    c.steps = static_cast<long>(R.integer("precompact_steps"));
+    c.inertial_times = k_done;
+    c.settled = R.integer("precompact_settled") != 0;
+    pressed = R.integer("precompact_pressed") != 0;
+    shear_done = static_cast<long>(R.integer("precompact_shear_steps"));
+    h0 = R.real("precompact_h0");
+    if (k_done < 0 || k_done > max_inertial_times || c.steps < 0 || shear_done < 0 ||
+        (shear_done > 0 && !pressed))
+      throw InputError("checkpoint/restart: " + ck->path() +
+                       " is not a usable checkpoint (pre-compaction state out of range)");
+    read_checkpoint(sim, ck->path());
+    if (sim.step_count() != c.steps)
+      throw InputError("checkpoint/restart: " + ck->path() +
+                       " is not a usable checkpoint (pre-compaction step count)");
+    if (io.log)
+      io.log("restart from " + ck->path() + " in the pre-compaction at step " +
+             std::to_string(c.steps) +
+             (pressed ? " (dry shear, " + std::to_string(shear_done) + " steps done)"
+                      : " (pressing, " + std::to_string(k_done) + " inertial times done)"));
+  }
+  else
+    sim.initialise();
+  const auto poll = [&] {
+    if (!ck)
+      return;
+    ck->poll(&sim, c.steps, [&](SceneData& d) {
+      if (io.stamp)
+        io.stamp(d);
+      d.texts["stage"] = "precompacting";
+      d.set_integer("precompact_k", k_done);
+      d.set("precompact_h_prev", h_prev);
+      d.set_integer("precompact_steps", c.steps);
+      d.set_integer("precompact_settled", c.settled ? 1 : 0);
+      d.set_integer("precompact_pressed", pressed ? 1 : 0);
+      d.set_integer("precompact_shear_steps", shear_done);
+      d.set("precompact_h0", h0);
+    });
+  };
+  for (int k = k_done + 1; !pressed && k <= max_inertial_times; ++k)
   {
     for (long j = 0; j < per; ++j)
       sim.step();
-    if (const int sig = interrupt_signal())  // before the first checkpoint: stop at once
-      throw Interrupted("interrupted by " + signal_name(sig) +
-                            " during the pre-compaction (no checkpoint yet); rerun the same command",
-                        sig);
     c.steps += per;
     c.inertial_times = k;
+    k_done = k;
     const double h = cell.x_top0 + tp.displacement.x;
     if (k >= 5 && std::abs(h - h_prev) < settle_tolerance * h)
     {
@@ -279,21 +335,33 @@ Compaction precompact(const ShearCellSettings& cs, const Material& m, double E, 
       break;
     }
     h_prev = h;
+    poll();  // once per inertial time, between two of them
   }
+  pressed = true;
   // Then, for a lubricated cell, a dry shear at U_w for `dry_shear_strain`: the packing dilates
   // to (near) the dry steady state at the target rate, so that the fluid has only the last part
   // of the dilation to resist.
   if (dry_shear_strain > 0)
   {
-    const double h0 = cell.x_top0 + tp.displacement.x;
-    for (std::size_t i = 0; i < q.size(); ++i)
-      if (q.id[i] >= static_cast<std::int64_t>(cell.n_wall))
-        q.vz[i] = U_w * std::max(0.0, 1.0 - q.x[i] / h0);
+    if (!restart || shear_done == 0)  // a restart inside the dry shear has this state already
+    {
+      h0 = cell.x_top0 + tp.displacement.x;
+      for (std::size_t i = 0; i < q.size(); ++i)
+        if (q.id[i] >= static_cast<std::int64_t>(cell.n_wall))
+          q.vz[i] = U_w * std::max(0.0, 1.0 - q.x[i] / h0);
+    }
     sim.rigid_group(ib).velocity = {0, 0, U_w};
     const long n = static_cast<long>(std::ceil(dry_shear_strain * h0 / (U_w * est.stable)));
-    for (long j = 0; j < n; ++j)
-      sim.step();
-    c.steps += n;
+    while (shear_done < n)
+    {
+      const long chunk = std::min(per, n - shear_done);
+      for (long j = 0; j < chunk; ++j)
+        sim.step();
+      shear_done += chunk;
+      c.steps += chunk;
+      if (shear_done < n)
+        poll();  // once per inertial time inside the dry shear (none at its end)
+    }
     c.sheared = true;
   }
   c.x_top = cell.x_top0 + tp.displacement.x;
@@ -457,9 +525,16 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   m.validate();
   const auto wall_start = std::chrono::steady_clock::now();
   Checkpointer* ck = hooks.checkpoint;
-  const bool restart = ck && ck->restarting();
-  const SceneData* R = restart ? &ck->restored() : nullptr;
-  const double elapsed_before = restart ? R->real("elapsed") : 0.0;
+  // A checkpoint of either stage: "precompacting" (inside the dry pre-compaction: the scene is
+  // rebuilt as in a fresh run and the pre-compaction continues from the file) or "shear" (after
+  // it: its outcome and the sheared state come from the file).
+  const SceneData* R = ck && ck->restarting() ? &ck->restored() : nullptr;
+  const std::string stage = R && R->has_text("stage") ? R->text("stage") : "";
+  if (R && stage != "shear" && !(stage == "precompacting" && cs.precompact))
+    throw InputError("checkpoint/restart: " + ck->path() +
+                     " is not a usable checkpoint (scene stage '" + stage + "')");
+  const bool restart = R && stage == "shear";
+  const double elapsed_before = R ? R->real("elapsed") : 0.0;
   auto log = [&](const std::string& line) {
     if (hooks.log)
       hooks.log(line);
@@ -510,8 +585,16 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   else if (cs.precompact)
   {
     const double dry_shear = eta_f > 0 ? cs.precompact_shear_strain : 0.0;
+    CompactionCheckpoint io;
+    io.ck = ck;
+    io.stamp = [&](SceneData& d) {
+      d.set("elapsed", elapsed_before + std::chrono::duration<double>(
+                                            std::chrono::steady_clock::now() - wall_start)
+                                            .count());
+    };
+    io.log = log;
     compaction = precompact(cs, m, E, cell, h_expected, p, bottom_ids.size(), t_inertial, U_w,
-                            dry_shear);
+                            dry_shear, io);
     cell.x_top0 = compaction.x_top;
     double volume = 0;
     for (std::size_t i = 0; i < p.size(); ++i)
@@ -595,8 +678,8 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
     pvd_p << R->text("pvd_particles");
     pvd_n << R->text("pvd_network");
     std::ostringstream o;
-    o << std::setprecision(6) << "restart from " << ck->path() << " at step " << sim.step_count()
-      << ", strain " << strain << " (" << S.t.size() << " samples)";
+    o << std::setprecision(6) << "restart from " << ck->path() << " at step "
+      << compaction.steps + sim.step_count() << ", strain " << strain << " (" << S.t.size() << " samples)";
     log(o.str());
   }
   const auto save = [&](SceneData& d) {
@@ -704,8 +787,9 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
         break;
       }
     }
+    // The step count runs over the whole run: pre-compaction steps, then those plus the shear's.
     if (ck)
-      ck->poll(&sim, sim.step_count(), save);
+      ck->poll(&sim, compaction.steps + sim.step_count(), save);
   }
 
   // Results over the steady window (the MSER window when the run stopped unsteady).

@@ -131,8 +131,14 @@ TEST(CheckpointRestart, ShearCellStoppedOrTerminatedRestartsBitForBit)
   const std::string ref = scratch("shear_reference");
   ASSERT_EQ(run(shear_args, ref), 0) << slurp(ref + ".err");
 
+  // Steps count the whole run: the pre-compaction's, then those plus the shear's; stop 9000
+  // steps into the shear.
+  const long pre = results(ref)["model"].value("precompaction_steps", 0L);
+  ASSERT_GT(pre, 0);
   const std::string dir = scratch("shear_stop");
-  ASSERT_EQ(run(shear_args, dir, " --set checkpoint/stop_at_step=9000"), 143) << slurp(dir + ".err");
+  ASSERT_EQ(run(shear_args, dir, " --set checkpoint/stop_at_step=" + std::to_string(pre + 9000)),
+            143)
+      << slurp(dir + ".err");
   const std::string err = slurp(dir + ".err");
   EXPECT_NE(err.find("checkpoint/restart=true"), std::string::npos) << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
@@ -166,6 +172,74 @@ TEST(CheckpointRestart, ShearCellStoppedOrTerminatedRestartsBitForBit)
   ASSERT_EQ(run(shear_args, killed, " --set checkpoint/restart=true"), 0) << slurp(killed + ".err");
   EXPECT_EQ(results(killed), results(ref));
   expect_same_files(killed, ref, "time_series.csv");
+}
+
+// A lubricated 200-grain cell with a dry shear after the pressing (precompact_shear_strain):
+// stopped inside the pressing and inside the dry shear, each restart continues the
+// pre-compaction from its checkpoint (stage "precompacting") and ends as the uninterrupted run.
+const std::string precompact_args =
+    " shear-cell --threads 1 --set material/d_min=2e-3 --set material/d_max=3e-3"
+    " --set material/mu_p=0.1 --set shear_cell/viscous_number=0.01 --set shear_cell/n_particles=200"
+    " --set shear_cell/lateral_size=7 --set shear_cell/bulk_exclusion=1"
+    " --set shear_cell/precompact_shear_strain=0.3 --set shear_cell/strain_budget=0.04"
+    " --set shear_cell/min_steady_strain=0.02 --set shear_cell/sample_strain=0.01"
+    " --set shear_cell/check_strain=0.02";
+
+TEST(CheckpointRestart, ShearCellStoppedInThePrecompactionRestartsBitForBit)
+{
+  const std::string ref = scratch("precompact_reference");
+  ASSERT_EQ(run(precompact_args, ref), 0) << slurp(ref + ".err");
+  const long pre = results(ref)["model"].value("precompaction_steps", 0L);
+  ASSERT_GT(pre, 0);
+
+  // Stop at the first poll: one inertial time of pressing (its step count is `per`).
+  const std::string press = scratch("precompact_press");
+  ASSERT_EQ(run(precompact_args, press, " --set checkpoint/stop_at_step=1"), 143)
+      << slurp(press + ".err");
+  const std::string err = slurp(press + ".err");
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  const std::string tag = "stopped at checkpoint/stop_at_step at step ";
+  const auto at = err.find(tag);
+  ASSERT_NE(at, std::string::npos) << err;
+  const long per = std::stol(err.substr(at + tag.size()));
+  ASSERT_GT(per, 1);
+  ASSERT_LT(3 * per, pre);
+  EXPECT_NE(err.find("checkpoint/restart=true"), std::string::npos) << err;
+  EXPECT_TRUE(fs::exists(press + "/checkpoint.h5"));
+  EXPECT_FALSE(fs::exists(press + "/summary.json"));
+  EXPECT_FALSE(fs::exists(press + "/time_series.csv"));
+  // Other parameters are refused as in the shear stage.
+  EXPECT_EQ(run(precompact_args, press,
+                " --set checkpoint/restart=true --set shear_cell/precompact_shear_strain=0.2"),
+            2);
+  const std::string refused = slurp(press + ".err");
+  EXPECT_NE(refused.find("shear_cell/precompact_shear_strain"), std::string::npos) << refused;
+  EXPECT_EQ(std::count(refused.begin(), refused.end(), '\n'), 1) << refused;
+  ASSERT_EQ(run(precompact_args, press, " --set checkpoint/restart=true"), 0)
+      << slurp(press + ".err");
+  EXPECT_NE(slurp(press + "/log.txt").find("in the pre-compaction at step " + std::to_string(per) +
+                                           " (pressing, 1 inertial times done)"),
+            std::string::npos);
+  EXPECT_EQ(results(press), results(ref));
+  expect_same_files(press, ref, "time_series.csv");
+  expect_same_files(press, ref, "profiles.csv");
+  EXPECT_FALSE(fs::exists(press + "/checkpoint.h5"));
+
+  // Inside the dry shear (0.3 strain, about 3 inertial times, polled once per inertial time;
+  // none at its end): pre - per lies after its first poll and at or before its last.
+  const std::string shear = scratch("precompact_dry_shear");
+  ASSERT_EQ(run(precompact_args, shear, " --set checkpoint/stop_at_step=" + std::to_string(pre - per)),
+            143)
+      << slurp(shear + ".err");
+  EXPECT_TRUE(fs::exists(shear + "/checkpoint.h5"));
+  EXPECT_FALSE(fs::exists(shear + "/summary.json"));
+  ASSERT_EQ(run(precompact_args, shear, " --set checkpoint/restart=true"), 0)
+      << slurp(shear + ".err");
+  EXPECT_NE(slurp(shear + "/log.txt").find("in the pre-compaction at step "), std::string::npos);
+  EXPECT_NE(slurp(shear + "/log.txt").find(" (dry shear, "), std::string::npos);
+  EXPECT_EQ(results(shear), results(ref));
+  expect_same_files(shear, ref, "time_series.csv");
+  expect_same_files(shear, ref, "profiles.csv");
 }
 
 TEST(CheckpointRestart, RestartWithoutCheckpointIsRefused)
