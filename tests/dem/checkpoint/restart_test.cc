@@ -74,8 +74,10 @@ nlohmann::json results(const std::string& dir)
   return r;
 }
 
-/// Starts viscol in a child, sends SIGTERM once log.txt holds `marker`, returns the exit status.
-int run_and_terminate(const std::string& args, const std::string& dir, const std::string& marker)
+/// Starts viscol in a child, sends SIGTERM `delay_ms` after log.txt holds `marker`, returns the
+/// exit status.
+int run_and_terminate(const std::string& args, const std::string& dir, const std::string& marker,
+                      int delay_ms = 200)
 {
   const std::string cmd = "exec " + std::string(VISCOL_BINARY) + args + " --output " + dir +
                           " > " + dir + ".out 2> " + dir + ".err";
@@ -89,7 +91,7 @@ int run_and_terminate(const std::string& args, const std::string& dir, const std
   while (slurp(dir + "/log.txt").find(marker) == std::string::npos &&
          std::chrono::steady_clock::now() - start < std::chrono::seconds(120))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // into the run, past a sample
+  std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));  // into the run
   kill(pid, SIGTERM);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -181,9 +183,9 @@ const std::string precompact_args =
     " shear-cell --threads 1 --set material/d_min=2e-3 --set material/d_max=3e-3"
     " --set material/mu_p=0.1 --set shear_cell/viscous_number=0.01 --set shear_cell/n_particles=200"
     " --set shear_cell/lateral_size=7 --set shear_cell/bulk_exclusion=1"
-    " --set shear_cell/precompact_shear_strain=0.3 --set shear_cell/strain_budget=0.04"
-    " --set shear_cell/min_steady_strain=0.02 --set shear_cell/sample_strain=0.01"
-    " --set shear_cell/check_strain=0.02";
+    " --set shear_cell/precompact_shear_strain=0.3 --set shear_cell/strain_budget=0.1"
+    " --set shear_cell/min_steady_strain=0.05 --set shear_cell/sample_strain=0.0025"
+    " --set shear_cell/check_strain=0.05";
 
 TEST(CheckpointRestart, ShearCellStoppedInThePrecompactionRestartsBitForBit)
 {
@@ -240,6 +242,20 @@ TEST(CheckpointRestart, ShearCellStoppedInThePrecompactionRestartsBitForBit)
   EXPECT_EQ(results(shear), results(ref));
   expect_same_files(shear, ref, "time_series.csv");
   expect_same_files(shear, ref, "profiles.csv");
+
+  // SIGTERM 0.3 s after the start (the pressing takes about 2.5 s): checkpoint at the next
+  // inertial time, exit 143, restart identical.
+  const std::string term = scratch("precompact_sigterm");
+  ASSERT_EQ(run_and_terminate(precompact_args, term, "# viscol", 300), 143) << slurp(term + ".err");
+  const std::string said = slurp(term + ".err");
+  const std::string by = "interrupted by SIGTERM at step ";
+  ASSERT_NE(said.find(by), std::string::npos) << said;
+  EXPECT_LT(std::stol(said.substr(said.find(by) + by.size())), pre) << said;  // in the pre-compaction
+  EXPECT_EQ(std::count(said.begin(), said.end(), '\n'), 1) << said;
+  EXPECT_FALSE(fs::exists(term + "/summary.json"));
+  ASSERT_EQ(run(precompact_args, term, " --set checkpoint/restart=true"), 0) << slurp(term + ".err");
+  EXPECT_EQ(results(term), results(ref));
+  expect_same_files(term, ref, "time_series.csv");
 }
 
 TEST(CheckpointRestart, RestartWithoutCheckpointIsRefused)
@@ -285,7 +301,8 @@ TEST(CheckpointRestart, CollapseStoppedOrTerminatedRestartsBitForBit)
   expect_same_files(dir, ref, "particles.pvd");
 
   const std::string term = scratch("collapse_sigterm");
-  ASSERT_EQ(run_and_terminate(collapse_args, term, "collapse:"), 143) << slurp(term + ".err");
+  // At once: on an idle machine the whole collapse stage (7150 steps) takes about 0.25 s.
+  ASSERT_EQ(run_and_terminate(collapse_args, term, "collapse:", 0), 143) << slurp(term + ".err");
   ASSERT_EQ(run(collapse_args, term, " --set checkpoint/restart=true"), 0) << slurp(term + ".err");
   EXPECT_EQ(results(term), results(ref));
   expect_same_files(term, ref, "surface.csv");
