@@ -63,6 +63,18 @@ Json history_to_json(const std::vector<SurfaceProfile>& history)
   return {{"x", xs}, {"profiles", profiles}};
 }
 
+/// Whether every number in `j` is finite (JSON has no inf/nan, but 1e400 parses as inf).
+bool all_finite(const Json& j)
+{
+  if (j.is_number_float())
+    return std::isfinite(j.get<double>());
+  if (j.is_structured())
+    for (const Json& v : j)
+      if (!all_finite(v))
+        return false;
+  return true;
+}
+
 std::vector<SurfaceProfile> history_from_json(const Json& j)
 {
   const auto xs = j.at("x").get<std::vector<std::vector<double>>>();
@@ -146,6 +158,8 @@ void read_checkpoint(const CheckpointControl& control, Solver::State& solver, Co
   try
   {
     const Json s = Json::parse(state);
+    if (!all_finite(s))
+      throw std::runtime_error("a number out of range");
     if (s.at("format").get<std::string>() != format_tag)
       throw InputError("checkpoint/restart: " + file + " is of another format (" +
                        s.at("format").get<std::string>() + ")");
@@ -176,7 +190,7 @@ void read_checkpoint(const CheckpointControl& control, Solver::State& solver, Co
     run.history = history_from_json(s.at("history"));
     rheology::restore_tally_state(s.at("range"), run.range);
     run.range_wall_time = s.at("range_wall_seconds").get<double>();
-    if (run.history.empty() || !(loop.m0 > 0) || !std::isfinite(loop.next_profile) ||
+    if (run.history.empty() || !(loop.m0 > 0) || !std::isfinite(loop.m0) || !std::isfinite(loop.next_profile) ||
         !std::isfinite(loop.next_vtu) || !std::isfinite(loop.slow_since) ||
         !(loop.wall_before >= 0))
       throw std::runtime_error("inconsistent");

@@ -376,6 +376,10 @@ Solver::State Solver::state() const
 
 bool Solver::restore(const State& s)
 {
+  const int top = sch.adaptive ? sch.max_refinement : 0;
+  for (const int l : s.levels)
+    if (l < 0 || l > top)
+      return false;
   if (!(s.centres == mesh.centres() && s.levels == mesh.levels()) &&
       !mesh.refine_like(s.centres, s.levels))
     return false;
