@@ -46,7 +46,8 @@ void run_collapse_depth_averaged(RunContext& ctx)
 
   const auto range_settings = rheology::RangeSettings::parse(prm);
   const auto run =
-      depth_averaged::run_collapse(settings, column, material, record.law, metrics, &ctx.out, checkpoint);
+      depth_averaged::run_collapse(settings, column, material, record.law, metrics, &ctx.out,
+                                   checkpoint);
   const rheology::RangeReport range = depth_averaged::range_report(run, settings, range_settings);
   ctx.out.log(range.line());
   const std::string warning = range.enforce();  // throws under collapse/out_of_range = refuse

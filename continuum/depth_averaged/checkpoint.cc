@@ -154,7 +154,8 @@ void read_checkpoint(const CheckpointControl& control, Solver::State& solver, Co
                      " is not a usable checkpoint (not a depth-averaged checkpoint file)");
   const std::string state = text.substr(head, text.size() - head - e.size());
   if (text.substr(p.size(), hex_digits) != hex(fnv1a(state)))
-    throw InputError("checkpoint/restart: " + file + " is not a usable checkpoint (damaged: checksum)");
+    throw InputError("checkpoint/restart: " + file +
+                     " is not a usable checkpoint (damaged: checksum)");
   try
   {
     const Json s = Json::parse(state);
@@ -190,9 +191,7 @@ void read_checkpoint(const CheckpointControl& control, Solver::State& solver, Co
     run.history = history_from_json(s.at("history"));
     rheology::restore_tally_state(s.at("range"), run.range);
     run.range_wall_time = s.at("range_wall_seconds").get<double>();
-    if (run.history.empty() || !(loop.m0 > 0) || !std::isfinite(loop.m0) || !std::isfinite(loop.next_profile) ||
-        !std::isfinite(loop.next_vtu) || !std::isfinite(loop.slow_since) ||
-        !(loop.wall_before >= 0))
+    if (run.history.empty() || !(loop.m0 > 0) || !(loop.wall_before >= 0))
       throw std::runtime_error("inconsistent");
   }
   catch (const InputError&)

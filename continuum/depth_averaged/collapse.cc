@@ -262,7 +262,8 @@ CollapseRun run_collapse(const DepthAveragedSettings& s, const ColumnGeometry& c
       continue;
     }
     const bool stop = checkpoint.stop_at_step >= 0 && solver.n_steps() >= checkpoint.stop_at_step;
-    const bool due = checkpoint.interval > 0 && seconds_since(last_checkpoint) >= checkpoint.interval;
+    const bool due =
+        checkpoint.interval > 0 && seconds_since(last_checkpoint) >= checkpoint.interval;
     if (!sig && !stop && !due)
       continue;
     const auto t0 = std::chrono::steady_clock::now();

@@ -60,7 +60,7 @@ struct CollapseRun
 /// parameters as the DEM and 2-D runs; one file, OUTPUT/checkpoint.json (checkpoint.h).
 struct CheckpointControl
 {
-  std::string path;         // the checkpoint file; empty: none (a signal then stops the run without one)
+  std::string path;         // the checkpoint file; empty: none (a signal then stops at once)
   double interval = 300;    // s of wall-clock time between checkpoints (0: only on signals)
   bool restart = false;     // continue from `path`
   long stop_at_step = -1;   // testing: checkpoint and stop (exit 143) at this step (-1: never)

@@ -85,7 +85,10 @@ RangeSettings RangeSettings::parse(const Parameters& prm, const std::string& s)
 namespace
 {
 /// JSON has no infinity: an empty range (no samples) keeps its +-inf as null.
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json finite_or_null(double v)
+{
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 double from_finite_or_null(const nlohmann::json& j, double fallback)
 {
   return j.is_null() ? fallback : j.get<double>();

@@ -79,7 +79,8 @@ void Checkpointer::write(Simulation* sim, SceneData scene, long step)
   {
     std::ostringstream o;
     o << std::setprecision(3) << "checkpoint: " << file << " at step "
-      << (step >= 0 ? step : sim ? sim->step_count() : 0) << " (" << last_size / 1e6 << " MB, " << last_write_seconds
+      << (step >= 0 ? step : sim ? sim->step_count() : 0) << " (" << last_size / 1e6 << " MB, "
+      << last_write_seconds
       << " s)";
     log(o.str());
   }

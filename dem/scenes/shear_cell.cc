@@ -679,7 +679,8 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
     pvd_n << R->text("pvd_network");
     std::ostringstream o;
     o << std::setprecision(6) << "restart from " << ck->path() << " at step "
-      << compaction.steps + sim.step_count() << ", strain " << strain << " (" << S.t.size() << " samples)";
+      << compaction.steps + sim.step_count() << ", strain " << strain << " (" << S.t.size()
+      << " samples)";
     log(o.str());
   }
   const auto save = [&](SceneData& d) {
