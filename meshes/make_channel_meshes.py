@@ -2,8 +2,9 @@
 """Writes the 2-D channel meshes of `viscol collapse --model mu-i-2d --set mu_i_2d/mesh_file=...`
 (Gmsh 2.2 ASCII, quadrilaterals, read with deal.II GridIn; docs/mu_i_2d.md "Meshes"):
 
-  channel_rectangle.msh  the default channel [0, 0.2] x [0, 0.05] m in 1 cm cells (what the
-                         generated mesh is at 16 cells per H0 with 2 levels)
+  channel_rectangle.msh  the 40 mm column's channel [0, 0.2] x [0, 0.05] m in 1 cm cells (what
+                         the generated mesh is at 16 cells per H0 with 2 levels for that column;
+                         use with column/length = height = 0.04, channel_length = 0.2)
   channel_step.msh       the same with a 1 cm x 1 cm sill on the bed at x = 0.07-0.08 m
 
 Physical line tags = deal.II boundary ids: 1 wall (x = 0, x = 0.2 m, the sill's sides), 2 bed
