@@ -67,11 +67,12 @@ std::unique_ptr<dealii::Patterns::PatternBase> to_dealii(const Pattern& p)
 }
 
 
-// strtod-based strict number check: the whole string must be one finite number.
+// strtod-based strict number check: the whole string must be one finite decimal number (strtod
+// alone also reads hexadecimal floats such as "0x.12", which deal.II's Double pattern rejects).
 bool parse_real(const std::string& s, double& v)
 {
   const std::string t = trim(s);
-  if (t.empty())
+  if (t.empty() || t.find_first_not_of("0123456789+-.eE") != std::string::npos)
     return false;
   char* end = nullptr;
   v = std::strtod(t.c_str(), &end);

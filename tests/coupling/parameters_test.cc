@@ -49,6 +49,9 @@ TEST(Parameters, RejectsBadValuesWithKeyAndRange)
   }
   EXPECT_THROW(p.set("cell/sigma", "12abc"), InputError);
   EXPECT_THROW(p.set("cell/sigma", "nan"), InputError);
+  EXPECT_THROW(p.set("cell/sigma", "0x1.2p3"), InputError);  // hexadecimal: strtod reads it,
+  EXPECT_THROW(p.set("cell/sigma", "0x12"), InputError);     // deal.II's Double does not
+  EXPECT_THROW(p.set("cell/sigma", "infinity"), InputError);
   EXPECT_THROW(p.set("cell/n", "2.5"), InputError);
   EXPECT_THROW(p.set("cell/n", "1e3"), InputError);
   EXPECT_THROW(p.set("cell/law", "c"), InputError);
