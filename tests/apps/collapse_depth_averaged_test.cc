@@ -267,8 +267,8 @@ TEST(DepthAveragedCheckpoint, AdaptiveMeshRestartsBitForBit)
 
 TEST(DepthAveragedCheckpoint, TerminatedOrKilledRunRestartsBitForBit)
 {
-  // 400 cells (8315 steps on the 25 mm default, about 2 s): long enough to be signalled after its first wall-clock
-  // checkpoint (every 0.2 s).
+  // 400 cells (8315 steps on the 25 mm default, about 2 s): long enough to be signalled after
+  // its first wall-clock checkpoint (every 0.2 s).
   const fs::path dir = scratch_dir("signal");
   const std::string args = "collapse --model depth-averaged --set depth_averaged/vtu=false"
                            " --set depth_averaged/n_cells=400";
