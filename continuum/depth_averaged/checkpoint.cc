@@ -1,5 +1,6 @@
 #include "continuum/depth_averaged/checkpoint.h"
 
+#include "coupling/common/checksum.h"
 #include "coupling/common/parameters.h"
 
 #include <unistd.h>
@@ -26,18 +27,6 @@ constexpr const char* prefix = "{\"checksum\":\"";
 constexpr const char* middle = "\",\"state\":";
 constexpr const char* suffix = "}\n";
 constexpr std::size_t hex_digits = 16;
-
-/// FNV-1a, 64 bit (the hash of the DEM checkpoints' trailer, dem/io/hdf5.cc).
-std::uint64_t fnv1a(const std::string& s)
-{
-  std::uint64_t h = 14695981039346656037ull;
-  for (const char c : s)
-  {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 std::string hex(std::uint64_t v)
 {
@@ -117,7 +106,7 @@ std::uintmax_t write_checkpoint(const CheckpointControl& control, const Solver::
   const std::string tmp = control.path + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << prefix << hex(fnv1a(state)) << middle << state << suffix;
+    out << prefix << hex(fnv1a(state.data(), state.size())) << middle << state << suffix;
     out.close();
     if (!out)
     {
@@ -153,7 +142,7 @@ void read_checkpoint(const CheckpointControl& control, Solver::State& solver, Co
     throw InputError("checkpoint/restart: " + file +
                      " is not a usable checkpoint (not a depth-averaged checkpoint file)");
   const std::string state = text.substr(head, text.size() - head - e.size());
-  if (text.substr(p.size(), hex_digits) != hex(fnv1a(state)))
+  if (text.substr(p.size(), hex_digits) != hex(fnv1a(state.data(), state.size())))
     throw InputError("checkpoint/restart: " + file +
                      " is not a usable checkpoint (damaged: checksum)");
   try

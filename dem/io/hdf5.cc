@@ -1,5 +1,6 @@
 #include "dem/io/hdf5.h"
 
+#include "coupling/common/checksum.h"
 #include "coupling/common/parameters.h"
 
 #include <hdf5.h>
@@ -42,17 +43,6 @@ void silence_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 [[noreturn]] void bad(const std::string& path, const std::string& why)
 {
   throw InputError(path + ": not a usable checkpoint: " + why);
-}
-
-/// FNV-1a, 64 bit.
-std::uint64_t fnv1a(const char* data, std::size_t n, std::uint64_t h = 14695981039346656037ull)
-{
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= 1099511628211ull;
-  }
-  return h;
 }
 
 std::string read_bytes(const std::string& path)
