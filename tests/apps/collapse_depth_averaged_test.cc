@@ -44,11 +44,10 @@ TEST(CollapseDepthAveraged, DefaultRunWritesSummaryAndFields)
   // 1.499, H_inf 0.01806 m, repose 15.05 deg. The run stops at the stop speed while the flank still
   // creeps (a rate-dependent law never stops exactly): 0.2 deg above the law's static angle
   // atan(0.265) = 14.84 deg here (the 40 mm column's slower creep stopped at 14.72 deg).
-  EXPECT_NEAR(m["runout_m"].get<double>(), 0.0625, 0.001);
+  EXPECT_NEAR(m["runout_m"].get<double>(), 0.0625, 0.0006);
   EXPECT_NEAR(m["relative_runout"].get<double>(), (m["runout_m"].get<double>() - 0.025) / 0.025, 1e-12);
-  EXPECT_NEAR(m["final_height_m"].get<double>(), 0.0181, 0.0005);
-  EXPECT_GT(m["repose_angle_deg"].get<double>(), 14.0);
-  EXPECT_LT(m["repose_angle_deg"].get<double>(), 15.5);
+  EXPECT_NEAR(m["final_height_m"].get<double>(), 0.0181, 0.0003);
+  EXPECT_NEAR(m["repose_angle_deg"].get<double>(), 15.05, 0.1);
   EXPECT_LT(m["max_volume_error"].get<double>(), 1e-12);
   EXPECT_GT(m["front"]["x_f_m"].size(), 10u);
   EXPECT_TRUE(r["solver"]["stopped"].get<bool>());
