@@ -5,6 +5,7 @@
 #include "apps/command.h"
 #include "coupling/common/interrupt.h"
 #include "coupling/common/summary.h"
+#include "coupling/common/wait_policy.h"
 
 #include <CLI/CLI.hpp>
 #include <omp.h>
@@ -36,7 +37,7 @@ std::string joined_command_line(int argc, char** argv)
   return s;
 }
 
-int run_command(const Command& cmd, Invocation& inv, const std::string& command_line)
+int run_command(const Command& cmd, Invocation& inv, const std::string& command_line, char** argv)
 {
   Parameters prm;
   cmd.declare(prm);
@@ -70,6 +71,9 @@ int run_command(const Command& cmd, Invocation& inv, const std::string& command_
     return 0;
   }
   prm.check();
+  // Before the first parallel region: how idle threads wait (spin on free cores, sleep on busy
+  // ones) is read by libgomp at start-up only, so this may re-execute viscol with it set.
+  choose_wait_policy_and_reexec(argv, inv.threads > 0 ? inv.threads : omp_get_max_threads());
   if (inv.threads > 0)
     omp_set_num_threads(inv.threads);
   execute_command(cmd, prm, inv.output.empty() ? "viscol-" + cmd.name : inv.output, command_line);
@@ -166,7 +170,7 @@ int main(int argc, char** argv)
     const std::string prefix = "viscol " + commands[c].name + ": ";
     try
     {
-      return run_command(commands[c], invocations[c], command_line);
+      return run_command(commands[c], invocations[c], command_line, argv);
     }
     catch (const InputError& e)
     {

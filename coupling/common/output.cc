@@ -1,4 +1,5 @@
 #include "coupling/common/output.h"
+#include "coupling/common/wait_policy.h"
 
 #include "coupling/common/parameters.h"
 #include "viscol_revision.h"
@@ -54,6 +55,7 @@ RunOutput::RunOutput(const std::string& directory, const std::string& command_li
   if (!log_file)
     throw InputError("--output " + dir + ": folder is not writable");
   log("# viscol " + git_revision() + " " + utc_timestamp() + ": " + cmd);
+  log("# OpenMP waiting: " + wait_policy_in_force());
 }
 
 void RunOutput::log(const std::string& line)

@@ -1,10 +1,12 @@
 #include "coupling/common/summary.h"
+#include "coupling/common/wait_policy.h"
 
 namespace viscol
 {
 Json provenance(const RunOutput& out)
 {
-  return Json{{"revision", git_revision()}, {"time", utc_timestamp()}, {"command", out.command_line()}};
+  return Json{{"revision", git_revision()}, {"time", utc_timestamp()}, {"command", out.command_line()},
+              {"openmp_wait", wait_policy_in_force()}};
 }
 
 void write_summary(const RunOutput& out, const std::string& command, const Parameters& prm,

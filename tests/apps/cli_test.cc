@@ -212,3 +212,28 @@ TEST_F(Cli, OneHdf5Library)
   EXPECT_EQ(ldd.find("libhdf5_serial"), std::string::npos) << ldd;
   EXPECT_EQ(ldd.find("libhdf5.so"), std::string::npos) << ldd;
 }
+
+TEST_F(Cli, ThreadedRunChoosesHowThreadsWaitAndRecordsIt)
+{
+  // Two threads and no variable set: viscol measures the idle cores, sets GOMP_SPINCOUNT (free
+  // cores) or OMP_WAIT_POLICY=passive (busy ones) and re-executes itself (docs/dem.md); a
+  // variable set by the user is kept. The run's result does not depend on the choice.
+  const std::string args = "collapse --model depth-averaged --threads 2 --set "
+                           "depth_averaged/n_cells=50 --set depth_averaged/vtu=false --output ";
+  const std::string clean = "env -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT -u VISCOL_OMP_WAIT_REASON ";
+  const auto chosen = dir / "chosen", user = dir / "user";
+  std::string cmd = clean + VISCOL_BINARY + " " + args + chosen.string() + " >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  cmd = clean + "OMP_WAIT_POLICY=passive " + VISCOL_BINARY + " " + args + user.string() +
+        " >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const auto a = nlohmann::json::parse(slurp(chosen / "summary.json"));
+  const auto b = nlohmann::json::parse(slurp(user / "summary.json"));
+  const std::string wa = a["viscol"]["openmp_wait"], wb = b["viscol"]["openmp_wait"];
+  EXPECT_NE(wa.find("chosen by viscol: 2 threads on this node"), std::string::npos) << wa;
+  EXPECT_TRUE(wa.rfind("GOMP_SPINCOUNT=100000", 0) == 0 || wa.rfind("OMP_WAIT_POLICY=passive", 0) == 0)
+      << wa;
+  EXPECT_EQ(wb, "OMP_WAIT_POLICY=passive (set by the user)");
+  EXPECT_NE(slurp(chosen / "log.txt").find("# OpenMP waiting: "), std::string::npos);
+  EXPECT_EQ(a["results"]["metrics"]["runout_m"], b["results"]["metrics"]["runout_m"]);
+}
