@@ -150,56 +150,82 @@ void Simulation::pair_forces()
       const double imi = im[i], iii = ii[i];
       double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0, lxi = 0, lyi = 0, lzi = 0;
       double sni = 0;  // summed damping rate of i's near pairs (far-evaluation calls only)
-      for (std::uint32_t k = off[i]; k < off[i + 1]; ++k)
+      // Two passes over the row, in chunks: the first finds the interacting entries without a
+      // branch and clears the history of the others, the second evaluates the interacting ones
+      // in list order. A third of the dry list is not in contact, and which is as good as random
+      // from one entry to the next: a branch on it mispredicted and flushed the work of the
+      // following pairs (docs/dem.md).
+      constexpr std::uint32_t chunk = 32;
+      std::uint32_t live_e[chunk];
+      double live_d[4 * chunk];
+      for (std::uint32_t c0 = off[i]; c0 < off[i + 1]; c0 += chunk)
       {
-        const std::uint32_t e = Indexed ? idx[k] : k;
-        const std::uint32_t j = nb[e];
-        const Vec3& sh = shift[img[e]];
-        const double dx = xi - x[j] + sh.x, dy = yi - y[j] + sh.y, dz = zi - z[j] + sh.z;
-        const double r2 = dx * dx + dy * dy + dz * dz;
-        const double rj = rad[j];
-        const double reach = Lubricated ? ri + rj + gap_max : ri + rj;
-        if (r2 >= reach * reach)
+        const std::uint32_t c1 = std::min(off[i + 1], c0 + chunk);
+        std::uint32_t m = 0;
+        for (std::uint32_t k = c0; k < c1; ++k)
         {
-          if (hx[e] != 0 || hy[e] != 0 || hz[e] != 0)
-            hx[e] = hy[e] = hz[e] = 0;
-          continue;
+          const std::uint32_t e = Indexed ? idx[k] : k;
+          const std::uint32_t j = nb[e];
+          const Vec3& sh = shift[img[e]];
+          const double dx = xi - x[j] + sh.x, dy = yi - y[j] + sh.y, dz = zi - z[j] + sh.z;
+          const double r2 = dx * dx + dy * dy + dz * dz;
+          const double rj = rad[j];
+          const double reach = Lubricated ? ri + rj + gap_max : ri + rj;
+          const bool inside = r2 < reach * reach;
+          live_e[m] = e;
+          live_d[4 * m] = dx;
+          live_d[4 * m + 1] = dy;
+          live_d[4 * m + 2] = dz;
+          live_d[4 * m + 3] = r2;
+          m += inside ? 1 : 0;
+          const double keep = inside ? 1.0 : 0.0;  // no history outlives its pair's reach
+          hx[e] *= keep;
+          hy[e] *= keep;
+          hz[e] *= keep;
         }
-        PairInput in{{dx, dy, dz}, r2, ri, rj,
-                     {vxi, vyi, vzi}, {vx[j], vy[j], vz[j]},
-                     {wxi, wyi, wzi}, {wx[j], wy[j], wz[j]}, pk[e], pe[e], pr[e]};
-        PairOutput o;
-        pair_interaction<Lubricated, Tangential>(in, hmc, lub, V, dt, hx[e], hy[e], hz[e], o);
-        if (o.overlap > frac * std::min(ri, rj) && o.overlap > flag.ratio * std::min(ri, rj))
+        for (std::uint32_t q = 0; q < m; ++q)
         {
-          flag.ratio = o.overlap / std::min(ri, rj);
-          flag.i = i;
-        }
-        fxi += o.fc.x; fyi += o.fc.y; fzi += o.fc.z;
-        Fx[j] -= o.fc.x; Fy[j] -= o.fc.y; Fz[j] -= o.fc.z;
-        if constexpr (Lubricated)
-        {
-          lxi += o.fl.x; lyi += o.fl.y; lzi += o.fl.z;
-          Lx[j] -= o.fl.x; Ly[j] -= o.fl.y; Lz[j] -= o.fl.z;
-          const double rate = std::max(o.lub.normal * pl[e].inv_m_n,
-                                       o.lub.tangential * pl[e].inv_m_t);
-          if (rate > flag.lub_rate)
+          const std::uint32_t e = live_e[q];
+          const std::uint32_t j = nb[e];
+          const double dx = live_d[4 * q], dy = live_d[4 * q + 1], dz = live_d[4 * q + 2],
+                       r2 = live_d[4 * q + 3];
+          const double rj = rad[j];
+          PairInput in{{dx, dy, dz}, r2, ri, rj,
+                       {vxi, vyi, vzi}, {vx[j], vy[j], vz[j]},
+                       {wxi, wyi, wzi}, {wx[j], wy[j], wz[j]}, pk[e], pe[e], pr[e]};
+          PairOutput o;
+          pair_interaction<Lubricated, Tangential>(in, hmc, lub, V, dt, hx[e], hy[e], hz[e], o);
+          if (o.overlap > frac * std::min(ri, rj) && o.overlap > flag.ratio * std::min(ri, rj))
           {
-            flag.lub_rate = rate;
-            flag.lub_i = i;
+            flag.ratio = o.overlap / std::min(ri, rj);
+            flag.i = i;
           }
-          if (far)
+          fxi += o.fc.x; fyi += o.fc.y; fzi += o.fc.z;
+          Fx[j] -= o.fc.x; Fy[j] -= o.fc.y; Fz[j] -= o.fc.z;
+          if constexpr (Lubricated)
           {
-            // Grain damping rates (Gershgorin row of M^-1 C, see check_blow_up): translation of
-            // both modes plus the spin of the tangential one.
-            const double cs = o.lub.normal + o.lub.tangential;
-            sni += cs * imi + o.lub.tangential * o.ai * o.ai * iii;
-            SN[j] += cs * im[j] + o.lub.tangential * o.aj * o.aj * ii[j];
+            lxi += o.fl.x; lyi += o.fl.y; lzi += o.fl.z;
+            Lx[j] -= o.fl.x; Ly[j] -= o.fl.y; Lz[j] -= o.fl.z;
+            const double rate = std::max(o.lub.normal * pl[e].inv_m_n,
+                                         o.lub.tangential * pl[e].inv_m_t);
+            if (rate > flag.lub_rate)
+            {
+              flag.lub_rate = rate;
+              flag.lub_i = i;
+            }
+            if (far)
+            {
+              // Grain damping rates (Gershgorin row of M^-1 C, see check_blow_up): translation of
+              // both modes plus the spin of the tangential one.
+              const double cs = o.lub.normal + o.lub.tangential;
+              sni += cs * imi + o.lub.tangential * o.ai * o.ai * iii;
+              SN[j] += cs * im[j] + o.lub.tangential * o.aj * o.aj * ii[j];
+            }
           }
+          txi -= o.ai * o.n_cross_ft.x; tyi -= o.ai * o.n_cross_ft.y; tzi -= o.ai * o.n_cross_ft.z;
+          Tx[j] -= o.aj * o.n_cross_ft.x; Ty[j] -= o.aj * o.n_cross_ft.y;
+          Tz[j] -= o.aj * o.n_cross_ft.z;
         }
-        txi -= o.ai * o.n_cross_ft.x; tyi -= o.ai * o.n_cross_ft.y; tzi -= o.ai * o.n_cross_ft.z;
-        Tx[j] -= o.aj * o.n_cross_ft.x; Ty[j] -= o.aj * o.n_cross_ft.y;
-        Tz[j] -= o.aj * o.n_cross_ft.z;
       }
       if (Lubricated && far)
       {

@@ -98,15 +98,31 @@ inline double hertz_tsuji_normal(const HertzMindlinPair& p, double d, double sqr
 
 /// Rotates the history `xi` onto the tangent plane of the unit normal `n`, keeping its length
 /// (a rigid rotation of the spring with the contact, as in LAMMPS granular/history).
+/// The length is restored with the factor sqrt(before / after), after = before - p^2 (p = xi.n,
+/// |n| = 1). From one step to the next the normal turns little, s = p^2 / before is tiny, and the
+/// factor is its series (1 - s)^-1/2 = 1 + s/2 + 3s^2/8 + 5s^3/16 (truncation < 3e-17 for
+/// s < 1e-4); 1/before does not wait for n, so no division and square root sit on the pair's
+/// dependency chain (they took 14 % of the dry pair loop; docs/dem.md). The length is kept to
+/// rounding, about 1e-16 per step while the normal turns (8e-14 after a quarter turn in 900
+/// steps, Friction.HistoryRotatesWithTheContact); measuring `after` instead made the dry step 3 %
+/// slower.
 inline void project_history(Vec3& xi, const Vec3& n)
 {
   const double before = norm2(xi);
   if (before == 0)
     return;
-  xi -= dot(xi, n) * n;
-  const double after = norm2(xi);
-  if (after > 0)
-    xi *= std::sqrt(before / after);
+  const double inv_before = 1.0 / before;
+  const double p = dot(xi, n);
+  xi -= p * n;
+  const double s = p * p * inv_before;  // 1 - after / before with after = before - p^2
+  if (s < 1e-4)
+    xi *= 1.0 + s * (0.5 + s * (0.375 + s * 0.3125));
+  else
+  {
+    const double after = norm2(xi);
+    if (after > 0)
+      xi *= std::sqrt(before / after);
+  }
 }
 
 /// Mindlin tangential force on i (history spring + dashpot), capped at mu_p max(F_n, 0).

@@ -34,7 +34,9 @@ TEST(Friction, HistoryRotatesWithTheContact)
     const double a = total * k / steps;
     project_history(xi, {std::cos(a), std::sin(a), 0});
   }
-  EXPECT_NEAR(norm(xi), 2e-7, 1e-20);
+  // Kept to rounding: about 1e-16 of the length per step while the normal turns (the factor is
+  // computed from the analytic length after projection, hertz_mindlin.h): 8e-14 after 900.
+  EXPECT_NEAR(norm(xi), 2e-7, 2e-7 * 2e-13);
   EXPECT_NEAR(xi.x, -2e-7, 1e-12);  // rotated by 90 degrees with the normal
   EXPECT_NEAR(xi.y, 0, 1e-12);
   // A component along the new normal is removed, the length is kept.
