@@ -150,7 +150,7 @@ private:
   std::vector<std::vector<std::uint32_t>> wall_near;  // per wall: grains within reach
   std::vector<Vec3> wall_ref;
   std::vector<double> group_mass;
-  std::vector<double> pair_kn, pair_eta_n, pair_r_eff;  // per list entry (Table 2 constants)
+  std::vector<double> pair_kn, pair_eta_n;  // per list entry (Table 2 constants)
   std::vector<LubricationPairConstants> pair_lub;       // per list entry, with lubrication
   // With lubrication the list is split at every rebuild (from the reference positions): `near`
   // entries (surface gap < skin: may touch before the next rebuild) get the contact kernel,

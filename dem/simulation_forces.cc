@@ -22,7 +22,8 @@ struct PairInput
   double r2;
   double ri, rj;
   Vec3 vi, vj, wi, wj;
-  double k_n, eta_n, R_eff;  // per-pair constants (cached at rebuild)
+  double k_n, eta_n;  // per-pair constants (cached at rebuild)
+  const LubricationPairConstants* lub = nullptr;  // with lubrication: cached at rebuild
 };
 
 struct PairOutput
@@ -34,7 +35,7 @@ struct PairOutput
 
 template <bool Lubricated, bool Tangential = true>
 [[gnu::always_inline]] inline void pair_interaction(const PairInput& in, const HertzMindlinCoefficients& hm,
-                             const Lubrication& lub, double V, double dt, double& hx, double& hy,
+                             const Lubrication& lub, double dt, double& hx, double& hy,
                              double& hz, PairOutput& out)
 {
   const double rs = in.ri + in.rj;
@@ -47,7 +48,6 @@ template <bool Lubricated, bool Tangential = true>
   const Vec3 v = in.vi - in.vj - cross(out.ai * in.wi + out.aj * in.wj, n);
   const double vn = dot(v, n);
   const Vec3 vt = v - vn * n;
-  const double R_eff = in.R_eff;
   Vec3 ft;
   if (overlap > 0)
   {
@@ -69,7 +69,9 @@ template <bool Lubricated, bool Tangential = true>
   }
   if constexpr (Lubricated)
   {
-    LubricationCoefficients c = lubrication_coefficients(lub, V, R_eff, -overlap);
+    // From the pair's cached constants (no library log; the caller has checked gap < gap_max).
+    LubricationCoefficients c =
+        lubrication_coefficients_cached(*in.lub, lub.gap_min, -overlap, Tangential);
     if constexpr (!Tangential)
       c.tangential = 0;
     out.lub = c;
@@ -95,7 +97,6 @@ void Simulation::pair_forces()
   const double* ii = p.inv_inertia.data();
   const double* pk = pair_kn.data();
   const double* pe = pair_eta_n.data();
-  const double* pr = pair_r_eff.data();
   const LubricationPairConstants* pl = pair_lub.data();
   const std::uint32_t* off = Indexed ? near_offset.data() : list.offset.data();
   const std::uint32_t* idx = near_entry.data();
@@ -107,7 +108,7 @@ void Simulation::pair_forces()
   const Vec3* shift = list.shift.data();
   const Lubrication lub = s.lubrication;
   const HertzMindlinCoefficients hmc = hm;
-  const double V = lub_volume, dt = s.dt, gap_max = lub.gap_max, gap_min = lub.gap_min;
+  const double dt = s.dt, gap_max = lub.gap_max, gap_min = lub.gap_min;
   const double frac = s.max_overlap_fraction;
   const bool far = far_now;  // evaluate the far pairs in this call (else their held forces count)
 
@@ -192,9 +193,10 @@ void Simulation::pair_forces()
           const double rj = rad[j];
           PairInput in{{dx, dy, dz}, r2, ri, rj,
                        {vxi, vyi, vzi}, {vx[j], vy[j], vz[j]},
-                       {wxi, wyi, wzi}, {wx[j], wy[j], wz[j]}, pk[e], pe[e], pr[e]};
+                       {wxi, wyi, wzi}, {wx[j], wy[j], wz[j]}, pk[e], pe[e],
+                       Lubricated ? pl + e : nullptr};
           PairOutput o;
-          pair_interaction<Lubricated, Tangential>(in, hmc, lub, V, dt, hx[e], hy[e], hz[e], o);
+          pair_interaction<Lubricated, Tangential>(in, hmc, lub, dt, hx[e], hy[e], hz[e], o);
           if (o.overlap > frac * std::min(ri, rj) && o.overlap > flag.ratio * std::min(ri, rj))
           {
             flag.ratio = o.overlap / std::min(ri, rj);
@@ -535,7 +537,6 @@ void Simulation::update_pair_constants()
   const bool lubricated = s.lubrication.active();
   pair_kn.resize(n_e);
   pair_eta_n.resize(n_e);
-  pair_r_eff.resize(n_e);
   pair_lub.resize(lubricated ? n_e : 0);
   const std::size_t n = p.size();
   if (lubricated)
@@ -556,7 +557,6 @@ void Simulation::update_pair_constants()
       const HertzMindlinPair pc = hertz_mindlin_pair(hm, R_eff, m_eff);
       pair_kn[e] = pc.k_n;
       pair_eta_n[e] = pc.eta_n;
-      pair_r_eff[e] = R_eff;
       if (!lubricated)
         continue;
       pair_lub[e] = LubricationPairConstants::from(s.lubrication, lub_volume, R_eff);
@@ -624,17 +624,18 @@ std::vector<PairRecord> Simulation::pairs() const
         continue;
       PairInput in{d, norm2(d), p.radius[i], p.radius[j],
                    p.velocity(i), p.velocity(j), p.omega(i), p.omega(j),
-                   pair_kn[e], pair_eta_n[e], pair_r_eff[e]};
+                   pair_kn[e], pair_eta_n[e],
+                   s.lubrication.active() ? &pair_lub[e] : nullptr};
       // The history is advanced by one step inside the kernel; use a copy rolled back by v_t dt
       // being negligible for output. Forces are those of a kernel call on the stored history.
       double hx = list.hx[e], hy = list.hy[e], hz = list.hz[e];
       PairOutput o;
       if (s.lubrication.active() && s.lubrication.tangential)
-        pair_interaction<true, true>(in, hm, s.lubrication, lub_volume, 0.0, hx, hy, hz, o);
+        pair_interaction<true, true>(in, hm, s.lubrication, 0.0, hx, hy, hz, o);
       else if (s.lubrication.active())
-        pair_interaction<true, false>(in, hm, s.lubrication, lub_volume, 0.0, hx, hy, hz, o);
+        pair_interaction<true, false>(in, hm, s.lubrication, 0.0, hx, hy, hz, o);
       else
-        pair_interaction<false>(in, hm, s.lubrication, lub_volume, 0.0, hx, hy, hz, o);
+        pair_interaction<false>(in, hm, s.lubrication, 0.0, hx, hy, hz, o);
       out.push_back({i, j, d, o.fc, s.lubrication.active() ? o.fl : Vec3{}, o.overlap});
     }
   return out;
