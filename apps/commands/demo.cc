@@ -82,6 +82,55 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
   return it == by_stage.end() ? std::vector<std::string>{} : it->second;
 }
 
+// How an interrupted demo continues a stage (checkpoint/restart): kept when its folder holds the
+// summary.json of a run with the same command and settings; from its checkpoint when it has one
+// (the sweep: its points folder, where finished points are kept and interrupted ones resume).
+struct Stage_resume
+{
+  bool kept = false, from_checkpoint = false;
+  double wall_time = 0;  // s, of the kept run where its summary gives it
+};
+
+Stage_resume stage_resume(const std::string& dir, const std::string& command,
+                          const std::vector<std::string>& sets)
+{
+  namespace fs = std::filesystem;
+  Stage_resume r;
+  std::string line = " -> viscol " + command;
+  for (const auto& s : sets)
+    line += " --set " + s;
+  const std::string restarted = line + " --set checkpoint/restart=true";
+  if (fs::exists(dir + "/summary.json"))
+  {
+    try
+    {
+      std::ifstream in(dir + "/summary.json");
+      const Json j = Json::parse(in);
+      const std::string cmd = j.at("viscol").at("command").get<std::string>();
+      const auto ends_with = [&](const std::string& tail) {
+        return cmd.size() >= tail.size() && cmd.compare(cmd.size() - tail.size(), tail.size(), tail) == 0;
+      };
+      if (ends_with(line) || ends_with(restarted))
+      {
+        r.kept = true;
+        const Json& res = j.value("results", Json::object());
+        if (res.contains("wall_time") && res["wall_time"].is_number())
+          r.wall_time = res["wall_time"].get<double>();
+        return r;
+      }
+    }
+    catch (const std::exception&)
+    {
+      // unreadable: run the stage again
+    }
+  }
+  r.from_checkpoint = command == "calibrate" ? fs::is_directory(dir + "/points")
+                                             : fs::exists(dir + "/checkpoint.h5") ||
+                                                   fs::exists(dir + "/checkpoint.json") ||
+                                                   fs::is_directory(dir + "/checkpoint");
+  return r;
+}
+
 std::string read_text(const std::string& path)
 {
   std::ifstream in(path);
@@ -330,6 +379,10 @@ Command demo_command()
   c.declare = [](Parameters& prm) {
     prm.declare("demo/size", "default", Pattern::choice({"quick", "default", "full"}), "",
                 "quick: reduced sizes (~2 min); default: ~10 min on 2 cores; full: converged sizes");
+    prm.declare("checkpoint/restart", "false", Pattern::boolean(), "",
+                "continue an interrupted demo in the same output folder: stages that finished "
+                "with the same settings are kept, the interrupted one continues from its "
+                "checkpoint (the sweep's finished points are kept in any case)");
   };
   c.shortcuts = {{"--quick", "demo/size", "quick", "reduced-size chain"},
                  {"--full", "demo/size", "full", "converged sizes"}};
@@ -341,11 +394,27 @@ Command demo_command()
     std::vector<std::string> collapse_dirs;
     std::string rheology;
 
+    const bool restart = ctx.prm.get_bool("checkpoint/restart");
     const auto run = [&](const Stage& st) {
       auto sets = size_sets(size, st.id);
       sets.insert(sets.end(), st.sets.begin(), st.sets.end());
       const std::string dir = root + "/" + st.id;
       std::cout << "[" << st.id << "] viscol " << st.command << " ..." << std::flush;
+      if (restart && st.command != "compare")
+      {
+        const Stage_resume how = stage_resume(dir, st.command, sets);
+        if (how.kept)
+        {
+          std::cout << " kept (finished in an earlier run)\n";
+          ctx.out.log(st.id + ": kept from an earlier run");
+          stages.push_back(Json{{"stage", st.id}, {"command", st.command}, {"status", "done"},
+                                {"message", "kept: finished in an earlier run of this demo"},
+                                {"wall_time", how.wall_time}, {"folder", dir}});
+          return true;
+        }
+        if (how.from_checkpoint)
+          sets.push_back("checkpoint/restart=true");
+      }
       const auto r = run_stage(st.command, sets, dir, ctx.out.command_line());
       std::ostringstream seconds;  // formatted apart, so std::cout keeps its default format
       seconds << std::fixed << std::setprecision(1) << r.wall_time;

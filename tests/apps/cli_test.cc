@@ -201,6 +201,22 @@ TEST_F(Cli, SuccessfulRunWritesProvenance)
   EXPECT_NE(report.find("## Which fitted law?"), std::string::npos);
   EXPECT_NE(report.find("| jop_mu | "), std::string::npos);
   EXPECT_TRUE(fs::exists(out / "laws" / "jop_mu" / "summary.json"));
+
+  // Continuing the finished demo keeps every stage that ran with the same settings (an
+  // interrupted one would continue from its checkpoint); compare and the report are redone.
+  const auto again = run("demo --quick --output " + out.string() + " --set checkpoint/restart=true");
+  ASSERT_EQ(again.code, 0) << again.err;
+  const auto k = nlohmann::json::parse(slurp(out / "summary.json"));
+  ASSERT_EQ(k["results"]["stages"].size(), 5u);
+  for (const auto& stage : k["results"]["stages"])
+  {
+    EXPECT_EQ(stage["status"], "done") << stage.dump();
+    if (stage["stage"] != "compare")
+    {
+      EXPECT_EQ(stage["message"], "kept: finished in an earlier run of this demo") << stage.dump();
+    }
+  }
+  EXPECT_NE(again.out.find("[collapse-dem] viscol collapse ... kept"), std::string::npos) << again.out;
 }
 
 TEST_F(Cli, OneHdf5Library)
