@@ -47,10 +47,17 @@ std::string read_string_attribute(hid_t object, const char* name)
 }
 }  // namespace
 
+std::recursive_mutex& hdf5_mutex()
+{
+  static std::recursive_mutex m;
+  return m;
+}
+
 void write_hdf5_table(const std::string& path, const std::string& group_name,
                       const std::vector<TableColumn>& columns,
                       const std::map<std::string, std::string>& attributes)
 {
+  const std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (file < 0)
@@ -103,6 +110,7 @@ void write_hdf5_table(const std::string& path, const std::string& group_name,
 
 std::vector<TableColumn> read_hdf5_table(const std::string& path, const std::string& group_name)
 {
+  const std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by the exceptions below
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file < 0)

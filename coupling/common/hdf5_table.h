@@ -7,11 +7,18 @@
 // The header is HDF5-free; the OpenMPI HDF5 build is linked privately by viscol_coupling.
 
 #include <map>
+#include <mutex>
 #include <string>
 #include <vector>
 
 namespace viscol
 {
+/// The OpenMPI build of HDF5 that deal.II links is not thread-safe: every HDF5 call of the
+/// process holds this lock (the calibration sweep runs its points in threads, each writing and
+/// reading checkpoints and time series; two threads opening files at once crashed in H5Fopen).
+/// Recursive, so a locked function may call another.
+std::recursive_mutex& hdf5_mutex();
+
 struct TableColumn
 {
   std::string name;

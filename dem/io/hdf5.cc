@@ -1,5 +1,7 @@
 #include "dem/io/hdf5.h"
 
+#include "coupling/common/hdf5_table.h"
+
 #include "coupling/common/checksum.h"
 #include "coupling/common/parameters.h"
 
@@ -476,6 +478,7 @@ void write_checkpoint(Simulation& sim, const std::string& path) { write_checkpoi
 
 void write_checkpoint(Simulation* sim, const std::string& path, const SceneData& scene)
 {
+  const std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());  // hdf5_table.h
   auto check_name = [](const std::string& k) {
     if (!valid_name(k))
       throw std::logic_error("checkpoint: bad scene entry name " + k);
@@ -522,6 +525,7 @@ void write_checkpoint(Simulation* sim, const std::string& path, const SceneData&
 
 bool checkpoint_has_simulation(const std::string& path)
 {
+  const std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());  // hdf5_table.h
   const hid_t file = open(path);
   std::vector<std::int64_t> v;
   try
@@ -539,6 +543,7 @@ bool checkpoint_has_simulation(const std::string& path)
 
 SceneData read_scene_data(const std::string& path)
 {
+  const std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());  // hdf5_table.h
   const hid_t file = open(path);
   try
   {
@@ -555,6 +560,7 @@ SceneData read_scene_data(const std::string& path)
 
 void read_checkpoint(Simulation& sim, const std::string& path)
 {
+  const std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());  // hdf5_table.h
   if (sim.initialised())
     throw std::logic_error("read_checkpoint needs a scene that is not initialised yet");
   const hid_t file = open(path);
