@@ -175,8 +175,11 @@ TEST_F(Cli, HelpDescribesCommands)
 TEST_F(Cli, SuccessfulRunWritesProvenance)
 {
   const auto out = dir / "demo";
-  const auto r = run("demo --quick --output " + out.string());
+  const auto r = run("demo --quick --threads 2 --output " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
+  // The DEM collapse after the sweep runs on the demo's threads (the sweep's one thread per
+  // point did not leak into the next stages).
+  EXPECT_EQ(nlohmann::json::parse(slurp(out / "collapse-dem" / "summary.json"))["results"]["threads"], 2);
   ASSERT_TRUE(fs::exists(out / "summary.json"));
   ASSERT_TRUE(fs::exists(out / "used_parameters.prm"));
   ASSERT_TRUE(fs::exists(out / "log.txt"));
@@ -204,7 +207,8 @@ TEST_F(Cli, SuccessfulRunWritesProvenance)
 
   // Continuing the finished demo keeps every stage that ran with the same settings (an
   // interrupted one would continue from its checkpoint); compare and the report are redone.
-  const auto again = run("demo --quick --output " + out.string() + " --set checkpoint/restart=true");
+  const auto again =
+      run("demo --quick --threads 2 --output " + out.string() + " --set checkpoint/restart=true");
   ASSERT_EQ(again.code, 0) << again.err;
   const auto k = nlohmann::json::parse(slurp(out / "summary.json"));
   ASSERT_EQ(k["results"]["stages"].size(), 5u);
