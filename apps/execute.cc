@@ -31,14 +31,6 @@ StageResult run_stage(const std::string& name, const std::vector<std::string>& s
 {
   StageResult r;
   const auto start = std::chrono::steady_clock::now();
-  // A stage may change this thread's OpenMP thread count (the sweep sets one thread per point on
-  // every worker, the calling thread included): the next stage gets the chain's count back. Until
-  // 2026-12-17 the demo's DEM collapse ran on one thread after the sweep.
-  struct RestoreThreads
-  {
-    int n = omp_get_max_threads();
-    ~RestoreThreads() { omp_set_num_threads(n); }
-  } restore_threads;
   try
   {
     const auto commands = all_commands();

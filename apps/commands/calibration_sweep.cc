@@ -440,7 +440,11 @@ SweepOutcome run_calibration_sweep(RunContext& ctx)
     std::vector<std::thread> pool;
     for (std::size_t w = 1; w < workers; ++w)
       pool.emplace_back(work);
+    // The calling thread is a worker too: give its OpenMP thread count back afterwards (it
+    // leaked into the demo's next stages, whose DEM collapse then ran on one thread).
+    const int caller_threads = omp_get_max_threads();
     work();
+    omp_set_num_threads(caller_threads);
     for (auto& t : pool)
       t.join();
   }

@@ -85,17 +85,17 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
 // How an interrupted demo continues a stage (checkpoint/restart): kept when its folder holds the
 // summary.json of a run with the same command and settings; from its checkpoint when it has one
 // (the sweep: its points folder, where finished points are kept and interrupted ones resume).
-struct Stage_resume
+struct StageResume
 {
   bool kept = false, from_checkpoint = false;
   double wall_time = 0;  // s, of the kept run where its summary gives it
 };
 
-Stage_resume stage_resume(const std::string& dir, const std::string& command,
+StageResume stage_resume(const std::string& dir, const std::string& command,
                           const std::vector<std::string>& sets)
 {
   namespace fs = std::filesystem;
-  Stage_resume r;
+  StageResume r;
   std::string line = " -> viscol " + command;
   for (const auto& s : sets)
     line += " --set " + s;
@@ -402,7 +402,7 @@ Command demo_command()
       std::cout << "[" << st.id << "] viscol " << st.command << " ..." << std::flush;
       if (restart && st.command != "compare")
       {
-        const Stage_resume how = stage_resume(dir, st.command, sets);
+        const StageResume how = stage_resume(dir, st.command, sets);
         if (how.kept)
         {
           std::cout << " kept (finished in an earlier run)\n";

@@ -46,7 +46,7 @@ WaitChoice choose_wait_policy(double idle_cores, int threads, int local_processe
   if (demand <= 1)
     return {};
   std::ostringstream why;
-  why << demand << " thread" << (demand > 1 ? "s" : "") << " on this node, "
+  why << demand << " threads on this node, "
       << (idle_cores < 0 ? std::string("idle cores unknown") : [&] {
            std::ostringstream s;
            s.precision(2);
@@ -91,7 +91,7 @@ std::string wait_policy_in_force()
   if (!spin.empty())
     set += (set.empty() ? "" : " ") + std::string("GOMP_SPINCOUNT=") + spin;
   if (set.empty())
-    return "libgomp default";
+    return reason.empty() ? "libgomp default" : "libgomp default (" + reason + ")";
   return set + (reason.empty() ? " (set by the user)" : " (chosen by viscol: " + reason + ")");
 }
 
@@ -112,6 +112,6 @@ void choose_wait_policy_and_reexec(char** argv, int threads)
   execv("/proc/self/exe", argv);
   // Re-execution failed: libgomp keeps its default for this run; say so in the provenance.
   unsetenv(c.variable.c_str());
-  setenv(reason_variable, "re-execution failed, libgomp default", 1);
+  setenv(reason_variable, "viscol could not re-execute itself with its choice", 1);
 }
 }  // namespace viscol

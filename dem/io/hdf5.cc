@@ -1,8 +1,7 @@
 #include "dem/io/hdf5.h"
 
-#include "coupling/common/hdf5_table.h"
-
 #include "coupling/common/checksum.h"
+#include "coupling/common/hdf5_table.h"
 #include "coupling/common/parameters.h"
 
 #include <hdf5.h>
