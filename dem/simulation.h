@@ -106,9 +106,17 @@ public:
     std::vector<std::vector<double>>& wall_history;  // per flat wall: 3 per grain
     std::vector<Vec3>& wall_reference;  // wall points at the last rebuild
     std::vector<double>& far_held;  // 6 n: held far-pair lubrication force (3 n) and torque (3 n)
-    long& far_wait;                 // force evaluations left that reuse far_held
+    long& far_wait;                 // force evaluations left that reuse far_held (explicit) or
+                                    // steps left that reuse the exact sweep's factors
+    std::vector<std::uint32_t>& sweep_entry;  // exact lubrication (lubrication_sweep)
+    std::vector<std::uint32_t>& sweep_count;
+    std::vector<double>& sweep_factor;
   };
-  State state() { return {t, n_steps, list, ref_x, wall_hist, wall_ref, far_held, far_wait}; }
+  State state()
+  {
+    return {t, n_steps, list, ref_x, wall_hist, wall_ref, far_held, far_wait,
+            sweep_entry, sweep_count, sweep_factor};
+  }
   /// Steps between the last two evaluations of the far lubrication pairs (1 without them).
   long far_interval_in_use() const { return far_k; }
   /// After restoring a state (io/hdf5): re-derive buffers; neither rebuilds nor evaluates.
@@ -158,6 +166,12 @@ private:
   // indices into the list.
   std::vector<std::uint32_t> near_offset, near_entry, far_offset, far_entry;
   std::vector<double> sweep_force;  // 3 n, exact lubrication: impulse / dt of the last sweep
+  // Exact lubrication, held between refreshes (lubrication_sweep): per row the pairs in reach
+  // at the refresh packed at the front of the row's slots, each with its list entry and its
+  // impulse factors A_n, B_n, A_t, B_t; per grain the packed count. The refresh interval and
+  // the steps left use far_k and far_wait (the explicit scheme's far-pair counters).
+  std::vector<std::uint32_t> sweep_entry, sweep_count;
+  std::vector<double> sweep_factor;
   // Multiple time stepping of the far pairs (explicit lubrication): they are evaluated when
   // far_wait reaches 0 (and after every rebuild), into per-thread buffers reduced into far_held
   // (per grain: lubrication force x, y, z, then torque x, y, z), which every evaluation adds to

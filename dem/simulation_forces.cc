@@ -12,6 +12,9 @@ namespace viscol::dem
 {
 namespace
 {
+// Exact lubrication: the sweep holds its pairs' impulse factors while the fastest relative gap
+// change |v_n| / gap x steps x dt stays below this (lubrication_sweep).
+constexpr double exact_hold_accuracy = 0.01;
 /// Contact + lubrication of one listed pair. Returns false when the pair does not interact.
 /// F_c: contact force on i; F_l: lubrication force on i; torque_arm_force: n x (tangential
 /// forces), the torques being -a_i (n x F_t) on i and -a_j (n x F_t) on j with the lever arms
@@ -323,9 +326,19 @@ void Simulation::pair_forces()
 template <bool Tangential>
 void Simulation::lubrication_sweep()
 {
-  // Sequential over the listed pairs (Gauss-Seidel order of the list: each pair sees the
-  // velocities left by the previous ones), one thread: deterministic. Each pair's relative
-  // velocity decays exactly over dt (exact_lubrication_impulse); the impulses / dt are kept in
+  // Two parts. (1) Refresh, when far_wait has run out (and after every rebuild), in parallel:
+  // per listed pair in reach, the exact impulse's factors (exact_lubrication_factors: they
+  // depend on the gap and the masses only), packed at the front of the pair's row
+  // (sweep_entry, sweep_factor, sweep_count), and the fastest relative gap change
+  // |v_n| / max(gap, gap_min), which sets how many steps the factors are held: a factor is
+  // ~ c dt for a weak pair and ~ -m (complete decay, insensitive to c) for a stiff one, and
+  // c ~ 1/gap, so holding them k steps changes any pair's decay by < exact_hold_accuracy
+  // (rate x k x dt <= 1 %), k <= lubrication_far_interval. A pair that comes into reach
+  // between refreshes starts at the next one (<= k steps, at gap_max where it is weakest).
+  // (2) Every step, sequential over the packed pairs (Gauss-Seidel order of the list: each
+  // pair sees the velocities left by the previous ones), one thread: deterministic and the same
+  // for any thread count. The geometry (normal, lever arms, the cut-off) is the step's own;
+  // each pair's relative velocity decays exactly over dt. The impulses / dt are kept in
   // sweep_force for the rigid groups' lubrication force.
   const std::size_t n = p.size();
   const double* x = p.x.data(); const double* y = p.y.data(); const double* z = p.z.data();
@@ -343,60 +356,122 @@ void Simulation::lubrication_sweep()
   const Vec3* shift = list.shift.data();
   const double gap_max = s.lubrication.gap_max, gap_min = s.lubrication.gap_min, dt = s.dt;
   const double inv_dt = 1.0 / dt;
+  std::uint32_t* SE = sweep_entry.data();  // per packed pair: its list entry
+  double* SF = sweep_factor.data();        // per packed pair: A_n, B_n, A_t, B_t
+  std::uint32_t* count = sweep_count.data();
+
+  if (far_wait <= 0)
+  {
+    double rate = 0;
+#pragma omp parallel for schedule(static) reduction(max : rate) if (n_threads > 1) num_threads(n_threads)
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const double ri = rad[i], imi = im[i], iii = ii[i];
+      const Vec3 xi{x[i], y[i], z[i]}, vi{vx[i], vy[i], vz[i]};
+      std::uint32_t k = off[i];
+      for (std::uint32_t e = off[i]; e < off[i + 1]; ++e)
+      {
+        const std::uint32_t j = nb[e];
+        const Vec3& sh = shift[img[e]];
+        const Vec3 d{xi.x - x[j] + sh.x, xi.y - y[j] + sh.y, xi.z - z[j] + sh.z};
+        const double r2 = norm2(d);
+        const double rj = rad[j];
+        const double reach = ri + rj + gap_max;
+        if (r2 >= reach * reach)
+          continue;
+        const double dist = std::sqrt(r2);
+        const double gap = dist - ri - rj;
+        const LubricationCoefficients c =
+            lubrication_coefficients_cached(pl[e], gap_min, gap, Tangential);
+        const double ai = ri + 0.5 * gap, aj = rj + 0.5 * gap;
+        const double inv_m_n = imi + im[j];
+        const double inv_m_t = inv_m_n + ai * ai * iii + aj * aj * ii[j];
+        const ExactLubricationFactors f =
+            exact_lubrication_factors(c, inv_m_n, Tangential ? inv_m_t : 0.0, dt);
+        const double vn = dot(vi - Vec3{vx[j], vy[j], vz[j]}, d) / dist;
+        rate = std::max(rate, std::abs(vn) / std::max(gap, gap_min));
+        SE[k] = e;
+        double* q = SF + 4 * static_cast<std::size_t>(k);
+        q[0] = f.A_n; q[1] = f.B_n; q[2] = f.A_t; q[3] = f.B_t;
+        ++k;
+      }
+      count[i] = k - off[i];
+    }
+    const long cap = s.lubrication.far_interval;
+    const double by_rate = rate > 0 ? exact_hold_accuracy / (rate * dt) : double(cap);
+    far_k = std::clamp(static_cast<long>(std::min(by_rate, double(cap))), 1L, cap);
+    far_wait = far_k - 1;
+  }
+  else
+    --far_wait;
+
   double* L = sweep_force.data();
   std::fill(sweep_force.begin(), sweep_force.end(), 0.0);
   for (std::size_t i = 0; i < n; ++i)
   {
+    if (count[i] == 0)
+      continue;
     const double ri = rad[i], imi = im[i], iii = ii[i];
-    for (std::uint32_t e = off[i]; e < off[i + 1]; ++e)
+    // Grain i's state stays in registers over its row (j > i: the row never meets i again).
+    const Vec3 xi{x[i], y[i], z[i]};
+    Vec3 vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
+    const Vec3 ai_f{imi * fx[i], imi * fy[i], imi * fz[i]};
+    const Vec3 ti{iii * tx[i], iii * ty[i], iii * tz[i]};
+    Vec3 Li;
+    const std::uint32_t end = off[i] + count[i];
+    for (std::uint32_t k = off[i]; k < end; ++k)
     {
+      const std::uint32_t e = SE[k];
       const std::uint32_t j = nb[e];
       const Vec3& sh = shift[img[e]];
-      const Vec3 d{x[i] - x[j] + sh.x, y[i] - y[j] + sh.y, z[i] - z[j] + sh.z};
+      const Vec3 d{xi.x - x[j] + sh.x, xi.y - y[j] + sh.y, xi.z - z[j] + sh.z};
       const double r2 = norm2(d);
       const double rj = rad[j];
       const double reach = ri + rj + gap_max;
-      if (r2 >= reach * reach)
+      if (r2 >= reach * reach)  // left the lubrication range since the refresh
         continue;
       const double dist = std::sqrt(r2);
       const Vec3 nrm = (1.0 / dist) * d;
-      const double gap = dist - ri - rj;
-      const LubricationCoefficients c =
-          lubrication_coefficients_cached(pl[e], gap_min, gap, Tangential);
-      const double ai = ri + 0.5 * gap, aj = rj + 0.5 * gap;
-      const Vec3 wi{wx[i], wy[i], wz[i]}, wj{wx[j], wy[j], wz[j]};
-      const Vec3 v = Vec3{vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]} -
-                     (Tangential ? cross(ai * wi + aj * wj, nrm) : Vec3{});
-      const double vn = dot(v, nrm);
-      const Vec3 vt = v - vn * nrm;
-      const double imj = im[j], iij = ii[j];
-      const double inv_m_n = imi + imj;
-      const double inv_m_t = inv_m_n + ai * ai * iii + aj * aj * iij;
-      // The other forces' kick of this step (F^n, without lubrication), at the contact point.
-      const Vec3 dv = dt * (Vec3{imi * fx[i] - imj * fx[j], imi * fy[i] - imj * fy[j],
-                                 imi * fz[i] - imj * fz[j]} -
-                            (Tangential ? cross(Vec3{ai * iii * tx[i] + aj * iij * tx[j],
-                                                     ai * iii * ty[i] + aj * iij * ty[j],
-                                                     ai * iii * tz[i] + aj * iij * tz[j]},
-                                                nrm)
-                                        : Vec3{}));
-      const double dvn = dot(dv, nrm);
-      const LubricationImpulse J =
-          exact_lubrication_impulse(c, nrm, vn, Tangential ? vt : Vec3{}, inv_m_n, inv_m_t, dt,
-                                    dvn, Tangential ? dv - dvn * nrm : Vec3{});
-      const Vec3 Jt = J.tangential;
-      const Vec3 Jsum = J.normal + Jt;
-      vx[i] += imi * Jsum.x; vy[i] += imi * Jsum.y; vz[i] += imi * Jsum.z;
+      const double* q = SF + 4 * static_cast<std::size_t>(k);
+      const double imj = im[j];
+      // Contact-point relative velocity and the other forces' kick of this step (F^n, without
+      // lubrication) at the contact point.
+      Vec3 v = vi - Vec3{vx[j], vy[j], vz[j]};
+      Vec3 dv = ai_f - Vec3{imj * fx[j], imj * fy[j], imj * fz[j]};
+      double ai = 0, aj = 0;
+      if constexpr (Tangential)
+      {
+        const double gap = dist - ri - rj;
+        ai = ri + 0.5 * gap;
+        aj = rj + 0.5 * gap;
+        const double iij = ii[j];
+        v -= cross(ai * wi + aj * Vec3{wx[j], wy[j], wz[j]}, nrm);
+        dv -= cross(ai * ti + aj * Vec3{iij * tx[j], iij * ty[j], iij * tz[j]}, nrm);
+      }
+      dv = dt * dv;
+      const double vn = dot(v, nrm), dvn = dot(dv, nrm);
+      Vec3 Jsum = (q[0] * vn + q[1] * dvn) * nrm;
+      Vec3 Jt;
+      if constexpr (Tangential)
+      {
+        Jt = q[2] * (v - vn * nrm) + q[3] * (dv - dvn * nrm);
+        Jsum += Jt;
+      }
+      vi += imi * Jsum;
       vx[j] -= imj * Jsum.x; vy[j] -= imj * Jsum.y; vz[j] -= imj * Jsum.z;
-      L[3 * i] += inv_dt * Jsum.x; L[3 * i + 1] += inv_dt * Jsum.y; L[3 * i + 2] += inv_dt * Jsum.z;
+      Li += inv_dt * Jsum;
       L[3 * j] -= inv_dt * Jsum.x; L[3 * j + 1] -= inv_dt * Jsum.y; L[3 * j + 2] -= inv_dt * Jsum.z;
       if constexpr (Tangential)
       {
         const Vec3 nJ = cross(nrm, Jt);
-        wx[i] -= iii * ai * nJ.x; wy[i] -= iii * ai * nJ.y; wz[i] -= iii * ai * nJ.z;
+        const double iij = ii[j];
+        wi -= (iii * ai) * nJ;
         wx[j] -= iij * aj * nJ.x; wy[j] -= iij * aj * nJ.y; wz[j] -= iij * aj * nJ.z;
       }
     }
+    vx[i] = vi.x; vy[i] = vi.y; vz[i] = vi.z;
+    wx[i] = wi.x; wy[i] = wi.y; wz[i] = wi.z;
+    L[3 * i] += Li.x; L[3 * i + 1] += Li.y; L[3 * i + 2] += Li.z;
   }
   // Glued grains keep their group's motion (their inverse mass and inertia are zero).
 }
@@ -538,6 +613,12 @@ void Simulation::update_pair_constants()
   pair_kn.resize(n_e);
   pair_eta_n.resize(n_e);
   pair_lub.resize(lubricated ? n_e : 0);
+  if (sweep_kernel)  // exact lubrication: the sweep's held factors (kept when resuming)
+  {
+    sweep_entry.resize(n_e);
+    sweep_factor.resize(4 * n_e);
+    sweep_count.resize(p.size());
+  }
   const std::size_t n = p.size();
   if (lubricated)
   {

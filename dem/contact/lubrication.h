@@ -167,10 +167,42 @@ struct LubricationImpulse
   Vec3 tangential;  // N s, on i
 };
 
-/// (phi(x) - 1) = (1 - exp(-x))/x - 1, accurate for small x.
-inline double lubrication_phi_minus_one(double x)
+/// (phi(x) - 1) = (1 - exp(-x))/x - 1, accurate for small x; `em` = expm1(-x), computed once by
+/// the caller.
+inline double lubrication_phi_minus_one(double x, double em)
 {
-  return x > 1e-4 ? (-std::expm1(-x) - x) / x : x * (-0.5 + x * (1.0 / 6.0 - x / 24.0));
+  return x > 1e-4 ? (-em - x) / x : x * (-0.5 + x * (1.0 / 6.0 - x / 24.0));
+}
+inline double lubrication_phi_minus_one(double x) { return lubrication_phi_minus_one(x, std::expm1(-x)); }
+
+/// The pair's exact impulse as linear factors of the velocities, which depend on the geometry
+/// and the masses only (so a sweep computes them for every pair first, in parallel, and the
+/// Gauss-Seidel pass is left with the velocity-dependent part): with x = c dt inv_m,
+///   J_n = A_n v_n + B_n dv_n,   J_t = A_t v_t + B_t dv_t,
+///   A = expm1(-x) / inv_m,      B = ((phi(x) - 1) - expm1(-x)) / inv_m.
+/// A mode with inv_m = 0 or c = 0 has A = B = 0.
+struct ExactLubricationFactors
+{
+  double A_n = 0, B_n = 0, A_t = 0, B_t = 0;  // kg
+};
+
+inline ExactLubricationFactors exact_lubrication_factors(const LubricationCoefficients& c,
+                                                         double inv_m_n, double inv_m_t, double dt)
+{
+  ExactLubricationFactors f;
+  if (inv_m_n > 0 && c.normal > 0)
+  {
+    const double x = c.normal * dt * inv_m_n, em = std::expm1(-x), m = 1.0 / inv_m_n;
+    f.A_n = em * m;
+    f.B_n = (lubrication_phi_minus_one(x, em) - em) * m;
+  }
+  if (inv_m_t > 0 && c.tangential > 0)
+  {
+    const double x = c.tangential * dt * inv_m_t, em = std::expm1(-x), m = 1.0 / inv_m_t;
+    f.A_t = em * m;
+    f.B_t = (lubrication_phi_minus_one(x, em) - em) * m;
+  }
+  return f;
 }
 
 inline LubricationImpulse exact_lubrication_impulse(const LubricationCoefficients& c,
@@ -178,19 +210,11 @@ inline LubricationImpulse exact_lubrication_impulse(const LubricationCoefficient
                                                     double inv_m_n, double inv_m_t, double dt,
                                                     double dv_n = 0, const Vec3& dv_t = {})
 {
+  // v_new - v = (v - dv)(exp(-x) - 1) + dv (phi(x) - 1), divided by inv_m.
+  const ExactLubricationFactors f = exact_lubrication_factors(c, inv_m_n, inv_m_t, dt);
   LubricationImpulse J;
-  // v_new - v = (v - dv)(exp(-x) - 1) + dv (phi(x) - 1), divided by inv_m; inv_m > 0.
-  if (inv_m_n > 0)
-  {
-    const double x = c.normal * dt * inv_m_n;
-    J.normal = ((std::expm1(-x) * (v_n - dv_n) + lubrication_phi_minus_one(x) * dv_n) / inv_m_n) * n;
-  }
-  if (inv_m_t > 0 && c.tangential > 0)
-  {
-    const double x = c.tangential * dt * inv_m_t;
-    J.tangential = (1.0 / inv_m_t) * (std::expm1(-x) * (v_t - dv_t) +
-                                      lubrication_phi_minus_one(x) * dv_t);
-  }
+  J.normal = (f.A_n * v_n + f.B_n * dv_n) * n;
+  J.tangential = f.A_t * v_t + f.B_t * dv_t;
   return J;
 }
 

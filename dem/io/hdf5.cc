@@ -270,6 +270,9 @@ void write_simulation(hid_t file, Simulation& sim)
   write(file, "/state/reference_positions", st.reference_x, "m");
   write(file, "/state/far_lubrication", st.far_held, "N (3 n), N m (3 n)");
   write(file, "/state/far_wait", std::vector<std::int64_t>{st.far_wait}, "steps");
+  write(file, "/state/sweep_entry", st.sweep_entry, "-");
+  write(file, "/state/sweep_count", st.sweep_count, "-");
+  write(file, "/state/sweep_factor", st.sweep_factor, "kg");
   write(file, "/list/offset", st.list.offset, "-");
   write(file, "/list/neighbour", st.list.neighbour, "-");
   write(file, "/list/image", st.list.image, "-");
@@ -367,6 +370,30 @@ void read_simulation(hid_t file, const std::string& path, Simulation& sim)
   for (std::size_t e = 0; e < n_entries; ++e)
     if (list.neighbour[e] >= n || list.image[e] >= 27)
       bad(path, "/list holds a neighbour or image index out of range");
+  // Exact lubrication: the sweep's held pairs and factors (absent in checkpoints written before
+  // they were held: the sweep then refreshes them at the first step).
+  const bool exact_lub = lub.active() && lub.integration == LubricationIntegration::exact;
+  std::vector<std::uint32_t> sweep_entry, sweep_count;
+  std::vector<double> sweep_factor;
+  const bool has_sweep = H5Lexists(file, "/state/sweep_count", H5P_DEFAULT) > 0;
+  if (has_sweep)
+  {
+    read(file, path, "/state/sweep_entry", sweep_entry, exact_lub ? n_entries : 0);
+    read(file, path, "/state/sweep_count", sweep_count, exact_lub ? n : 0);
+    read(file, path, "/state/sweep_factor", sweep_factor, exact_lub ? 4 * n_entries : 0);
+    for (std::size_t i = 0; i < sweep_count.size(); ++i)
+    {
+      const std::uint32_t a = list.offset[i], b = list.offset[i + 1];
+      if (sweep_count[i] > b - a)
+        bad(path, "/state/sweep_count exceeds a row of the neighbour list");
+      for (std::uint32_t k = a; k < a + sweep_count[i]; ++k)
+        if (sweep_entry[k] < a || sweep_entry[k] >= b)
+          bad(path, "/state/sweep_entry points outside its row of the neighbour list");
+    }
+    for (double f : sweep_factor)
+      if (!std::isfinite(f))
+        bad(path, "a held lubrication factor is not finite");
+  }
   std::vector<double> d;
   read(file, path, "/list/shift", d, 81);
   for (std::size_t c = 0; c < 27; ++c)
@@ -402,6 +429,14 @@ void read_simulation(hid_t file, const std::string& path, Simulation& sim)
   st.reference_x = std::move(ref);
   st.far_held = std::move(far);
   st.far_wait = far_wait[0];
+  if (has_sweep)
+  {
+    st.sweep_entry = std::move(sweep_entry);
+    st.sweep_count = std::move(sweep_count);
+    st.sweep_factor = std::move(sweep_factor);
+  }
+  else if (exact_lub)
+    st.far_wait = 0;  // refresh the sweep's factors at the next step
   st.list.offset = std::move(list.offset);
   st.list.neighbour = std::move(list.neighbour);
   st.list.image = std::move(list.image);

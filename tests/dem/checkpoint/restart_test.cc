@@ -258,6 +258,32 @@ TEST(CheckpointRestart, ShearCellStoppedInThePrecompactionRestartsBitForBit)
   expect_same_files(term, ref, "time_series.csv");
 }
 
+// A viscous cell with exact lubrication: its sweep holds the pairs' impulse factors for up to
+// dem/lubrication_far_interval steps (checkpointed with the held pairs), so a stop inside a
+// hold restarts bit for bit too.
+TEST(CheckpointRestart, ExactLubricationCellStoppedRestartsBitForBit)
+{
+  const std::string args =
+      " shear-cell --threads 1 --set material/d_min=2e-3 --set material/d_max=3e-3"
+      " --set material/mu_p=0.1 --set shear_cell/inertial_number=0.05"
+      " --set shear_cell/viscous_number=0.05 --set dem/lubrication_integration=exact"
+      " --set shear_cell/n_particles=200 --set shear_cell/lateral_size=7"
+      " --set shear_cell/bulk_exclusion=1 --set shear_cell/strain_budget=0.1"
+      " --set shear_cell/min_steady_strain=0.05 --set shear_cell/sample_strain=0.0025"
+      " --set shear_cell/check_strain=0.02";
+  const std::string ref = scratch("exact_reference");
+  ASSERT_EQ(run(args, ref), 0) << slurp(ref + ".err");
+  const long pre = results(ref)["model"].value("precompaction_steps", 0L);
+  ASSERT_GT(pre, 0);
+  const std::string dir = scratch("exact_stop");
+  ASSERT_EQ(run(args, dir, " --set checkpoint/stop_at_step=" + std::to_string(pre + 7777)), 143)
+      << slurp(dir + ".err");
+  EXPECT_TRUE(fs::exists(dir + "/checkpoint.h5"));
+  ASSERT_EQ(run(args, dir, " --set checkpoint/restart=true"), 0) << slurp(dir + ".err");
+  EXPECT_EQ(results(dir), results(ref));
+  expect_same_files(dir, ref, "time_series.csv");
+}
+
 TEST(CheckpointRestart, RestartWithoutCheckpointIsRefused)
 {
   const std::string dir = scratch("shear_none");
