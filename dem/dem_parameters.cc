@@ -27,7 +27,9 @@ void DemParameters::declare_fluid(Parameters& prm, const std::string& s)
   prm.declare(s + "/lubrication_far_interval", "20", Pattern::integer(1, 1000), "steps",
               "Explicit lubrication: largest number of steps between evaluations of the "
               "lubrication-only pairs (gap > skin at the last list build), whose forces are held "
-              "in between; fewer when their damping rate asks (far rate x interval x dt <= 0.1)");
+              "in between; fewer when their damping rate asks (far rate x interval x dt <= 0.1). "
+              "Exact lubrication: largest number of steps the pairs' decay factors are held "
+              "(fewer when the fastest |v_n|/gap x interval x dt > 0.01)");
   prm.declare(s + "/drag", "false", Pattern::boolean(), "",
               "Stokes drag 3 pi d eta_f (u_f - v) against the scene's fluid profile");
   prm.declare(s + "/time_step_safety", "0.2", Pattern::real(1e-3, 1), "-",
