@@ -173,11 +173,10 @@ inline double lubrication_phi_minus_one(double x, double em)
 {
   return x > 1e-4 ? (-em - x) / x : x * (-0.5 + x * (1.0 / 6.0 - x / 24.0));
 }
-inline double lubrication_phi_minus_one(double x) { return lubrication_phi_minus_one(x, std::expm1(-x)); }
 
-/// The pair's exact impulse as linear factors of the velocities, which depend on the geometry
-/// and the masses only (so a sweep computes them for every pair first, in parallel, and the
-/// Gauss-Seidel pass is left with the velocity-dependent part): with x = c dt inv_m,
+/// The pair's exact impulse as linear factors of the velocities, which depend on the gap and
+/// the masses only (so the sweep computes them at a refresh and holds them over a few steps,
+/// Simulation::lubrication_sweep): with x = c dt inv_m,
 ///   J_n = A_n v_n + B_n dv_n,   J_t = A_t v_t + B_t dv_t,
 ///   A = expm1(-x) / inv_m,      B = ((phi(x) - 1) - expm1(-x)) / inv_m.
 /// A mode with inv_m = 0 or c = 0 has A = B = 0.

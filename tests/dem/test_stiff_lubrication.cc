@@ -85,6 +85,31 @@ TEST(StiffLubrication, PairImpulseDecaysExactly)
   EXPECT_NEAR(small.normal.z, -1e-9 * c.normal * vn, 1e-9 * 1e-9 * std::abs(c.normal * vn) * 50);
 }
 
+// The factors the sweep holds: J_n = A_n v_n + B_n dv_n. Weak pair (x -> 0): A -> -c dt and
+// B -> c dt / 2 (the explicit force, half of the kick's); stiff pair (x -> inf): A -> -m (the
+// relative velocity is gone), B -> 0; a pushed pair reaches its terminal velocity.
+TEST(StiffLubrication, HeldFactorsHaveTheirLimits)
+{
+  const LubricationCoefficients c{3.0, 2.0};
+  const double inv_m_n = 10, inv_m_t = 25;
+  const auto weak = exact_lubrication_factors(c, inv_m_n, inv_m_t, 1e-9);
+  // x = c dt inv_m = 3e-8 and 5e-8: the next terms are relative O(x).
+  EXPECT_NEAR(weak.A_n, -3e-9, 1e-7 * 3e-9);
+  EXPECT_NEAR(weak.B_n, 1.5e-9, 1e-7 * 1.5e-9);
+  EXPECT_NEAR(weak.A_t, -2e-9, 1e-7 * 2e-9);
+  EXPECT_NEAR(weak.B_t, 1e-9, 1e-7 * 1e-9);
+  const auto stiff = exact_lubrication_factors(c, inv_m_n, inv_m_t, 100.0);
+  EXPECT_NEAR(stiff.A_n, -0.1, 1e-15);
+  EXPECT_NEAR(stiff.A_t, -0.04, 1e-15);
+  // Terminal velocity: v_new = v + inv_m (A v + B dv) with dv = a dt -> a m / c.
+  const double a = 2.0, dt = 100.0, v = 0.3 + a * dt;
+  const double v_new = v + inv_m_n * (stiff.A_n * v + stiff.B_n * a * dt);
+  EXPECT_NEAR(v_new, a / (c.normal * inv_m_n), 1e-12);
+  const auto none = exact_lubrication_factors({0.0, 0.0}, inv_m_n, inv_m_t, 0.1);
+  EXPECT_EQ(none.A_n, 0.0);
+  EXPECT_EQ(none.B_t, 0.0);
+}
+
 TEST(StiffLubrication, StepEstimateFollowsTheScheme)
 {
   const double eta = 50;
