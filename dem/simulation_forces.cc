@@ -359,6 +359,15 @@ void Simulation::lubrication_sweep()
   std::uint32_t* SE = sweep_entry.data();  // per packed pair: its list entry
   double* SF = sweep_factor.data();        // per packed pair: A_n, B_n, A_t, B_t
   std::uint32_t* count = sweep_count.data();
+  // Separation d = x_i - x_j (periodic image of list entry e) and whether the pair is within
+  // the lubrication range.
+  const auto in_reach = [&](const Vec3& xi, double ri, std::uint32_t e, Vec3& d) {
+    const std::uint32_t j = nb[e];
+    const Vec3& sh = shift[img[e]];
+    d = Vec3{xi.x - x[j] + sh.x, xi.y - y[j] + sh.y, xi.z - z[j] + sh.z};
+    const double reach = ri + rad[j] + gap_max;
+    return norm2(d) < reach * reach;
+  };
 
   if (far_wait <= 0)
   {
@@ -372,14 +381,11 @@ void Simulation::lubrication_sweep()
       for (std::uint32_t e = off[i]; e < off[i + 1]; ++e)
       {
         const std::uint32_t j = nb[e];
-        const Vec3& sh = shift[img[e]];
-        const Vec3 d{xi.x - x[j] + sh.x, xi.y - y[j] + sh.y, xi.z - z[j] + sh.z};
-        const double r2 = norm2(d);
-        const double rj = rad[j];
-        const double reach = ri + rj + gap_max;
-        if (r2 >= reach * reach)
+        Vec3 d;
+        if (!in_reach(xi, ri, e, d))
           continue;
-        const double dist = std::sqrt(r2);
+        const double rj = rad[j];
+        const double dist = std::sqrt(norm2(d));
         const double gap = dist - ri - rj;
         const LubricationCoefficients c =
             lubrication_coefficients_cached(pl[e], gap_min, gap, Tangential);
@@ -423,14 +429,11 @@ void Simulation::lubrication_sweep()
     {
       const std::uint32_t e = SE[k];
       const std::uint32_t j = nb[e];
-      const Vec3& sh = shift[img[e]];
-      const Vec3 d{xi.x - x[j] + sh.x, xi.y - y[j] + sh.y, xi.z - z[j] + sh.z};
-      const double r2 = norm2(d);
-      const double rj = rad[j];
-      const double reach = ri + rj + gap_max;
-      if (r2 >= reach * reach)  // left the lubrication range since the refresh
+      Vec3 d;
+      if (!in_reach(xi, ri, e, d))  // left the lubrication range since the refresh
         continue;
-      const double dist = std::sqrt(r2);
+      const double rj = rad[j];
+      const double dist = std::sqrt(norm2(d));
       const Vec3 nrm = (1.0 / dist) * d;
       const double* q = SF + 4 * static_cast<std::size_t>(k);
       const double imj = im[j];
