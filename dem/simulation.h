@@ -117,7 +117,8 @@ public:
     return {t, n_steps, list, ref_x, wall_hist, wall_ref, far_held, far_wait,
             sweep_entry, sweep_count, sweep_factor};
   }
-  /// Steps between the last two evaluations of the far lubrication pairs (1 without them).
+  /// Steps between the last two evaluations of the far lubrication pairs (explicit) or refreshes
+  /// of the exact sweep's factors (1 without lubrication).
   long far_interval_in_use() const { return far_k; }
   /// After restoring a state (io/hdf5): re-derive buffers; neither rebuilds nor evaluates.
   void resume();

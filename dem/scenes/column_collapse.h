@@ -86,7 +86,7 @@ struct CollapseResult
   long collapse_steps = 0;
   double time_step = 0;                // s
   std::string time_step_limited_by;
-  long far_lubrication_interval = 1;   // steps between far-pair evaluations at the end (explicit)
+  long far_lubrication_interval = 1;   // at the end: steps between far-pair evaluations (explicit) or factor refreshes (exact)
   double kappa = 0;                    // (E / (rho g H0))^(2/3)
   double solid_fraction_bulk = 0;      // deposit interior, at rest
   double solid_fraction_envelope = 0;  // grain volume / (W integral h dx)
