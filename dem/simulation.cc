@@ -192,6 +192,7 @@ void Simulation::set_contact_model(const ContactModel& c)
 void Simulation::set_time_step(double dt)
 {
   s.dt = dt;
+  far_wait = 0;  // the held lubrication (far forces' interval, the exact sweep's factors) assumed the old step
   check_time_step();
 }
 

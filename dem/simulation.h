@@ -62,6 +62,7 @@ public:
   /// Changes the contact law between steps (e.g. a stiffness ramp while preparing a packing).
   void set_contact_model(const ContactModel& c);
   /// Changes the time step between steps; refuses a step above the stable one (see initialise).
+  /// Held lubrication (far forces, exact factors) is re-evaluated at the next step.
   void set_time_step(double dt);
 
   /// Glues `members` (free grains) to a new rigid group; returns its index.
