@@ -375,7 +375,7 @@ void Simulation::lubrication_sweep()
 #pragma omp parallel for schedule(static) reduction(max : rate) if (n_threads > 1) num_threads(n_threads)
     for (std::size_t i = 0; i < n; ++i)
     {
-      const double ri = rad[i], imi = im[i], iii = ii[i];
+      const double ri = rad[i], iii = ii[i];
       const Vec3 xi{x[i], y[i], z[i]}, vi{vx[i], vy[i], vz[i]};
       std::uint32_t k = off[i];
       for (std::uint32_t e = off[i]; e < off[i + 1]; ++e)
@@ -390,7 +390,7 @@ void Simulation::lubrication_sweep()
         const LubricationCoefficients c =
             lubrication_coefficients_cached(pl[e], gap_min, gap, Tangential);
         const double ai = ri + 0.5 * gap, aj = rj + 0.5 * gap;
-        const double inv_m_n = imi + im[j];
+        const double inv_m_n = pl[e].inv_m_n;
         const double inv_m_t = inv_m_n + ai * ai * iii + aj * aj * ii[j];
         const ExactLubricationFactors f =
             exact_lubrication_factors(c, inv_m_n, Tangential ? inv_m_t : 0.0, dt);
