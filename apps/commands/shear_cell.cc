@@ -45,17 +45,28 @@ Command shear_cell_command()
     hooks.progress = [&](double fraction, double strain) {
       progress.update(fraction, -1, strain, "strain");
     };
+    // The keys that only decide when the run stops may change on restart (a run stopped by
+    // its wall-time limit or strain budget goes on with larger ones); the trajectory does not
+    // depend on them.
+    const std::vector<std::string> stopping_keys = {
+        "checkpoint/",           "shear_cell/max_wall_time", "shear_cell/strain_budget",
+        "shear_cell/tolerance_mu", "shear_cell/tolerance_phi", "shear_cell/min_steady_strain",
+        "shear_cell/check_strain"};
     dem::Checkpointer checkpoint(dem::CheckpointSettings::parse(ctx.prm),
                                  ctx.out.path("checkpoint.h5"),
-                                 dem::parameter_fingerprint(ctx.prm, {"checkpoint/", "shear_cell/max_wall_time"}),
+                                 dem::parameter_fingerprint(ctx.prm, stopping_keys),
                                  "continue with the same command and --set checkpoint/restart=true");
     checkpoint.log = hooks.log;
     hooks.checkpoint = &checkpoint;
+    hooks.checkpoint_on_limit = true;
     const dem::ShearCellResult r = dem::run_shear_cell(settings, material, hooks);
     progress.finish();
     write_summary(ctx.out, "shear-cell", ctx.prm, r.to_json());
-    std::error_code ec;
-    std::filesystem::remove(checkpoint.path(), ec);  // the run is complete: nothing to continue
+    if (!r.continuable)
+    {
+      std::error_code ec;
+      std::filesystem::remove(checkpoint.path(), ec);  // the run is complete: nothing to continue
+    }
   };
   return c;
 }

@@ -777,14 +777,20 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
         res.stop_reason = "standard errors below tolerance";
         break;
       }
-      if (budget_spent)
+      if (budget_spent || out_of_time)
       {
-        res.stop_reason = "strain budget spent";
-        break;
-      }
-      if (out_of_time)
-      {
-        res.stop_reason = "wall-time limit";
+        res.stop_reason = budget_spent ? "strain budget spent" : "wall-time limit";
+        // Not finished: keep the state so the run can go on with a larger limit.
+        if (ck && hooks.checkpoint_on_limit)
+        {
+          SceneData d;
+          save(d);
+          ck->write(&sim, std::move(d), compaction.steps + sim.step_count());
+          res.continuable = true;
+          log("stopped unconverged (" + res.stop_reason + "): to go on, rerun with --set "
+              "checkpoint/restart=true and a larger shear_cell/" +
+              (budget_spent ? "strain_budget" : "max_wall_time"));
+        }
         break;
       }
     }

@@ -98,6 +98,7 @@ struct ShearCellResult
   double wall_disagreement = 0;                     // -, (tau_top - tau_bottom) / tau
   // Run.
   bool steady = false, converged = false;
+  bool continuable = false;  // stopped by a limit with a checkpoint kept to go on from
   std::string stop_reason;
   double total_strain = 0, steady_start_strain = 0;
   long steps = 0;
@@ -116,6 +117,9 @@ struct ShearCellHooks
   RunOutput* output = nullptr;  // time series, profiles and VTK frames are written here when set
   /// Wall-clock/on-signal checkpoints and restart (dem/io/checkpoint.h); polled between samples.
   Checkpointer* checkpoint = nullptr;
+  /// A run stopped by its strain budget or wall-time limit writes a last checkpoint to go on
+  /// from (result.continuable); the caller keeps it (`viscol shear-cell`; a sweep does not).
+  bool checkpoint_on_limit = false;
 };
 
 /// Dimensionless groups of Ge et al. (2023), paper Eq. 2.6-2.7:

@@ -194,7 +194,7 @@ nlohmann::ordered_json ShearCellResult::to_json() const
   j["run"] = {{"steady", steady}, {"converged", converged}, {"stop_reason", stop_reason},
               {"total_strain", total_strain}, {"steady_start_strain", steady_start_strain},
               {"steps", steps}, {"n_samples", n_samples}, {"n_steady_samples", n_steady_samples},
-              {"wall_time", wall_time}};
+              {"wall_time", wall_time}, {"continuable", continuable}};
   j["profiles"] = {{"x", profile_x}, {"phi", profile_phi}, {"u_z", profile_uz}};
   j["units"] = {{"sigma", "Pa"}, {"U_w", "m/s"}, {"eta_f", "Pa s"}, {"tau", "Pa"},
                 {"T_g", "Pa"}, {"shear_rate", "1/s"}, {"gap", "m"}, {"time_step", "s"},

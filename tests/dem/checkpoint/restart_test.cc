@@ -176,6 +176,45 @@ TEST(CheckpointRestart, ShearCellStoppedOrTerminatedRestartsBitForBit)
   expect_same_files(killed, ref, "time_series.csv");
 }
 
+// A run stopped by its strain budget or wall-time limit is finished (summary written, exit 0)
+// but keeps a checkpoint: rerun with restart and a larger limit, it ends as the run that had
+// the larger limit from the start (the stopping keys may differ on restart, nothing else).
+TEST(CheckpointRestart, ShearCellStoppedByALimitGoesOnWithALargerOne)
+{
+  const std::string ref = scratch("limit_reference");
+  ASSERT_EQ(run(shear_args, ref), 0) << slurp(ref + ".err");
+  ASSERT_TRUE(results(ref)["run"].value("converged", false));  // at strain 0.3
+
+  const std::string dir = scratch("limit_budget");
+  ASSERT_EQ(run(shear_args, dir, " --set shear_cell/strain_budget=0.25"
+                                     " --set shear_cell/tolerance_mu=1e-5"),
+            0)
+      << slurp(dir + ".err");
+  const nlohmann::json first = results(dir);
+  EXPECT_EQ(first["run"].value("stop_reason", ""), "strain budget spent");
+  EXPECT_FALSE(first["run"].value("converged", true));
+  EXPECT_TRUE(first["run"].value("continuable", false));
+  EXPECT_LT(first["run"].value("total_strain", 1.0), 0.27);
+  EXPECT_TRUE(fs::exists(dir + "/checkpoint.h5"));
+  EXPECT_NE(slurp(dir + "/log.txt").find("a larger shear_cell/strain_budget"), std::string::npos);
+  // Other keys than the stopping ones are still refused.
+  EXPECT_EQ(run(shear_args, dir, " --set checkpoint/restart=true --set shear_cell/seed=2"), 2);
+  ASSERT_EQ(run(shear_args, dir, " --set checkpoint/restart=true"), 0) << slurp(dir + ".err");
+  EXPECT_EQ(results(dir), results(ref));
+  expect_same_files(dir, ref, "time_series.csv");
+  expect_same_files(dir, ref, "profiles.csv");
+  EXPECT_FALSE(fs::exists(dir + "/checkpoint.h5"));  // converged: nothing to go on from
+
+  const std::string timed = scratch("limit_wall_time");
+  ASSERT_EQ(run(shear_args, timed, " --set shear_cell/max_wall_time=0.5"), 0)
+      << slurp(timed + ".err");
+  EXPECT_EQ(results(timed)["run"].value("stop_reason", ""), "wall-time limit");
+  EXPECT_TRUE(fs::exists(timed + "/checkpoint.h5"));
+  ASSERT_EQ(run(shear_args, timed, " --set checkpoint/restart=true"), 0) << slurp(timed + ".err");
+  EXPECT_EQ(results(timed), results(ref));
+  expect_same_files(timed, ref, "time_series.csv");
+}
+
 // A lubricated 200-grain cell with a dry shear after the pressing (precompact_shear_strain):
 // stopped inside the pressing and inside the dry shear, each restart continues the
 // pre-compaction from its checkpoint (stage "precompacting") and ends as the uninterrupted run.
