@@ -86,17 +86,28 @@ SteadyWindow detect_steady(const std::vector<const std::vector<double>*>& series
     w.start = std::max(w.start, mser_truncation(*s));
   if (n < w.start + std::max<std::size_t>(min_samples, 8))
     return w;
-  const std::size_t mid = w.start + (n - w.start) / 2;
+  const std::size_t len = n - w.start;
+  const std::size_t mid = w.start + len / 2;
+  const std::size_t t1 = w.start + len / 3, t2 = w.start + 2 * len / 3;
   w.steady = true;
-  for (const auto* s : series)
-  {
-    const MeanError a = block_average(*s, w.start, mid, 4);
-    const MeanError b = block_average(*s, mid, n, 4);
+  const auto test = [&](const MeanError& a, const MeanError& b) {
     const double e = std::sqrt(a.error * a.error + b.error * b.error);
     const double z = e > 0 ? std::abs(a.mean - b.mean) / e : 0;
     w.max_z = std::max(w.max_z, z);
     if (!(z <= z_max))
       w.steady = false;
+  };
+  std::vector<double> outer;
+  outer.reserve(len);
+  for (const auto* s : series)
+  {
+    // A drift: the two halves differ.
+    test(block_average(*s, w.start, mid, 4), block_average(*s, mid, n, 4));
+    // A hump or a trough (a slow breathing of the bed with the window inside one swing): the
+    // middle third differs from the outer two joined, while the halves agree.
+    outer.assign(s->begin() + static_cast<long>(w.start), s->begin() + static_cast<long>(t1));
+    outer.insert(outer.end(), s->begin() + static_cast<long>(t2), s->begin() + static_cast<long>(n));
+    test(block_average(*s, t1, t2, 4), block_average(outer, 0, outer.size(), 4));
   }
   return w;
 }

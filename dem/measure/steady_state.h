@@ -9,8 +9,10 @@
 // * Truncation of the start-up transient by the marginal standard error rule MSER-5
 //   (White, Simulation 69 (1997)): on batch means of 5 samples, the truncation point d minimises
 //   sum_{k>=d} (y_k - ybar_d)^2 / (n - d)^2, restricted to the first half of the series.
-// * Stationarity check: the retained window is steady when the means of its two halves agree
-//   within `z_max` combined standard errors, for every monitored series.
+// * Stationarity check: the retained window is steady when, for every monitored series, the
+//   means of its two halves agree within `z_max` combined standard errors (no drift) and so do
+//   the mean of its middle third and that of the outer two thirds joined (no hump or trough:
+//   a slow swing of the bed that the halves, each holding half of it, do not see).
 
 #include <cstddef>
 #include <vector>
@@ -35,7 +37,7 @@ struct SteadyWindow
 {
   bool steady = false;
   std::size_t start = 0;     // first sample of the steady window
-  double max_z = 0;          // largest |mean(first half) - mean(second half)| / combined error
+  double max_z = 0;          // largest z of the two tests (halves; middle third vs outer thirds)
 };
 
 /// The steady window common to all `series` (same length): starts at the latest MSER truncation,

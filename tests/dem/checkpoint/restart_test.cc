@@ -264,7 +264,10 @@ TEST(CheckpointRestart, ShearCellStoppedInThePrecompactionRestartsBitForBit)
   EXPECT_EQ(results(press), results(ref));
   expect_same_files(press, ref, "time_series.csv");
   expect_same_files(press, ref, "profiles.csv");
-  EXPECT_FALSE(fs::exists(press + "/checkpoint.h5"));
+  // This cell ends on its strain budget: it keeps a checkpoint to go on from, as the reference.
+  EXPECT_EQ(results(ref)["run"].value("stop_reason", ""), "strain budget spent");
+  EXPECT_TRUE(fs::exists(press + "/checkpoint.h5"));
+  EXPECT_TRUE(fs::exists(ref + "/checkpoint.h5"));
 
   // Inside the dry shear (0.3 strain, about 3 inertial times, polled once per inertial time;
   // none at its end): pre - per lies after its first poll and at or before its last.

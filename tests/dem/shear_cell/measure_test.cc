@@ -149,6 +149,46 @@ TEST(SteadyState, DetectsTheEndOfATransient)
   EXPECT_FALSE(measure::detect_steady({&drift}, 100).steady);
 }
 
+// A window inside one slow swing of the bed (the 6400-grain I_c 0.5 cell's trap, strain 2.7-5:
+// phi 0.49 against 0.555 later): a hump over the window whose halves agree is not steady, while
+// noise alone (white, or correlated over ~10 samples) passes.
+TEST(SteadyState, AHumpWhoseHalvesAgreeIsNotSteady)
+{
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g(0, 0.01);
+  const double pi = 3.14159265358979;
+  std::vector<double> hump, white;
+  for (int k = 0; k < 400; ++k)
+  {
+    hump.push_back(0.5 + 0.02 * std::sin(pi * k / 400.0) + g(rng));
+    white.push_back(0.5 + g(rng));
+  }
+  const auto h = measure::detect_steady({&hump}, 100);
+  EXPECT_LE(h.start, 100u);
+  EXPECT_FALSE(h.steady) << h.max_z;
+  EXPECT_GT(h.max_z, 3.0);
+  // The halves alone agree: the hump is symmetric about the middle.
+  const auto first = measure::block_average(hump, 0, 200, 4), second = measure::block_average(hump, 200, 400, 4);
+  EXPECT_LT(std::abs(first.mean - second.mean), 2 * std::hypot(first.error, second.error));
+  int passed = 0;
+  for (int seed = 0; seed < 20; ++seed)
+  {
+    std::mt19937_64 r(100 + seed);
+    std::vector<double> w, c;
+    double b = 0;
+    for (int k = 0; k < 400; ++k)
+    {
+      w.push_back(0.5 + g(r));
+      b = 0.9 * b + std::sqrt(1 - 0.81) * g(r);
+      c.push_back(0.5 + b);
+    }
+    passed += measure::detect_steady({&w}, 100).steady;
+    passed += measure::detect_steady({&c}, 100).steady;
+  }
+  EXPECT_GE(passed, 36);  // of 40: two tests at z 3 reject stationary noise rarely
+  EXPECT_TRUE(measure::detect_steady({&white}, 100).steady);
+}
+
 TEST(GeNumbers, DryLimitAndContinuity)
 {
   EXPECT_NEAR(ge_lambda(1e15), 1.0 / 9.0, 1e-15);
