@@ -72,9 +72,14 @@ template <bool Lubricated, bool Tangential = true>
   }
   if constexpr (Lubricated)
   {
-    // From the pair's cached constants (no library log; the caller has checked gap < gap_max).
-    LubricationCoefficients c =
-        lubrication_coefficients_cached(*in.lub, lub.gap_min, -overlap, Tangential);
+    // From the pair's cached constants (no library log; the caller has checked gap < gap_max);
+    // in contact the gap is clamped to gap_min, whose coefficients are cached too (the same
+    // numbers: lubrication_coefficients_cached at gap_min).
+    LubricationCoefficients c;
+    if (overlap > 0)
+      c = {in.lub->normal_at_min, in.lub->tangential_at_min};
+    else
+      c = lubrication_coefficients_cached(*in.lub, lub.gap_min, -overlap, Tangential);
     if constexpr (!Tangential)
       c.tangential = 0;
     out.lub = c;

@@ -111,16 +111,11 @@ struct LubricationPairConstants
   double log_R_eff = 0;    // ln(R_eff / 1 m)
   double inv_m_n = 0;      // 1/kg, 1/m_i + 1/m_j (set by the simulation; stiffness check)
   double inv_m_t = 0;      // 1/kg, + R_i^2/I_i + R_j^2/I_j (tangential, lever arms ~ R)
+  // N s/m, the two coefficients at the clamped gap gap_min (every pair in contact, and any
+  // closer than gap_min, has these: lubrication_coefficients_cached at gap = gap_min).
+  double normal_at_min = 0, tangential_at_min = 0;
 
-  static LubricationPairConstants from(const Lubrication& l, double V, double R_eff)
-  {
-    LubricationPairConstants c;
-    c.tangential0 = 6.0 * pi * l.eta_f * R_eff;
-    c.normal0 = c.tangential0 * R_eff;
-    c.v_over = l.use_G_f ? V / (pi * R_eff) : 0.0;
-    c.log_R_eff = std::log(R_eff);
-    return c;
-  }
+  static LubricationPairConstants from(const Lubrication& l, double V, double R_eff);
 };
 
 /// lubrication_coefficients() from the cached constants, for 0 <= ... surface_gap < gap_max
@@ -140,6 +135,21 @@ inline LubricationCoefficients lubrication_coefficients_cached(const Lubrication
     c.tangential = k.tangential0 * std::max(lubrication_log_factor * (k.log_R_eff - log_branch_free(gap)) +
                                                 lubrication_tangential_constant,
                                             0.0);
+  return c;
+}
+
+inline LubricationPairConstants LubricationPairConstants::from(const Lubrication& l, double V,
+                                                               double R_eff)
+{
+  LubricationPairConstants c;
+  c.tangential0 = 6.0 * pi * l.eta_f * R_eff;
+  c.normal0 = c.tangential0 * R_eff;
+  c.v_over = l.use_G_f ? V / (pi * R_eff) : 0.0;
+  c.log_R_eff = std::log(R_eff);
+  const LubricationCoefficients at_min =
+      lubrication_coefficients_cached(c, l.gap_min, l.gap_min, l.tangential);
+  c.normal_at_min = at_min.normal;
+  c.tangential_at_min = at_min.tangential;
   return c;
 }
 
