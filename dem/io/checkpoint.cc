@@ -15,7 +15,7 @@ void CheckpointSettings::declare(Parameters& prm, const std::string& s)
   prm.declare(s + "/interval", "300", Pattern::real(0, 1e9), "s",
               "Wall-clock time between checkpoints (OUTPUT/checkpoint.h5; mu-i-2d: the folder "
               "OUTPUT/checkpoint; written atomically); "
-              "0: only on SIGINT/SIGTERM");
+              "0: only on SIGINT/SIGTERM (and where a shear cell stops at its strain budget or wall-time limit)");
   prm.declare(s + "/restart", "false", Pattern::boolean(), "",
               "Continue from OUTPUT/checkpoint.h5 (mu-i-2d: OUTPUT/checkpoint; the parameters must be "
               "those of the "
