@@ -6,6 +6,17 @@
 
 namespace viscol::dem
 {
+LubricationIntegration lubrication_integration_from(const std::string& name)
+{
+  if (name == "explicit")
+    return LubricationIntegration::explicit_forces;
+  if (name == "exact")
+    return LubricationIntegration::exact;
+  if (name == "auto")
+    return LubricationIntegration::automatic;
+  throw InputError("dem/lubrication_integration: '" + name + "' is not one of auto, explicit, exact");
+}
+
 void DemParameters::declare_fluid(Parameters& prm, const std::string& s)
 {
   if (prm.has(s + "/lubrication_integration"))
@@ -20,10 +31,13 @@ void DemParameters::declare_fluid(Parameters& prm, const std::string& s)
               "Lubrication: contact angle in the effective volume V of Eq. 2.5");
   prm.declare(s + "/tangential_lubrication", "true", Pattern::boolean(), "",
               "Lubrication: tangential force of Eq. 2.3 and its torques (false: normal only)");
-  prm.declare(s + "/lubrication_integration", "explicit", Pattern::choice({"explicit", "exact"}),
+  prm.declare(s + "/lubrication_integration", "auto", Pattern::choice({"auto", "explicit", "exact"}),
               "",
               "Lubrication pair damping: explicit forces in the Verlet kicks (step limited by the "
-              "lubrication time) or exact pairwise decay over the step (unconditionally stable)");
+              "lubrication time), exact pairwise decay over the step (unconditionally stable, "
+              "~2.4x the cost per step where not stiff), or auto: exact when the lubrication time "
+              "t_L is below 30 contact-limited steps (where explicit forces would be stiff, "
+              "docs/stability.md), else explicit");
   prm.declare(s + "/lubrication_far_interval", "20", Pattern::integer(1, 1000), "steps",
               "Explicit lubrication: largest number of steps between evaluations of the "
               "lubrication-only pairs (gap > skin at the last list build), whose forces are held "
@@ -48,9 +62,7 @@ void DemParameters::apply_fluid(const Parameters& prm, Lubrication& l, double d_
   l.use_G_f = prm.get_bool(s + "/use_G_f");
   l.theta_c = prm.get_double(s + "/theta_c");
   l.tangential = prm.get_bool(s + "/tangential_lubrication");
-  l.integration = prm.get(s + "/lubrication_integration") == "exact"
-                      ? LubricationIntegration::exact
-                      : LubricationIntegration::explicit_forces;
+  l.integration = lubrication_integration_from(prm.get(s + "/lubrication_integration"));
   l.far_interval = static_cast<int>(prm.get_integer(s + "/lubrication_far_interval"));
 }
 
@@ -86,7 +98,7 @@ DemParameters DemParameters::parse(const Parameters& prm, const std::string& s)
   d.use_G_f = prm.get_bool(s + "/use_G_f");
   d.theta_c = prm.get_double(s + "/theta_c");
   d.tangential_lubrication = prm.get_bool(s + "/tangential_lubrication");
-  d.exact_lubrication = prm.get(s + "/lubrication_integration") == "exact";
+  d.lubrication_integration = lubrication_integration_from(prm.get(s + "/lubrication_integration"));
   d.lubrication_far_interval = static_cast<int>(prm.get_integer(s + "/lubrication_far_interval"));
   d.drag = prm.get_bool(s + "/drag");
   d.time_step = prm.get_double(s + "/time_step");
@@ -122,8 +134,7 @@ SimulationSettings make_settings(const Material& m, const DemParameters& d)
   s.lubrication.use_G_f = d.use_G_f;
   s.lubrication.theta_c = d.theta_c;
   s.lubrication.tangential = d.tangential_lubrication;
-  s.lubrication.integration = d.exact_lubrication ? LubricationIntegration::exact
-                                                  : LubricationIntegration::explicit_forces;
+  s.lubrication.integration = d.lubrication_integration;
   s.lubrication.far_interval = d.lubrication_far_interval;
   s.drag.enabled = d.drag;
   s.drag.eta_f = m.eta_f;

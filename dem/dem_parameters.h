@@ -20,7 +20,7 @@ struct DemParameters
   bool use_G_f = true;
   double theta_c = 0.5;                  // rad
   bool tangential_lubrication = true;    // Eq. 2.3 on (false: normal lubrication only)
-  bool exact_lubrication = false;        // lubrication_integration = exact (lubrication.h)
+  LubricationIntegration lubrication_integration = LubricationIntegration::automatic;  // lubrication.h
   int lubrication_far_interval = 20;     // steps, Lubrication::far_interval
   bool drag = false;                     // Stokes drag against the imposed fluid profile
   double time_step = 2e-7;               // s
@@ -42,6 +42,9 @@ struct DemParameters
   static void apply_fluid(const Parameters& prm, Lubrication& l, double d_mean,
                           const std::string& section = "dem");
 };
+
+/// The dem/lubrication_integration values: "auto" | "explicit" | "exact" (InputError otherwise).
+LubricationIntegration lubrication_integration_from(const std::string& name);
 
 /// Settings for grains of `material` under this model: alpha(e) derived here (once), gaps in
 /// metres from the mean diameter, lubrication on when material.eta_f > 0. Domain, gravity and

@@ -91,6 +91,12 @@ TimeStepEstimate Simulation::time_step_estimate() const
   return estimate_time_step(s.contact, s.lubrication, r, rho, s.impact_speed, s.time_step_safety);
 }
 
+void Simulation::resolve_lubrication_integration()
+{
+  if (s.lubrication.integration == LubricationIntegration::automatic)
+    s.lubrication.integration = time_step_estimate().integration;
+}
+
 void Simulation::allocate_buffers()
 {
   const std::size_t n = p.size();
@@ -148,6 +154,7 @@ void Simulation::initialise()
   const double r_min = *std::min_element(p.radius.begin(), p.radius.end());
   if (s.skin <= 0)
     s.skin = 0.2 * r_min;
+  resolve_lubrication_integration();
   check_time_step();
   // Grains glued to groups are driven, not integrated: zero inverse mass and inertia (and
   // m_eff of a grain against a wall grain is the grain's own mass).
@@ -201,6 +208,7 @@ void Simulation::resume()
   const double r_min = *std::min_element(p.radius.begin(), p.radius.end());
   if (s.skin <= 0)
     s.skin = 0.2 * r_min;
+  resolve_lubrication_integration();
   allocate_buffers();
   // The near-wall lists as the last rebuild made them (from the reference positions).
   for (std::size_t w = 0; w < walls.size(); ++w)

@@ -89,6 +89,10 @@ public:
   double time() const { return t; }
   long step_count() const { return n_steps; }
   TimeStepEstimate time_step_estimate() const;
+  /// lubrication.integration = automatic: fixes the scheme from time_step_estimate() (so after
+  /// the scene has set dt and impact_speed); called by initialise(), resume() and the checkpoint
+  /// reader, idempotent. The settings then hold explicit_forces or exact.
+  void resolve_lubrication_integration();
   const NeighbourList& neighbour_list() const { return list; }
   double alpha() const { return s.contact.alpha; }
 
@@ -167,6 +171,13 @@ private:
   // `far` entries (lubrication only) a lean kernel without contact or history. CSR rows of
   // indices into the list.
   std::vector<std::uint32_t> near_offset, near_entry, far_offset, far_entry;
+  // The near entries' read-only pair data packed in near order (k = position in near_entry),
+  // so that the every-step contact kernel streams ~1/5 of the lubricated list's constants
+  // instead of striding through all of it (the histories stay in the list, indexed by entry).
+  std::vector<std::uint32_t> near_neighbour;
+  std::vector<std::uint8_t> near_image;
+  std::vector<double> near_kn, near_eta_n;
+  std::vector<LubricationPairConstants> near_lub;
   std::vector<double> sweep_force;  // 3 n, exact lubrication: impulse / dt of the last sweep
   // Exact lubrication, held between refreshes (lubrication_sweep): per row the pairs in reach
   // at the refresh packed at the front of the row's slots, each with its list entry and its

@@ -103,15 +103,20 @@ void Simulation::pair_forces()
   const double* rad = p.radius.data();
   const double* im = p.inv_mass.data();
   const double* ii = p.inv_inertia.data();
-  const double* pk = pair_kn.data();
-  const double* pe = pair_eta_n.data();
-  const LubricationPairConstants* pl = pair_lub.data();
+  // Rows of the kernel below: every list entry (dry), or the near entries (Indexed), whose
+  // read-only pair data come packed in near order (index k; the histories by list entry e).
+  const double* pk = Indexed ? near_kn.data() : pair_kn.data();
+  const double* pe = Indexed ? near_eta_n.data() : pair_eta_n.data();
+  const LubricationPairConstants* pl = Indexed ? near_lub.data() : pair_lub.data();
+  const LubricationPairConstants* pl_all = pair_lub.data();  // by entry (far pairs)
   const std::uint32_t* off = Indexed ? near_offset.data() : list.offset.data();
   const std::uint32_t* idx = near_entry.data();
   const std::uint32_t* far_off = far_offset.data();
   const std::uint32_t* far_idx = far_entry.data();
   const std::uint32_t* nb = list.neighbour.data();
   const std::uint8_t* img = list.image.data();
+  const std::uint32_t* rnb = Indexed ? near_neighbour.data() : nb;  // by row slot k
+  const std::uint8_t* rimg = Indexed ? near_image.data() : img;
   double* hx = list.hx.data(); double* hy = list.hy.data(); double* hz = list.hz.data();
   const Vec3* shift = list.shift.data();
   const Lubrication lub = s.lubrication;
@@ -165,7 +170,7 @@ void Simulation::pair_forces()
       // from one entry to the next: a branch on it mispredicted and flushed the work of the
       // following pairs (docs/dem.md).
       constexpr std::uint32_t chunk = 32;
-      std::uint32_t live_e[chunk];
+      std::uint32_t live_e[chunk], live_k[chunk];
       double live_d[4 * chunk];
       for (std::uint32_t c0 = off[i]; c0 < off[i + 1]; c0 += chunk)
       {
@@ -174,14 +179,16 @@ void Simulation::pair_forces()
         for (std::uint32_t k = c0; k < c1; ++k)
         {
           const std::uint32_t e = Indexed ? idx[k] : k;
-          const std::uint32_t j = nb[e];
-          const Vec3& sh = shift[img[e]];
+          const std::uint32_t j = rnb[k];
+          const Vec3& sh = shift[rimg[k]];
           const double dx = xi - x[j] + sh.x, dy = yi - y[j] + sh.y, dz = zi - z[j] + sh.z;
           const double r2 = dx * dx + dy * dy + dz * dz;
           const double rj = rad[j];
           const double reach = Lubricated ? ri + rj + gap_max : ri + rj;
           const bool inside = r2 < reach * reach;
           live_e[m] = e;
+          if constexpr (Indexed)
+            live_k[m] = k;
           live_d[4 * m] = dx;
           live_d[4 * m + 1] = dy;
           live_d[4 * m + 2] = dz;
@@ -195,14 +202,15 @@ void Simulation::pair_forces()
         for (std::uint32_t q = 0; q < m; ++q)
         {
           const std::uint32_t e = live_e[q];
-          const std::uint32_t j = nb[e];
+          const std::uint32_t k = Indexed ? live_k[q] : e;
+          const std::uint32_t j = rnb[k];
           const double dx = live_d[4 * q], dy = live_d[4 * q + 1], dz = live_d[4 * q + 2],
                        r2 = live_d[4 * q + 3];
           const double rj = rad[j];
           PairInput in{{dx, dy, dz}, r2, ri, rj,
                        {vxi, vyi, vzi}, {vx[j], vy[j], vz[j]},
-                       {wxi, wyi, wzi}, {wx[j], wy[j], wz[j]}, pk[e], pe[e],
-                       Lubricated ? pl + e : nullptr};
+                       {wxi, wyi, wzi}, {wx[j], wy[j], wz[j]}, pk[k], pe[k],
+                       Lubricated ? pl + k : nullptr};
           PairOutput o;
           pair_interaction<Lubricated, Tangential>(in, hmc, lub, dt, hx[e], hy[e], hz[e], o);
           if (o.overlap > frac * std::min(ri, rj) && o.overlap > flag.ratio * std::min(ri, rj))
@@ -216,8 +224,8 @@ void Simulation::pair_forces()
           {
             lxi += o.fl.x; lyi += o.fl.y; lzi += o.fl.z;
             Lx[j] -= o.fl.x; Ly[j] -= o.fl.y; Lz[j] -= o.fl.z;
-            const double rate = std::max(o.lub.normal * pl[e].inv_m_n,
-                                         o.lub.tangential * pl[e].inv_m_t);
+            const double rate = std::max(o.lub.normal * pl[k].inv_m_n,
+                                         o.lub.tangential * pl[k].inv_m_t);
             if (rate > flag.lub_rate)
             {
               flag.lub_rate = rate;
@@ -261,7 +269,7 @@ void Simulation::pair_forces()
           const double inv = 1.0 / dist;
           const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
           const double gap = dist - ri - rj;
-          const LubricationPairConstants& kc = pl[e];
+          const LubricationPairConstants& kc = pl_all[e];
           const double g = std::max(gap, gap_min);
           const double inv_g = 1.0 / g;
           const double G = 1.0 - 1.0 / std::sqrt(1.0 + kc.v_over * inv_g * inv_g);
@@ -665,6 +673,21 @@ void Simulation::update_pair_constants()
       near_offset[i + 1] = static_cast<std::uint32_t>(near_entry.size());
       far_offset[i + 1] = static_cast<std::uint32_t>(far_entry.size());
     }
+  }
+  const std::size_t n_near = lubricated ? near_entry.size() : 0;
+  near_neighbour.resize(n_near);
+  near_image.resize(n_near);
+  near_kn.resize(n_near);
+  near_eta_n.resize(n_near);
+  near_lub.resize(n_near);
+  for (std::size_t k = 0; k < n_near; ++k)
+  {
+    const std::uint32_t e = near_entry[k];
+    near_neighbour[k] = list.neighbour[e];
+    near_image[k] = list.image[e];
+    near_kn[k] = pair_kn[e];
+    near_eta_n[k] = pair_eta_n[e];
+    near_lub[k] = pair_lub[e];
   }
 }
 

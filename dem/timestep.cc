@@ -33,9 +33,14 @@ TimeStepEstimate estimate_time_step(const ContactModel& c, const Lubrication& l,
     t.stable = t.hertz / hertz_steps_per_contact;
     t.limited_by = "hertz";
   }
+  t.integration = l.integration;
+  if (l.integration == LubricationIntegration::automatic)
+    t.integration = l.active() && t.lubrication < auto_exact_steps * safety * t.stable
+                        ? LubricationIntegration::exact
+                        : LubricationIntegration::explicit_forces;
   // Exactly integrated pair damping (lubrication.h) is unconditionally stable: t_L is reported
   // but does not limit the step.
-  if (t.lubrication < t.stable && l.integration == LubricationIntegration::explicit_forces)
+  if (t.lubrication < t.stable && t.integration == LubricationIntegration::explicit_forces)
   {
     t.stable = t.lubrication;
     t.limited_by = "lubrication";

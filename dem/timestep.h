@@ -7,6 +7,11 @@
 // dt_max = safety * min(t_R, t_H / 10, t_L): with safety 0.2, 0.2 t_R and 50 steps per contact.
 // With dem/lubrication_integration = exact the pair damping is integrated exactly (lubrication.h)
 // and t_L is left out of the minimum (still reported).
+// With `automatic` the scheme is chosen from the contact-limited step dt_c = safety x min(t_R,
+// t_H / 10): exact when t_L < auto_exact_steps x dt_c, else explicit. The factor stands for the
+// summed damping of a grain's ~30 lubricated neighbours: explicit runs blew up from dt ~ t_L / 17
+// (t_L is 8-27 grain damping times, blow-ups at 1.6-4 of those; docs/stability.md), so explicit is
+// kept only where the contact step is at most t_L / 30. Either way t_L does not limit the step.
 
 #include "dem/contact/hertz_mindlin.h"
 #include "dem/contact/lubrication.h"
@@ -20,7 +25,13 @@ struct TimeStepEstimate
   double rayleigh = 0, hertz = 0, lubrication = 0;  // s; lubrication: infinity when dry
   double stable = 0;                                // s, dt_max
   std::string limited_by;                           // "rayleigh" | "hertz" | "lubrication"
+  // The scheme the step is for: the given one, or what `automatic` resolves to (explicit when dry).
+  LubricationIntegration integration = LubricationIntegration::explicit_forces;
 };
+
+/// automatic: exact when t_L < auto_exact_steps x the contact-limited step.
+inline constexpr double auto_exact_steps = 30;
+
 
 TimeStepEstimate estimate_time_step(const ContactModel& c, const Lubrication& l, double r_min,
                                     double rho, double impact_speed, double safety);

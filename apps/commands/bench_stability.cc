@@ -141,7 +141,8 @@ dem::SimulationSettings dem_settings(const Parameters& prm, const DemCase& c, do
   m.eta_f = c.eta;
   dem::DemParameters dp = dem::DemParameters::parse(prm);
   dp.gap_min = c.gap_min;
-  dp.exact_lubrication = c.exact;
+  dp.lubrication_integration = c.exact ? dem::LubricationIntegration::exact
+                                       : dem::LubricationIntegration::explicit_forces;
   return dem::make_settings(m, dp);
 }
 

@@ -31,11 +31,14 @@ void declare_calibration_sweep(Parameters& prm)
               "targets: one shear cell per I_c:I_v pair of sweep/targets at shear_cell/sigma; "
               "grid: one per (sigma, U_w, eta_f) of the sweep/grid_* lists");
   prm.declare("sweep/targets",
-              "0.02:0, 0.06:0, 0.2:0, 0.5:0, 0.06:0.01, 0.1:0.02, 0.2:0.03, 0.1:0.05, 0.2:0.1",
+              "0.01:0.02, 0.01:0.05, 0.02:0, 0.06:0, 0.2:0, 0.5:0, 0.06:0.01, 0.1:0.02, 0.2:0.03, "
+              "0.1:0.05, 0.2:0.1",
               Pattern::text(),
               "-",
               "Comma-separated I_c:I_v targets (dry, visco-collisional and viscous regimes of the "
-              "collapse; BRIEF section 5)");
+              "collapse; BRIEF section 5). Run in this order: the slow viscous cells (St = "
+              "I_c^2/I_v ~ 0.001-0.005, exact lubrication by dem/lubrication_integration = auto) "
+              "come first so that they start at once");
   prm.declare("sweep/grid_sigma", "100", Pattern::text(), "Pa",
               "Grid mode: comma-separated normal stresses");
   prm.declare("sweep/grid_wall_velocity", "0.05, 0.2", Pattern::text(), "m/s",

@@ -113,6 +113,7 @@ void run_collapse_dem(RunContext& ctx)
   results["deposition_steps"] = scene.deposition_steps;
   results["time_step_s"] = r.time_step;
   results["time_step_limited_by"] = r.time_step_limited_by;
+  results["lubrication_integration"] = r.lubrication_integration;
   results["far_lubrication_interval_steps"] = r.far_lubrication_interval;
   results["youngs_modulus_pa"] = spec.youngs_modulus > 0 ? spec.youngs_modulus : material.youngs_modulus;
   results["kappa"] = r.kappa;

@@ -50,7 +50,7 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
          {"column/length=0.006", "column/height=0.006", "column/channel_length=0.03",
           "dem_collapse/youngs_modulus=1e6", "dem_collapse/vtk_every=0"}}}},
       {"default",
-       {{"calibrate", {"shear_cell/max_wall_time=150"}},  // calibrate's default sweep, 150 s per cell at most
+       {{"calibrate", {"shear_cell/max_wall_time=900"}},  // calibrate's default sweep; a safety cap (its viscous cells take ~7 min)
         {"collapse-mu-i-2d",
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
           "mu_i_2d/cells_per_height=16", "mu_i_2d/adaptive_levels=1", "mu_i_2d/end_time=1.5",

@@ -184,6 +184,20 @@ FitResult fit_law(LawId id, const FitData& data, const FitOptions& options)
   FitOptions next = options;
   for (int pass = 1; pass <= max_passes; ++pass)
   {
+    // A positive parameter driven to 0 (its log went to -infinity: the data want the term
+    // gone) cannot start another fit: keep this one and say so.
+    bool degenerate = false;
+    for (std::size_t k = 0; k < law_info(id).n_parameters; ++k)
+      if (!options.fixed[k] && law_info(id).parameters[k].bound == Bound::positive &&
+          !(res.p[k] > 0))
+      {
+        res.warnings.push_back(std::string("poorly constrained: ") + law_info(id).parameters[k].name +
+                               " went to 0 (the data do not support this term); effective-"
+                               "variance passes stopped");
+        degenerate = true;
+      }
+    if (degenerate)
+      break;
     const std::vector<double> se = effective_se(id, data, res.p);
     for (std::size_t i = 0; i < n; ++i)
       sqrt_w[i] = 1.0 / se[i];

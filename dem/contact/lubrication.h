@@ -26,8 +26,18 @@ inline constexpr double lubrication_log_factor = 8.0 / 15.0;
 enum class LubricationIntegration
 {
   explicit_forces,  // forces from the half-step velocities, in the Verlet kicks
-  exact             // pairwise exact decay of the relative velocity over the step (splitting)
+  exact,            // pairwise exact decay of the relative velocity over the step (splitting)
+  automatic         // exact where the explicit forces would be stiff, else explicit: resolved
+                    // once by the Simulation from its time-step estimate (dem/timestep.h)
 };
+
+/// "explicit" | "exact" | "auto": the dem/lubrication_integration spelling.
+inline const char* lubrication_integration_name(LubricationIntegration i)
+{
+  return i == LubricationIntegration::explicit_forces ? "explicit"
+         : i == LubricationIntegration::exact         ? "exact"
+                                                      : "auto";
+}
 
 struct Lubrication
 {

@@ -313,6 +313,7 @@ void write_simulation(hid_t file, Simulation& sim)
 /// simulation as it was).
 void read_simulation(hid_t file, const std::string& path, Simulation& sim)
 {
+  sim.resolve_lubrication_integration();  // `automatic` picks its scheme as initialise() would
   const std::size_t n = sim.particles().size();
   const std::size_t n_walls = sim.n_flat_walls(), n_groups = sim.n_rigid_groups();
   ParticleSet p = sim.particles();

@@ -463,6 +463,8 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
   const TimeStepEstimate est = sim.time_step_estimate();
   res.time_step = sim.settings().dt;
   res.time_step_limited_by = est.limited_by;
+  if (s.lubrication.active())
+    res.lubrication_integration = lubrication_integration_name(sim.settings().lubrication.integration);
   res.kappa = stiffness_number(s.contact.youngs_modulus, sc.rho, standard_gravity, column.height);
   res.n_free = sc.n_free;
   res.n_base = sc.n_base;
@@ -471,7 +473,8 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
     hooks.log("collapse: " + std::to_string(sc.n_free) + " grains, E = " +
               fmt(s.contact.youngs_modulus) + " Pa (kappa " + fmt(res.kappa) + "), dt = " +
               fmt(res.time_step) + " s (stable " + fmt(est.stable) + " s, " + est.limited_by +
-              "), eta_f = " + fmt(s.lubrication.eta_f) + " Pa s");
+              "), eta_f = " + fmt(s.lubrication.eta_f) + " Pa s" +
+              (s.lubrication.active() ? " (" + res.lubrication_integration + " lubrication)" : ""));
 
   SurfaceBinning b;
   b.x_min = 0;

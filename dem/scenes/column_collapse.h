@@ -86,6 +86,7 @@ struct CollapseResult
   long collapse_steps = 0;
   double time_step = 0;                // s
   std::string time_step_limited_by;
+  std::string lubrication_integration = "none";  // explicit | exact (what auto chose) | none (dry)
   long far_lubrication_interval = 1;   // at the end: steps between far-pair evaluations (explicit) or factor refreshes (exact)
   double kappa = 0;                    // (E / (rho g H0))^(2/3)
   double solid_fraction_bulk = 0;      // deposit interior, at rest

@@ -632,12 +632,17 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
     read_checkpoint(sim, ck->path());
   else
     sim.initialise();
+  if (sim.settings().lubrication.active())
+    res.lubrication_integration = lubrication_integration_name(sim.settings().lubrication.integration);
   {
     std::ostringstream o;
     o << "shear cell: " << cs.n_particles << " grains + " << cell.n_wall << " wall grains, L = "
       << cell.L << " m, h0 = " << cell.x_top0 << " m, U_w = " << U_w << " m/s, eta_f = " << eta_f
       << " Pa s, E = " << E << " Pa (kappa " << res.stiffness_number << "), dt = " << est.stable
-      << " s (" << est.limited_by << "), deposit phi " << cell.phi_deposit << ", start phi "
+      << " s (" << est.limited_by << ")"
+      << (sim.settings().lubrication.active() ? ", " + res.lubrication_integration + " lubrication"
+                                              : std::string())
+      << ", deposit phi " << cell.phi_deposit << ", start phi "
       << cell.phi_initial;
     if (cs.precompact)
       o << " after a dry pre-compaction of " << compaction.inertial_times << " inertial times"

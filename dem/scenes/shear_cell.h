@@ -85,6 +85,7 @@ struct ShearCellResult
   double sigma = 0, wall_velocity = 0, eta_f = 0;  // Pa, m/s, Pa s
   double youngs_modulus = 0, stiffness_number = 0;  // Pa, -
   double time_step = 0;                             // s
+  std::string lubrication_integration = "none";  // explicit | exact (what auto chose) | none (dry)
   long far_lubrication_interval = 1;  // at the end: steps between far-pair evaluations (explicit) or factor refreshes (exact)
   std::size_t n_particles = 0, n_wall_particles = 0;
   double lateral_size = 0, gap = 0;                 // m; gap: mean wall-plane distance h

@@ -177,7 +177,8 @@ nlohmann::ordered_json ShearCellResult::to_json() const
   nlohmann::ordered_json j;
   j["controls"] = {{"sigma", sigma}, {"U_w", wall_velocity}, {"eta_f", eta_f}};
   j["model"] = {{"youngs_modulus", youngs_modulus}, {"stiffness_number", stiffness_number},
-                {"time_step", time_step}, {"far_lubrication_interval", far_lubrication_interval},
+                {"time_step", time_step}, {"lubrication_integration", lubrication_integration},
+                {"far_lubrication_interval", far_lubrication_interval},
                 {"n_particles", n_particles},
                 {"n_wall_particles", n_wall_particles}, {"lateral_size", lateral_size},
                 {"gap", gap}, {"initial_solid_fraction", initial_solid_fraction},

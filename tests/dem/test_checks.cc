@@ -35,6 +35,52 @@ TEST(TimeStep, EstimateAndRefusal)
   EXPECT_THROW(sim.initialise(), InputError);
 }
 
+TEST(TimeStep, AutomaticLubricationIsExactWhereExplicitForcesWouldBeStiff)
+{
+  // dem/lubrication_integration = auto: exact when t_L < 30 contact-limited steps, else
+  // explicit; either way t_L does not limit the step.
+  ContactModel c{29e9, 0.2, 0.1, 1.0, false};
+  Lubrication wet;
+  wet.gap_min = 2.5e-4;
+  wet.gap_max = 2.5e-3;
+  wet.integration = LubricationIntegration::automatic;
+  Lubrication dry = wet;
+  const TimeStepEstimate td = estimate_time_step(c, dry, 1e-3, 2650, 0.5, 0.2);
+  EXPECT_EQ(td.integration, LubricationIntegration::explicit_forces);  // dry: nothing to choose
+  // The viscosity at which t_L is 30 contact steps: t_L = m_eff gap_min / (6 pi eta R_eff^2).
+  const double m_eff = 0.5 * 2650 * 4.0 / 3.0 * pi * 1e-9, R_eff = 0.5e-3;
+  const double eta_switch = m_eff * wet.gap_min / (6 * pi * R_eff * R_eff * auto_exact_steps * td.stable);
+  for (const double f : {0.5, 0.99, 1.01, 100.0, 1e4})
+  {
+    wet.eta_f = f * eta_switch;
+    const TimeStepEstimate t = estimate_time_step(c, wet, 1e-3, 2650, 0.5, 0.2);
+    EXPECT_EQ(t.integration, f > 1 ? LubricationIntegration::exact
+                                   : LubricationIntegration::explicit_forces) << f;
+    EXPECT_NE(t.limited_by, "lubrication") << f;
+    EXPECT_DOUBLE_EQ(t.stable, td.stable) << f;
+    // Given explicitly, the same viscosities limit the step where t_L is below the contact's
+    // (unit-safety) limit, 6 x eta_switch at safety 0.2.
+    Lubrication expl = wet;
+    expl.integration = LubricationIntegration::explicit_forces;
+    const TimeStepEstimate te = estimate_time_step(c, expl, 1e-3, 2650, 0.5, 0.2);
+    EXPECT_EQ(te.limited_by == "lubrication", f > 6) << f;
+  }
+  // The Simulation fixes the scheme at initialise() from the same estimate.
+  for (const double f : {0.5, 2.0})
+  {
+    SimulationSettings s = two_sphere_settings(1.0, 1e-8);
+    s.lubrication = wet;
+    s.lubrication.eta_f = f * eta_switch;
+    Simulation sim(s);
+    sim.particles().add({0, 0, 0}, 1e-3, 2650);
+    sim.particles().add({2.1e-3, 0, 0}, 1e-3, 2650);
+    sim.initialise();
+    EXPECT_EQ(sim.settings().lubrication.integration,
+              f > 1 ? LubricationIntegration::exact : LubricationIntegration::explicit_forces);
+    sim.run(10);
+  }
+}
+
 TEST(BlowUp, OverlapStopsWithAMessage)
 {
   SimulationSettings s = two_sphere_settings(1.0, 1e-8);

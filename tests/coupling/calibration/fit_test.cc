@@ -199,3 +199,25 @@ TEST(CalibrationFit, EffectiveVarianceAccountsForNoisyInputs)
   EXPECT_LT(std::sqrt(z2_eiv / n_rep), 1.5);
   EXPECT_GT(std::sqrt(z2_exact / n_rep), std::sqrt(z2_eiv / n_rep));
 }
+
+// A positive parameter the data drive to 0 (f_v flat in phi_s: n_v -> 0) ends the effective-
+// variance passes with a warning instead of failing the next pass on its starting value.
+TEST(CalibrationFit, PositiveParameterDrivenToZeroIsAWarningNotAFailure)
+{
+  const LawId id = LawId::eq3_5_fv;
+  FitData data;
+  for (int i = 0; i < 8; ++i)
+  {
+    const double phi = 0.45 + 0.015 * i;
+    data.x.push_back({0.0, 0.0, phi});
+    data.y.push_back(5.0 * (1 + 0.01 * ((i % 3) - 1)));  // flat: no divergence at phi_m
+    data.y_se.push_back(0.05);
+    data.x_se.push_back({0.0, 0.0, 0.001});
+  }
+  FitOptions o = FitOptions::defaults(id);
+  const FitResult r = fit_law(id, data, o);
+  EXPECT_EQ(r.message.find("initial value"), std::string::npos) << r.message;
+  EXPECT_NE(r.status, FitStatus::failed) << r.message;
+  EXPECT_TRUE(std::isfinite(r.p[0]) && r.p[1] >= 0) << r.p[0] << " " << r.p[1];
+  EXPECT_NEAR(r.p[0] * std::pow(0.605 - 0.5, -r.p[1]), 5.0, 0.5);  // the flat level
+}
