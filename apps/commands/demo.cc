@@ -64,7 +64,11 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
           "dem_collapse/max_time=1.0"}}}},
       {"full",
        {{"calibrate",
-         {"shear_cell/n_particles=2500", "shear_cell/lateral_size=10",
+         // the default's targets but its two viscous cells: at 2500 grains and kappa 1e4 they
+         // would cost hours each (12x the steps per strain of the default's); the viscous end
+         // at this size is examples/calibrate_viscous.prm's job
+         {"sweep/targets=0.02:0, 0.06:0, 0.2:0, 0.5:0, 0.06:0.01, 0.1:0.02, 0.2:0.03, 0.1:0.05, 0.2:0.1",
+          "shear_cell/n_particles=2500", "shear_cell/lateral_size=10",
           "shear_cell/stiffness_number=1e4", "shear_cell/min_stiffness_number=1e4",
           "shear_cell/strain_budget=40", "shear_cell/tolerance_mu=0.01",
           "shear_cell/tolerance_phi=0.002"}},
