@@ -1,6 +1,7 @@
 // Parameter recovery from synthetic sweeps with 1 % noise, standard errors against the scatter of
 // repeated fits, and the "not identifiable" answers.
 #include "coupling/calibration/fit.h"
+#include "coupling/calibration/points.h"
 
 #include <gtest/gtest.h>
 
@@ -200,24 +201,24 @@ TEST(CalibrationFit, EffectiveVarianceAccountsForNoisyInputs)
   EXPECT_GT(std::sqrt(z2_exact / n_rep), std::sqrt(z2_eiv / n_rep));
 }
 
-// A positive parameter the data drive to 0 (f_v flat in phi_s: n_v -> 0) ends the effective-
-// variance passes with a warning instead of failing the next pass on its starting value.
+// A positive parameter the data drive to 0 ends the effective-variance passes with a warning
+// instead of failing the next pass on its starting value. The measured case: the default sweep
+// of 2026-12-21 (its points.csv, 11 cells), whose f_v of Eq. 3.5 falls towards phi_m, so the fit
+// takes n_v to exactly 0; before the fix the second pass stopped with "initial value of positive
+// parameter n_v must be > 0" and the law was reported failed.
 TEST(CalibrationFit, PositiveParameterDrivenToZeroIsAWarningNotAFailure)
 {
-  const LawId id = LawId::eq3_5_fv;
-  FitData data;
-  for (int i = 0; i < 8; ++i)
-  {
-    const double phi = 0.45 + 0.015 * i;
-    data.x.push_back({0.0, 0.0, phi});
-    data.y.push_back(5.0 * (1 + 0.01 * ((i % 3) - 1)));  // flat: no divergence at phi_m
-    data.y_se.push_back(0.05);
-    data.x_se.push_back({0.0, 0.0, 0.001});
-  }
-  FitOptions o = FitOptions::defaults(id);
-  const FitResult r = fit_law(id, data, o);
-  EXPECT_EQ(r.message.find("initial value"), std::string::npos) << r.message;
-  EXPECT_NE(r.status, FitStatus::failed) << r.message;
-  EXPECT_TRUE(std::isfinite(r.p[0]) && r.p[1] >= 0) << r.p[0] << " " << r.p[1];
-  EXPECT_NEAR(r.p[0] * std::pow(0.605 - 0.5, -r.p[1]), 5.0, 0.5);  // the flat level
+  const std::vector<CalibrationPoint> points = read_csv(
+      std::string(VISCOL_SOURCE_DIR) + "/tests/coupling/calibration/data/default_sweep_2026-12-21.csv");
+  ASSERT_EQ(points.size(), 11u);
+  const FitReport rep = fit_all(points);
+  const auto& fv = rep.json["laws"]["eq3_5_fv"];
+  EXPECT_EQ(fv["status"], "ok") << fv["message"];
+  EXPECT_EQ(fv["parameters"]["n_v"]["value"].get<double>(), 0.0);
+  bool warned = false;
+  for (const auto& w : fv["warnings"])
+    warned = warned || w.get<std::string>().find("n_v went to 0") != std::string::npos;
+  EXPECT_TRUE(warned) << fv["warnings"].dump();
+  // The level of the flat f_v: k_v near the points' mean tau_v / (eta_f gamma_dot).
+  EXPECT_NEAR(fv["parameters"]["k_v"]["value"].get<double>(), 4.955, 0.01);
 }
