@@ -2,6 +2,7 @@
 
 #include "dem/contact/restitution.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -35,7 +36,7 @@ TimeStepEstimate estimate_time_step(const ContactModel& c, const Lubrication& l,
   }
   t.integration = l.integration;
   if (l.integration == LubricationIntegration::automatic)
-    t.integration = l.active() && t.lubrication < auto_exact_steps * safety * t.stable
+    t.integration = l.active() && t.lubrication < std::max(auto_exact_steps * safety, 1.0) * t.stable
                         ? LubricationIntegration::exact
                         : LubricationIntegration::explicit_forces;
   // Exactly integrated pair damping (lubrication.h) is unconditionally stable: t_L is reported

@@ -11,7 +11,8 @@
 // t_H / 10): exact when t_L < auto_exact_steps x dt_c, else explicit. The factor stands for the
 // summed damping of a grain's ~30 lubricated neighbours: explicit runs blew up from dt ~ t_L / 17
 // (t_L is 8-27 grain damping times, blow-ups at 1.6-4 of those; docs/stability.md), so explicit is
-// kept only where the contact step is at most t_L / 30. Either way t_L does not limit the step.
+// kept only where the contact step is at most t_L / 30 (and t_L is above the unit-safety contact
+// limit, which matters only for safety < 1/30). Either way t_L does not limit the step.
 
 #include "dem/contact/hertz_mindlin.h"
 #include "dem/contact/lubrication.h"
@@ -31,7 +32,6 @@ struct TimeStepEstimate
 
 /// automatic: exact when t_L < auto_exact_steps x the contact-limited step.
 inline constexpr double auto_exact_steps = 30;
-
 
 TimeStepEstimate estimate_time_step(const ContactModel& c, const Lubrication& l, double r_min,
                                     double rho, double impact_speed, double safety);

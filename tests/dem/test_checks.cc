@@ -44,7 +44,7 @@ TEST(TimeStep, AutomaticLubricationIsExactWhereExplicitForcesWouldBeStiff)
   wet.gap_min = 2.5e-4;
   wet.gap_max = 2.5e-3;
   wet.integration = LubricationIntegration::automatic;
-  Lubrication dry = wet;
+  Lubrication dry = wet;  // eta_f = 0
   const TimeStepEstimate td = estimate_time_step(c, dry, 1e-3, 2650, 0.5, 0.2);
   EXPECT_EQ(td.integration, LubricationIntegration::explicit_forces);  // dry: nothing to choose
   // The viscosity at which t_L is 30 contact steps: t_L = m_eff gap_min / (6 pi eta R_eff^2).
@@ -79,6 +79,12 @@ TEST(TimeStep, AutomaticLubricationIsExactWhereExplicitForcesWouldBeStiff)
               f > 1 ? LubricationIntegration::exact : LubricationIntegration::explicit_forces);
     sim.run(10);
   }
+  // At a tiny safety factor auto still never lets t_L limit the step: exact wherever t_L is
+  // below the unit-safety contact limit.
+  wet.eta_f = 3 * eta_switch * auto_exact_steps * 0.2;  // t_L = contact limit / 3
+  const TimeStepEstimate tiny = estimate_time_step(c, wet, 1e-3, 2650, 0.5, 1e-3);
+  EXPECT_EQ(tiny.integration, LubricationIntegration::exact);
+  EXPECT_NE(tiny.limited_by, "lubrication");
 }
 
 TEST(BlowUp, OverlapStopsWithAMessage)
