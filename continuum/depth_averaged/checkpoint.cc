@@ -1,4 +1,5 @@
 #include "continuum/depth_averaged/checkpoint.h"
+#include "coupling/common/temporary_file.h"
 
 #include "coupling/common/checksum.h"
 #include "coupling/common/parameters.h"
@@ -103,7 +104,7 @@ std::uintmax_t write_checkpoint(const CheckpointControl& control, const Solver::
   s["range"] = rheology::tally_state(run.range);
   s["range_wall_seconds"] = run.range_wall_time;
   const std::string state = s.dump();  // shortest round-trip doubles
-  const std::string tmp = control.path + ".tmp." + std::to_string(::getpid());
+  const std::string tmp = temporary_name_beside(control.path);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out << prefix << hex(fnv1a(state.data(), state.size())) << middle << state << suffix;

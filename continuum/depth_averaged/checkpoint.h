@@ -6,7 +6,7 @@
 // State (cells, h, q, time, counters), the run loop's counters, the surface-profile history the
 // metrics need, the VTU list of the .pvd series, the calibrated-range tally and the wall time so
 // far. Doubles are written in nlohmann's shortest round-trip form: the restart reads the same
-// bits. A write goes to OUTPUT/checkpoint.json.tmp.<pid> and is renamed over the previous file,
+// bits. A write goes to OUTPUT/checkpoint.json.tmp.<host>.<pid>.<n> (temporary_file.h) and is renamed over the previous file,
 // so a kill during the write leaves the previous checkpoint intact.
 
 #include "continuum/depth_averaged/collapse.h"

@@ -1,4 +1,5 @@
 #include "coupling/calibration/points.h"
+#include "coupling/common/temporary_file.h"
 
 #include <array>
 #include <cstdio>
@@ -139,7 +140,7 @@ std::vector<PointColumn> to_columns(const std::vector<CalibrationPoint>& points)
 
 void write_csv(const std::string& path, const std::vector<CalibrationPoint>& points)
 {
-  const std::string tmp = path + ".tmp";
+  const std::string tmp = temporary_name_beside(path);
   {
     std::ofstream f(tmp);
     if (!f)

@@ -1,4 +1,5 @@
 #include "coupling/common/hdf5_table.h"
+#include "coupling/common/temporary_file.h"
 
 #include "coupling/common/output.h"
 
@@ -58,7 +59,7 @@ void write_hdf5_table(const std::string& path, const std::string& group_name,
                       const std::map<std::string, std::string>& attributes)
 {
   const std::lock_guard<std::recursive_mutex> lock(hdf5_mutex());
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const std::string tmp = temporary_name_beside(path);
   const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (file < 0)
     throw std::runtime_error("HDF5 table: cannot create " + tmp);

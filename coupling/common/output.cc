@@ -1,4 +1,5 @@
 #include "coupling/common/output.h"
+#include "coupling/common/temporary_file.h"
 #include "coupling/common/wait_policy.h"
 
 #include "coupling/common/parameters.h"
@@ -24,7 +25,7 @@ std::string utc_timestamp()
 
 void write_file_atomically(const std::string& path, const std::string& content)
 {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const std::string tmp = temporary_name_beside(path);
   {
     std::ofstream out(tmp, std::ios::binary);
     out << content;

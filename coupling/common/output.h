@@ -12,8 +12,8 @@ std::string git_revision();
 /// Current UTC time, ISO 8601.
 std::string utc_timestamp();
 
-/// Writes `content` to `path` through `path.tmp.<pid>` and a rename, so that a reader never sees
-/// a half-written file and a failed run leaves no file at `path`.
+/// Writes `content` to `path` through a temporary beside it (temporary_file.h) and a rename, so
+/// that a reader never sees a half-written file and a failed run leaves no file at `path`.
 void write_file_atomically(const std::string& path, const std::string& content);
 
 class RunOutput

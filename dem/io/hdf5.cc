@@ -1,4 +1,5 @@
 #include "dem/io/hdf5.h"
+#include "coupling/common/temporary_file.h"
 
 #include "coupling/common/checksum.h"
 #include "coupling/common/hdf5_table.h"
@@ -527,7 +528,7 @@ void write_checkpoint(Simulation* sim, const std::string& path, const SceneData&
   if (sim && !sim->initialised())
     sim->initialise();
   silence_hdf5();
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const std::string tmp = temporary_name_beside(path);
   const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (file < 0)
     throw std::runtime_error("HDF5 checkpoint: cannot create " + tmp);

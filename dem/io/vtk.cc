@@ -1,4 +1,5 @@
 #include "dem/io/vtk.h"
+#include "coupling/common/temporary_file.h"
 
 #include "coupling/common/output.h"
 
@@ -32,14 +33,20 @@ vtkNew<vtkDoubleArray> vector_array(const char* name, std::size_t n)
 void write_polydata(vtkPolyData* data, const std::string& path)
 {
   vtkNew<vtkXMLPolyDataWriter> w;
-  const std::string tmp = path + ".tmp.vtp";
+  const std::string tmp = temporary_name_beside(path, ".vtp");
   w->SetFileName(tmp.c_str());
   w->SetInputData(data);
   w->SetDataModeToBinary();
   if (w->Write() != 1)
+  {
+    std::remove(tmp.c_str());
     throw std::runtime_error("cannot write " + path);
+  }
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
+  {
+    std::remove(tmp.c_str());
     throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  }
 }
 
 std::string pvd(const std::vector<std::pair<double, std::string>>& frames)
