@@ -54,16 +54,41 @@ void DemParameters::declare_fluid(Parameters& prm, const std::string& s)
   });
 }
 
+namespace
+{
+/// The keys of declare_fluid() into d (read once, for parse() and apply_fluid()).
+void parse_fluid(const Parameters& prm, const std::string& s, DemParameters& d)
+{
+  d.gap_min = prm.get_double(s + "/gap_min");
+  d.gap_max = prm.get_double(s + "/gap_max");
+  d.use_G_f = prm.get_bool(s + "/use_G_f");
+  d.theta_c = prm.get_double(s + "/theta_c");
+  d.tangential_lubrication = prm.get_bool(s + "/tangential_lubrication");
+  d.lubrication_integration = lubrication_integration_from(prm.get(s + "/lubrication_integration"));
+  d.lubrication_far_interval = static_cast<int>(prm.get_integer(s + "/lubrication_far_interval"));
+  d.drag = prm.get_bool(s + "/drag");
+  d.time_step_safety = prm.get_double(s + "/time_step_safety");
+}
+
+/// The lubrication regularisation and scheme of d, gaps in metres from the mean diameter.
+void set_lubrication(const DemParameters& d, double d_mean, Lubrication& l)
+{
+  l.gap_min = d.gap_min * d_mean;
+  l.gap_max = d.gap_max * d_mean;
+  l.use_G_f = d.use_G_f;
+  l.theta_c = d.theta_c;
+  l.tangential = d.tangential_lubrication;
+  l.integration = d.lubrication_integration;
+  l.far_interval = d.lubrication_far_interval;
+}
+}  // namespace
+
 void DemParameters::apply_fluid(const Parameters& prm, Lubrication& l, double d_mean,
                                 const std::string& s)
 {
-  l.gap_min = prm.get_double(s + "/gap_min") * d_mean;
-  l.gap_max = prm.get_double(s + "/gap_max") * d_mean;
-  l.use_G_f = prm.get_bool(s + "/use_G_f");
-  l.theta_c = prm.get_double(s + "/theta_c");
-  l.tangential = prm.get_bool(s + "/tangential_lubrication");
-  l.integration = lubrication_integration_from(prm.get(s + "/lubrication_integration"));
-  l.far_interval = static_cast<int>(prm.get_integer(s + "/lubrication_far_interval"));
+  DemParameters d;
+  parse_fluid(prm, s, d);
+  set_lubrication(d, d_mean, l);
 }
 
 void DemParameters::declare(Parameters& prm, const std::string& s)
@@ -93,16 +118,8 @@ DemParameters DemParameters::parse(const Parameters& prm, const std::string& s)
   d.damping_from_restitution = prm.get(s + "/damping_from") == "restitution";
   d.alpha = prm.get_double(s + "/alpha");
   d.clip_attractive = prm.get_bool(s + "/clip_attractive");
-  d.gap_min = prm.get_double(s + "/gap_min");
-  d.gap_max = prm.get_double(s + "/gap_max");
-  d.use_G_f = prm.get_bool(s + "/use_G_f");
-  d.theta_c = prm.get_double(s + "/theta_c");
-  d.tangential_lubrication = prm.get_bool(s + "/tangential_lubrication");
-  d.lubrication_integration = lubrication_integration_from(prm.get(s + "/lubrication_integration"));
-  d.lubrication_far_interval = static_cast<int>(prm.get_integer(s + "/lubrication_far_interval"));
-  d.drag = prm.get_bool(s + "/drag");
+  parse_fluid(prm, s, d);
   d.time_step = prm.get_double(s + "/time_step");
-  d.time_step_safety = prm.get_double(s + "/time_step_safety");
   d.impact_speed = prm.get_double(s + "/impact_speed");
   d.allow_unstable_time_step = prm.get_bool(s + "/allow_unstable_time_step");
   d.skin = prm.get_double(s + "/skin");
@@ -129,13 +146,7 @@ SimulationSettings make_settings(const Material& m, const DemParameters& d)
   }
   const double d_mean = m.d_mean();
   s.lubrication.eta_f = m.eta_f;
-  s.lubrication.gap_min = d.gap_min * d_mean;
-  s.lubrication.gap_max = d.gap_max * d_mean;
-  s.lubrication.use_G_f = d.use_G_f;
-  s.lubrication.theta_c = d.theta_c;
-  s.lubrication.tangential = d.tangential_lubrication;
-  s.lubrication.integration = d.lubrication_integration;
-  s.lubrication.far_interval = d.lubrication_far_interval;
+  set_lubrication(d, d_mean, s.lubrication);
   s.drag.enabled = d.drag;
   s.drag.eta_f = m.eta_f;
   s.dt = d.time_step;

@@ -119,10 +119,10 @@ ShearCellSettings ShearCellSettings::parse(const Parameters& prm, const std::str
   c.drag = prm.get_bool("dem/drag");
   c.precompact = prm.get_bool(s + "/precompact");
   c.precompact_shear_strain = prm.get_double(s + "/precompact_shear_strain");
-  c.use_G_f = prm.get_bool("dem/use_G_f");
-  c.gap_min = prm.get_double("dem/gap_min");
-  c.gap_max = prm.get_double("dem/gap_max");
   DemParameters::apply_fluid(prm, c.lubrication_scheme, 1.0);  // gaps in mean diameters here
+  c.use_G_f = c.lubrication_scheme.use_G_f;
+  c.gap_min = c.lubrication_scheme.gap_min;
+  c.gap_max = c.lubrication_scheme.gap_max;
   c.strain_budget = prm.get_double(s + "/strain_budget");
   c.min_steady_strain = prm.get_double(s + "/min_steady_strain");
   c.tolerance_mu = prm.get_double(s + "/tolerance_mu");
