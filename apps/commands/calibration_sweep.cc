@@ -108,12 +108,13 @@ struct SweepPoint
 };
 
 /// The points of the sweep, each with a label (its folder) and a key: every setting that
-/// changes its result, so that a resumed sweep never keeps a point run with other settings.
+/// changes its result and the shear cell's measurement version, so that a resumed sweep never
+/// keeps a point run with other settings or measured by other rules.
 std::vector<SweepPoint> sweep_points(const Parameters& prm)
 {
   const Material material = Material::parse(prm);
   const dem::ShearCellSettings base = dem::ShearCellSettings::parse(prm);
-  std::string common;
+  std::string common = std::string("measurement=") + dem::shear_cell_measurement_version + ";";
   for (const auto& path : prm.paths())
     if (path.rfind("material/", 0) == 0 || path.rfind("dem/", 0) == 0 ||
         (path.rfind("shear_cell/", 0) == 0 && path != "shear_cell/max_wall_time" &&

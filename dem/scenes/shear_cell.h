@@ -26,6 +26,13 @@ class RunOutput;
 
 namespace viscol::dem
 {
+/// The version of what a shear cell measures and how it runs beyond its parameters: the steady
+/// detector (dem/measure/steady_state.h), the estimators of ShearCellResult and the rule of
+/// dem/lubrication_integration = auto. Part of a calibration sweep point's resume key, so that a
+/// sweep resumed with a build that measures differently runs its points again. Change it with
+/// any such change (the date of the change).
+inline constexpr const char* shear_cell_measurement_version = "2026-12-21";
+
 class Checkpointer;
 }
 

@@ -5,6 +5,7 @@
 #include "coupling/calibration/points.h"
 #include "coupling/calibration/points_hdf5.h"
 #include "coupling/rheology/rheology_json.h"
+#include "dem/scenes/shear_cell.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -98,6 +99,11 @@ TEST(CalibrateSweep, TwoPointSweepKilledAfterFirstPointResumesWithTheSecondOnly)
   ASSERT_FALSE(fs::exists(second)) << "the first run finished both points before it was killed";
   EXPECT_FALSE(fs::exists(out / "rheology.json"));
   const std::string first_record = slurp(first);
+  // The resume key names the shear cell's measurement version (a build that measures
+  // differently does not keep the point).
+  EXPECT_NE(read_json(first)["key"].get<std::string>().find(
+                std::string("measurement=") + viscol::dem::shear_cell_measurement_version + ";"),
+            std::string::npos);
 
   // Second run into the same folder: keeps the first point, runs the second, fits, writes.
   ASSERT_EQ(std::system((cmd + " > " + (dir / "log2").string() + " 2>&1").c_str()), 0)
