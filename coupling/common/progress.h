@@ -1,6 +1,7 @@
 #pragma once
 // Progress of a long run on a terminal: fraction done, simulated time, rate and ETA, redrawn at
-// most a few times a second. Silent when stdout is not a terminal (logs and CI stay clean).
+// most a few times a second. When stdout is not a terminal (a batch job's log, CI), one plain
+// line per log_interval_s instead, and nothing for a run shorter than that.
 
 #include <chrono>
 #include <string>
@@ -18,6 +19,7 @@ public:
               const char* rate_unit = "steps");
   void finish();
   bool enabled() const { return on; }
+  static constexpr int log_interval_s = 60;  // s between the plain lines off a terminal
   /// Seconds since construction.
   double elapsed() const;
 

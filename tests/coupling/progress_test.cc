@@ -1,0 +1,35 @@
+// Progress (coupling/common/progress.h): the terminal line and the quiet batch mode.
+
+#include "coupling/common/progress.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+using namespace viscol;
+
+TEST(Progress, OffATerminalAShortRunPrintsNothing)
+{
+  testing::internal::CaptureStdout();  // stdout becomes a file: not a terminal
+  {
+    Progress p("run");
+    EXPECT_FALSE(p.enabled());
+    p.update(0.5, 1.0, 10);
+    p.update(1.0, 2.0, 20);
+  }
+  EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
+}
+
+TEST(Progress, ForcedLineShowsFractionTimeAndEnd)
+{
+  testing::internal::CaptureStdout();
+  {
+    Progress p("run", true);
+    p.update(0.25, 0.5, -1);
+    p.finish();
+  }
+  const std::string out = testing::internal::GetCapturedStdout();
+  EXPECT_NE(out.find("run  25.0%"), std::string::npos) << out;
+  EXPECT_NE(out.find("t=0.5 s"), std::string::npos) << out;
+  EXPECT_NE(out.find("run done in"), std::string::npos) << out;
+}
