@@ -19,6 +19,29 @@ double Progress::elapsed() const
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+std::string Progress::line(double fraction, double sim_time, double count,
+                           const char* rate_unit) const
+{
+  const double t = elapsed();
+  char buf[256];
+  int k = std::snprintf(buf, sizeof buf, "%s %5.1f%%", label.c_str(), 100 * fraction);
+  const auto add = [&](const char* fmt, double v) {
+    if (k >= 0 && k < static_cast<int>(sizeof buf))
+      k += std::snprintf(buf + k, sizeof buf - k, fmt, v);
+  };
+  if (sim_time >= 0)
+    add("  t=%.4g s", sim_time);
+  if (count >= 0 && t > 0)
+  {
+    add("  %.3g ", count / t);
+    if (k >= 0 && k < static_cast<int>(sizeof buf))
+      k += std::snprintf(buf + k, sizeof buf - k, "%s/s", rate_unit);
+  }
+  if (fraction > 1e-6)
+    add("  ETA %.0f s", t * (1 - fraction) / fraction);
+  return buf;
+}
+
 void Progress::update(double fraction, double sim_time, double count, const char* rate_unit)
 {
   if (finished)
@@ -30,28 +53,15 @@ void Progress::update(double fraction, double sim_time, double count, const char
     if (now - last_draw < std::chrono::seconds(log_interval_s) || fraction >= 1)
       return;
     last_draw = now;
-    const double t = elapsed();
-    std::printf("%s: %.1f %%", label.c_str(), 100 * fraction);
-    if (sim_time >= 0)
-      std::printf(", t = %.4g s", sim_time);
-    std::printf(", %.0f s elapsed", t);
-    if (fraction > 1e-6)
-      std::printf(", ETA %.0f s", t * (1 - fraction) / fraction);
-    std::printf("\n");
+    std::printf("%s  (%.0f s elapsed)\n", line(fraction, sim_time, count, rate_unit).c_str(),
+                elapsed());
     std::fflush(stdout);
     return;
   }
   if (now - last_draw < std::chrono::milliseconds(200) && fraction < 1)
     return;
   last_draw = now;
-  const double t = elapsed();
-  std::printf("\r%s %5.1f%%", label.c_str(), 100 * fraction);
-  if (sim_time >= 0)
-    std::printf("  t=%.4g s", sim_time);
-  if (count >= 0 && t > 0)
-    std::printf("  %.3g %s/s", count / t, rate_unit);
-  if (fraction > 1e-6)
-    std::printf("  ETA %.0f s   ", t * (1 - fraction) / fraction);
+  std::printf("\r%s   ", line(fraction, sim_time, count, rate_unit).c_str());
   std::fflush(stdout);
 }
 

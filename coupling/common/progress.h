@@ -24,6 +24,8 @@ public:
   double elapsed() const;
 
 private:
+  /// "label  25.0%  t=0.5 s  1.2e+03 steps/s  ETA 30 s" (the parts that are known).
+  std::string line(double fraction, double sim_time, double count, const char* rate_unit) const;
   std::string label;
   bool on;
   bool finished = false;
