@@ -1,8 +1,8 @@
 #include "continuum/depth_averaged/checkpoint.h"
-#include "coupling/common/temporary_file.h"
 
 #include "coupling/common/checksum.h"
 #include "coupling/common/parameters.h"
+#include "coupling/common/temporary_file.h"
 
 #include <unistd.h>
 

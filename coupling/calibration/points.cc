@@ -1,5 +1,4 @@
 #include "coupling/calibration/points.h"
-#include "coupling/common/temporary_file.h"
 
 #include <array>
 #include <cstdio>
@@ -7,6 +6,7 @@
 #include <sstream>
 
 #include "coupling/common/parameters.h"
+#include "coupling/common/temporary_file.h"
 
 namespace viscol::calibration
 {

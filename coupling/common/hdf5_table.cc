@@ -1,7 +1,7 @@
 #include "coupling/common/hdf5_table.h"
-#include "coupling/common/temporary_file.h"
 
 #include "coupling/common/output.h"
+#include "coupling/common/temporary_file.h"
 
 #include <hdf5.h>
 

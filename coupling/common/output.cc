@@ -1,8 +1,8 @@
 #include "coupling/common/output.h"
-#include "coupling/common/temporary_file.h"
 #include "coupling/common/wait_policy.h"
 
 #include "coupling/common/parameters.h"
+#include "coupling/common/temporary_file.h"
 #include "viscol_revision.h"
 
 #include <chrono>

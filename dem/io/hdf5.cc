@@ -1,9 +1,9 @@
 #include "dem/io/hdf5.h"
-#include "coupling/common/temporary_file.h"
 
 #include "coupling/common/checksum.h"
 #include "coupling/common/hdf5_table.h"
 #include "coupling/common/parameters.h"
+#include "coupling/common/temporary_file.h"
 
 #include <hdf5.h>
 #include <unistd.h>

@@ -1,7 +1,7 @@
 #include "dem/io/vtk.h"
-#include "coupling/common/temporary_file.h"
 
 #include "coupling/common/output.h"
+#include "coupling/common/temporary_file.h"
 
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
