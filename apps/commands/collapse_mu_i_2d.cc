@@ -98,6 +98,11 @@ void run_collapse_mu_i_2d(RunContext& ctx)
         {"solves", run.flow_solves},
         {"mean", double(run.flow_iterations) / double(run.flow_solves)},
         {"max", run.flow_max_iterations}};
+  solver["nonlinear"] = {{"method", settings.newton ? "newton" : "picard"},
+                         {"iterations", run.nonlinear_iterations},
+                         {"mean_per_step", run.steps > 0 ? double(run.nonlinear_iterations) /
+                                                               double(run.steps) : 0.0},
+                         {"max_per_step", run.nonlinear_max_iterations}};
   solver["finest_cell_m"] = run.h_fine;
   solver["interface_eps_m"] = run.interface_eps;
   solver["bulk_density_kg_m3"] = run.bulk_density;

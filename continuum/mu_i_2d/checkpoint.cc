@@ -72,6 +72,7 @@ unsigned long write_checkpoint(const TwoPhaseSolver& solver, const CollapseRun& 
     j["wall_seconds"] = loop.wall_before;  // the caller adds this run's share before writing
     j["timings"] = {loop.time_assemble, loop.time_solve, loop.time_phase, loop.time_adapt};
     j["flow_stats"] = {loop.flow_solves, loop.flow_iterations, loop.flow_max_iterations};
+    j["nonlinear_stats"] = {loop.nonlinear_iterations, loop.nonlinear_max_iterations};
     j["max_cells"] = run.max_cells;
     j["max_flow_dofs"] = run.max_flow_dofs;
     j["max_phase_volume_error"] = run.max_phase_volume_error;
@@ -155,6 +156,14 @@ void read_checkpoint_state(const std::string& folder, const CheckpointControl& c
     loop.flow_solves = fl[0];
     loop.flow_iterations = fl[1];
     loop.flow_max_iterations = fl[2];
+    if (j.contains("nonlinear_stats"))  // absent in checkpoints of 2026-12-21 and before
+    {
+      const auto nl = j.at("nonlinear_stats").get<std::vector<unsigned long>>();
+      if (nl.size() != 2)
+        throw std::runtime_error("nonlinear_stats");
+      loop.nonlinear_iterations = nl[0];
+      loop.nonlinear_max_iterations = nl[1];
+    }
     run.max_cells = j.at("max_cells").get<unsigned long>();
     run.max_flow_dofs = j.at("max_flow_dofs").get<unsigned long>();
     run.max_phase_volume_error = j.at("max_phase_volume_error").get<double>();

@@ -28,6 +28,7 @@ struct LoopState
   double wall_before = 0;        // s, wall time of the runs before this one (restarts)
   double time_assemble = 0, time_solve = 0, time_phase = 0, time_adapt = 0;  // s, before
   unsigned long flow_solves = 0, flow_iterations = 0, flow_max_iterations = 0;  // before
+  unsigned long nonlinear_iterations = 0, nonlinear_max_iterations = 0;        // before
 };
 
 /// Sums the ranks' calibrated-range tallies (sums, minima, maxima, histograms): every rank gets

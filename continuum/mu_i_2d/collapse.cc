@@ -88,7 +88,9 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
   cfg.track_phase = true;
   cfg.interface_width_cells = s.interface_width;
   cfg.reinit_steps = s.reinit_steps;
-  cfg.picard_iterations = s.picard_iterations;
+  cfg.newton = s.newton;
+  cfg.nonlinear_iterations = s.nonlinear_iterations;
+  cfg.nonlinear_tolerance = s.nonlinear_tolerance;
   cfg.direct_solver = s.direct_solver == "mumps" ? "Amesos_Mumps" : "Amesos_Klu";
   cfg.iterative_solver = s.linear_solver == "iterative";
   cfg.flowing_shear_rate = s.flowing_shear_rate;
@@ -203,6 +205,9 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
     saved.flow_solves += solver.solver_stats().solves;
     saved.flow_iterations += solver.solver_stats().iterations;
     saved.flow_max_iterations = std::max(saved.flow_max_iterations, solver.solver_stats().max_iterations);
+    saved.nonlinear_iterations += solver.solver_stats().nonlinear_iterations;
+    saved.nonlinear_max_iterations = std::max<unsigned long>(
+        saved.nonlinear_max_iterations, solver.solver_stats().max_nonlinear_iterations);
     const unsigned long bytes = write_checkpoint(solver, run, saved, ck, comm);
     last_checkpoint = std::chrono::steady_clock::now();
     {
@@ -297,6 +302,9 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
   run.flow_solves = loop.flow_solves + solver.solver_stats().solves;
   run.flow_iterations = loop.flow_iterations + solver.solver_stats().iterations;
   run.flow_max_iterations = std::max(loop.flow_max_iterations, solver.solver_stats().max_iterations);
+  run.nonlinear_iterations = loop.nonlinear_iterations + solver.solver_stats().nonlinear_iterations;
+  run.nonlinear_max_iterations = std::max<unsigned long>(
+      loop.nonlinear_max_iterations, solver.solver_stats().max_nonlinear_iterations);
   run.wall_seconds = loop.wall_before +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.wall_seconds = dealii::Utilities::MPI::max(run.wall_seconds, comm);

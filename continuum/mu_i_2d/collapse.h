@@ -35,6 +35,8 @@ struct CollapseRun
   double time_assemble = 0, time_solve = 0, time_phase = 0, time_adapt = 0;  // s, rank 0
   /// Iterative flow solver (0 with the direct one): solves, total and largest FGMRES iterations.
   unsigned long flow_solves = 0, flow_iterations = 0, flow_max_iterations = 0;
+  /// Nonlinear (Picard or Newton) iterates over all steps, and the most in one step.
+  unsigned long nonlinear_iterations = 0, nonlinear_max_iterations = 0;
   std::vector<std::pair<double, std::string>> vtu_files;  // (time, .pvtu name)
   /// The granular phase's flowing (I_c, I_v) against the law's calibrated range over every step,
   /// summed over the ranks (identical on every rank).

@@ -1,4 +1,4 @@
-// TwoPhaseSolver: the momentum/continuity solve with lagged viscosity (one Picard iterate).
+// TwoPhaseSolver: the momentum/continuity solve, Picard (lagged viscosity) or Newton iterates.
 //
 //   rho (u - u^n)/dt + rho (u^n . grad) u - div(2 eta D(u)) + grad p = rho g,   div u = 0,
 //   eta = c eta_g(|gamma_dot|, p) + (1 - c) eta_ambient,  rho = c rho_g + (1 - c) rho_ambient,
@@ -6,7 +6,12 @@
 // with the intrinsic granular pressure p/c (granular_pressure).
 // Weak form (Taylor-Hood Q2/Q1): (rho/dt u, v) + (rho (u^n.grad)u, v) + (2 eta D(u), D(v))
 //   - (p, div v) - (q, div u) + <beta u_x, v_x>_bottom = (rho g, v) + (rho/dt u^n, v),
-// beta = mu_w p/max(|u_x|, u_reg) for the Coulomb bottom (regularised, lagged). The top is
+// beta = mu_w p/max(|u_x|, u_reg) for the Coulomb bottom (regularised, lagged). Newton adds the
+// derivative of the stress 2 eta(|gamma_dot|, p) D at the iterate (u^k, p^k), |gamma_dot|^2 = 2 D:D:
+//   (4 eta_gamma/|gamma_dot| (D^k:D(du)) D^k + 2 eta_p dp D^k, D(v)),
+// and the same operator applied to (u^k, p^k) on the right, so that the solve gives the new
+// iterate itself: J x^{k+1} = b + (J - A^k) x^k. eta_gamma, eta_p are zero where the cap or the
+// floor holds eta (granular_viscosity.h), so there Newton is Picard. The top is
 // traction free. The indefinite system [A B^T; B 0] goes either to MUMPS (Trilinos Amesos, also in
 // parallel) or to FGMRES with the block upper-triangular preconditioner
 //   P = [A  B^T; 0  -S],  S = (1/eta) pressure mass matrix  (Schur complement B A^{-1} B^T of a
@@ -126,8 +131,9 @@ void TwoPhaseSolver::assemble_flow(double dt)
   std::vector<Tensor<1, 2>> phi(n);
   std::vector<Tensor<2, 2>> grad(n);
   std::vector<SymmetricTensor<2, 2>> sym(n);
-  std::vector<double> div(n), psi(n);
+  std::vector<double> div(n), psi(n), Dsym(n);
   const Tensor<1, 2> g({cfg.gx, cfg.gz});
+  const bool newton = cfg.newton && have_iterate;
   // Block preconditioner: the velocity block of A and the 1/eta pressure mass matrix.
   const bool blocks = cfg.iterative_solver;
   std::vector<unsigned int> u_local, p_local;
@@ -167,11 +173,17 @@ void TwoPhaseSolver::assemble_flow(double dt)
       // Before the first solve there is no iterate to lag: start rigid (eta_max). The granular
       // phase is never less viscous than the ambient one.
       double eta_g = cfg.granular.eta_max;
+      double eta_gamma = 0, eta_p = 0;  // d eta/d|gamma_dot|, d eta/dp of the mixture (Newton)
       if (have_iterate)
       {
         const LocalRheology local = granular_viscosity(cfg.law, cfg.granular, gamma_dot,
                                                        granular_pressure(p[q], cq));
         eta_g = local.eta;
+        if (newton && eta_g > cfg.eta_ambient && gamma_dot > 0)
+        {
+          eta_gamma = cq * local.deta_dgamma;
+          eta_p = cq * local.deta_dp / std::max(cq, min_granular_fraction);  // p_g = p/c
+        }
         // Calibrated-range monitor: flowing granular material, measure c JxW dt.
         if (tally_weight > 0 && cq > 0 && gamma_dot > cfg.flowing_shear_rate)
         {
@@ -192,7 +204,10 @@ void TwoPhaseSolver::assemble_flow(double dt)
         psi[k] = fv[pressure].value(k, q);
         if (inertia)
           grad[k] = fv[velocity].gradient(k, q);
+        if (newton)
+          Dsym[k] = D[q] * sym[k];
       }
+      const double k_gamma = newton ? 4 * eta_gamma / gamma_dot : 0;
       for (unsigned int i = 0; i < n; ++i)
       {
         for (unsigned int j = 0; j < n; ++j)
@@ -200,9 +215,13 @@ void TwoPhaseSolver::assemble_flow(double dt)
           double a = 2 * eta * (sym[i] * sym[j]) - div[i] * psi[j] - psi[i] * div[j];
           if (inertia)
             a += rho * (inv_dt * (phi[i] * phi[j]) + phi[i] * (grad[j] * u_old[q]));
+          if (newton)
+            a += Dsym[i] * (k_gamma * Dsym[j] + 2 * eta_p * psi[j]);
           A(i, j) += a * JxW;
         }
         b(i) += rho * ((g + inv_dt * u_old[q]) * phi[i]) * JxW;
+        if (newton)  // (J - A^k) x^k = (2 eta_gamma |gamma_dot| + 2 eta_p p^k) D^k : D(v)
+          b(i) += 2 * (eta_gamma * gamma_dot + eta_p * p[q]) * Dsym[i] * JxW;
       }
       if (blocks)
       {
@@ -355,11 +374,23 @@ void TwoPhaseSolver::solve_flow()
   have_iterate = true;
 }
 
+double TwoPhaseSolver::velocity_norm(const TrilinosWrappers::MPI::Vector& v) const
+{
+  // Velocity dofs are numbered first ([0, n_velocity)) on every rank.
+  // velocity_owned is the view [0, n_velocity) of flow_owned: the same global indices.
+  double sum = 0;
+  for (const types::global_dof_index i : velocity_owned)
+    sum += v[i] * v[i];
+  double total = 0;
+  MPI_Allreduce(&sum, &total, 1, MPI_DOUBLE, MPI_SUM, comm);
+  return std::sqrt(total);
+}
+
 StepInfo TwoPhaseSolver::step(double dt)
 {
   StepInfo info;
   old_solution = solution;
-  for (unsigned int it = 0; it < std::max(1u, cfg.picard_iterations); ++it)
+  for (unsigned int it = 0; it < std::max(1u, cfg.nonlinear_iterations); ++it)
   {
     TrilinosWrappers::MPI::Vector previous(flow_owned, comm);
     previous = solution;
@@ -375,13 +406,19 @@ StepInfo TwoPhaseSolver::step(double dt)
     // Norms on owned (non-ghosted) copies: Trilinos refuses them on ghosted vectors.
     TrilinosWrappers::MPI::Vector diff(flow_owned, comm);
     diff = solution;
-    const double norm = diff.l2_norm();
-    diff -= previous;
-    if (!std::isfinite(norm))
+    if (!std::isfinite(diff.l2_norm()))
       throw std::runtime_error("mu_i_2d: the flow solve produced NaN/Inf (time step too large, "
                                "or a setting the model cannot represent)");
-    info.picard_change = norm > 0 ? diff.l2_norm() / norm : 0;
+    const double norm = velocity_norm(diff);
+    diff -= previous;
+    info.picard_change = norm > 0 ? velocity_norm(diff) / norm : 0;
+    info.iterations = it + 1;
+    if (info.picard_change < cfg.nonlinear_tolerance)
+      break;
   }
+  stats.nonlinear_iterations += info.iterations;
+  ++stats.steps;
+  stats.max_nonlinear_iterations = std::max(stats.max_nonlinear_iterations, info.iterations);
   if (dt > 0 && cfg.track_phase)
   {
     const auto t0 = std::chrono::steady_clock::now();
@@ -401,7 +438,8 @@ unsigned int TwoPhaseSolver::solve_steady(double tol, unsigned int max_iteration
   for (unsigned int it = 1; it <= max_iterations; ++it)
     if (step(0).picard_change < tol)
       return it;
-  throw std::runtime_error("mu_i_2d: the steady Picard iteration did not converge");
+  throw std::runtime_error(std::string("mu_i_2d: the steady ") + (cfg.newton ? "Newton" : "Picard") +
+                           " iteration did not converge");
 }
 
 }  // namespace viscol::mu_i_2d

@@ -30,6 +30,11 @@ struct GranularConstants
 struct LocalRheology
 {
   double eta = 0, Ic = 0, Iv = 0, mu = 0;
+  // Partial derivatives of eta in |gamma_dot| (Pa s^2) and in p (s), for the Newton linearisation
+  // of the stress 2 eta D; zero where eta is held by the cap eta_max or the floor eta_f:
+  //   d eta/d gamma_dot = p (I_c mu_Ic + I_v mu_Iv - mu) / gamma_dot^2
+  //   d eta/d p         = (mu - I_c mu_Ic / 2 - I_v mu_Iv) / gamma_dot
+  double deta_dgamma = 0, deta_dp = 0;
 };
 
 /// Below this granular fraction the intrinsic pressure p/c is taken as p/min_fraction.
@@ -64,8 +69,16 @@ inline LocalRheology granular_viscosity(const rheology::RheologyLaw& law, const 
   }
   r.Ic = gamma_dot * k.d / std::sqrt(p / k.rho_p);
   r.Iv = k.eta_f * gamma_dot / p;
-  r.mu = law.mu(r.Ic, r.Iv).value;
-  r.eta = std::max(std::min(r.mu * p / gamma_dot, k.eta_max), k.eta_f);
+  const rheology::ValueAndGradient mu = law.mu(r.Ic, r.Iv);
+  r.mu = mu.value;
+  const double eta = r.mu * p / gamma_dot;
+  r.eta = std::max(std::min(eta, k.eta_max), k.eta_f);
+  if (eta < k.eta_max && eta > k.eta_f)
+  {
+    const double rate_part = r.Ic * mu.d_dIc + r.Iv * mu.d_dIv;  // gamma_dot d mu/d gamma_dot
+    r.deta_dgamma = p * (rate_part - r.mu) / (gamma_dot * gamma_dot);
+    r.deta_dp = (r.mu - 0.5 * r.Ic * mu.d_dIc - r.Iv * mu.d_dIv) / gamma_dot;
+  }
   return r;
 }
 

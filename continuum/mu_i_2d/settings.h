@@ -22,7 +22,9 @@ struct Settings
   double max_time_step = 2e-3;         // s
   double end_time = 3;                 // s
   double rest_speed = 2e-3;            // m/s, the deposit is at rest below this granular speed
-  unsigned int picard_iterations = 1;  // lagged-viscosity iterates per time step
+  bool newton = false;                   // nonlinear_solver = newton (else picard)
+  unsigned int nonlinear_iterations = 1;  // most nonlinear iterates per time step
+  double nonlinear_tolerance = 1e-3;      // relative velocity change that ends them
   unsigned int reinit_steps = 2;       // conservative level-set re-initialisation steps per step
   double interface_width = 0.6;        // eps, in finest cells
   unsigned int refine_interval = 4;    // time steps between mesh adaptations

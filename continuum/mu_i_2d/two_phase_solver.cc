@@ -156,6 +156,10 @@ void TwoPhaseSolver::setup_dofs()
   phase_owned = dof_phase.locally_owned_dofs();
   DoFTools::extract_locally_relevant_dofs(dof_flow, flow_relevant);
   DoFTools::extract_locally_relevant_dofs(dof_phase, phase_relevant);
+  velocity_owned = flow_owned.get_view(0, n_velocity);
+  velocity_relevant = flow_relevant.get_view(0, n_velocity);
+  pressure_owned = flow_owned.get_view(n_velocity, dof_flow.n_dofs());
+  pressure_relevant = flow_relevant.get_view(n_velocity, dof_flow.n_dofs());
 
   const FEValuesExtractors::Vector velocity(0);
   flow_constraints.clear();
@@ -206,11 +210,6 @@ void TwoPhaseSolver::setup_dofs()
 
 void TwoPhaseSolver::setup_block_preconditioner_matrices()
 {
-  const types::global_dof_index n = dof_flow.n_dofs();
-  velocity_owned = flow_owned.get_view(0, n_velocity);
-  velocity_relevant = flow_relevant.get_view(0, n_velocity);
-  pressure_owned = flow_owned.get_view(n_velocity, n);
-  pressure_relevant = flow_relevant.get_view(n_velocity, n);
   // Split the constraints: hanging-node, periodicity and Dirichlet lines never couple velocity
   // and pressure dofs.
   velocity_constraints.clear();

@@ -9,6 +9,7 @@
 // One time step (step()):
 //  1. Oseen/Stokes solve with the viscosity lagged from the previous iterate (Picard):
 //     rho (u^{n+1} - u^n)/dt + rho (u^n . grad) u^{n+1} - div(2 eta^n D(u^{n+1})) + grad p = rho g,
+//     or with the stress linearised in (u, p) about it (Newton), repeated to a tolerance;
 //     div u^{n+1} = 0; sparse direct solve (MUMPS through Trilinos Amesos), or FGMRES with a
 //     block upper-triangular preconditioner (ML AMG on the velocity block, pressure mass matrix
 //     weighted by 1/eta for the Schur complement). dt = 0: steady Stokes (no inertia), repeated
@@ -81,7 +82,12 @@ struct FlowConfig
   bool track_phase = true;     // false: c = 1 everywhere, frozen (incline layer tests)
   double interface_width_cells = 0.6;  // eps of the conservative level set, in finest cells
   unsigned int reinit_steps = 2;
-  unsigned int picard_iterations = 1;
+  // Nonlinear iterates per time step: at most nonlinear_iterations, fewer once the relative
+  // change of (u, p) falls below nonlinear_tolerance. newton: the stress 2 eta(|gamma_dot|, p) D
+  // linearised in u and p (consistent tangent, docs/mu_i_2d.md "Newton"); else Picard (lagged eta).
+  bool newton = false;
+  unsigned int nonlinear_iterations = 1;
+  double nonlinear_tolerance = 0;
   std::string direct_solver = "Amesos_Mumps";  // Trilinos Amesos solver of the flow system
   bool iterative_solver = false;  // true: FGMRES + block preconditioner (AMG, 1/eta mass matrix)
   double flowing_shear_rate = 1.0;  // 1/s, cells of the granular phase above it are refined
@@ -89,7 +95,8 @@ struct FlowConfig
 
 struct StepInfo
 {
-  double picard_change = 0;   // relative change of the velocity in the last Picard iterate
+  double picard_change = 0;   // relative change of (u, p) in the last nonlinear iterate
+  unsigned int iterations = 0;  // nonlinear iterates done in this step
   double max_speed = 0;       // m/s, in the granular phase (c >= 0.5)
 };
 
@@ -111,9 +118,9 @@ public:
   /// number of ranks; the same number gives the same partition).
   void load(const std::string& prefix);
 
-  /// One time step of size dt (s); dt = 0: one Picard iterate of the steady Stokes problem.
+  /// One time step of size dt (s); dt = 0: nonlinear iterates of the steady Stokes problem.
   StepInfo step(double dt);
-  /// Picard iteration of the steady problem until the relative velocity change < tol.
+  /// Nonlinear (Picard or Newton) iteration of the steady problem until the relative change < tol.
   /// Returns the number of iterations; throws std::runtime_error if max_iterations is reached.
   unsigned int solve_steady(double tol, unsigned int max_iterations);
 
@@ -145,10 +152,14 @@ public:
     double assemble = 0, solve = 0, phase = 0, adapt = 0;
   };
   const Timings& timings() const { return time_spent; }
-  /// Iterative flow solves so far and their outer FGMRES iterations (0 with the direct solver).
+  /// Iterative flow solves so far and their outer FGMRES iterations (0 with the direct solver);
+  /// flow steps and their nonlinear iterates.
   struct SolverStats
   {
     unsigned long solves = 0, iterations = 0, max_iterations = 0;
+    // every flow step (direct or iterative): steps, their nonlinear iterates, the most in one
+    unsigned long steps = 0, nonlinear_iterations = 0;
+    unsigned int max_nonlinear_iterations = 0;
   };
   const SolverStats& solver_stats() const { return stats; }
 
@@ -170,6 +181,8 @@ private:
   void assemble_flow(double dt);
   void solve_flow();
   void solve_flow_iterative(dealii::TrilinosWrappers::MPI::Vector& x);
+  /// Euclidean norm of the velocity coefficients of an owned (non-ghosted) flow vector.
+  double velocity_norm(const dealii::TrilinosWrappers::MPI::Vector& v) const;
   void setup_block_preconditioner_matrices();
   void advect_phase(double dt);
   void reinitialise_phase();

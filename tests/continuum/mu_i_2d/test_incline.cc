@@ -57,9 +57,11 @@ struct Result
   unsigned int iterations;
 };
 
-Result solve_incline(double alpha, unsigned int nz, double eta_max = 1e4)
+Result solve_incline(double alpha, unsigned int nz, double eta_max = 1e4, bool newton = false)
 {
-  TwoPhaseSolver s(incline(alpha, nz, eta_max), MPI_COMM_WORLD);
+  FlowConfig cfg = incline(alpha, nz, eta_max);
+  cfg.newton = newton;
+  TwoPhaseSolver s(cfg, MPI_COMM_WORLD);
   s.setup([](double, double) { return 1.0; });
   Result r;
   r.iterations = s.solve_steady(1e-11, 2000);
@@ -109,4 +111,17 @@ TEST(MuI2dIncline, CapDoesNotChangeAFlowingLayer)
 {
   const Result a = solve_incline(0.43, 8, 1e3), b = solve_incline(0.43, 8, 1e7);
   EXPECT_NEAR(a.surface, b.surface, 1e-6 * b.surface);
+}
+
+TEST(MuI2dIncline, NewtonGivesThePicardProfileInFewIterations)
+{
+  // The same steady Bagnold layer by Newton's method on the stress 2 eta(|gamma_dot|, p) D:
+  // the same solution, and quadratic convergence instead of Picard's linear one.
+  const Result picard = solve_incline(0.43, 8), newton = solve_incline(0.43, 8, 1e4, true);
+  std::printf("Bagnold nz = 8: Picard %u iterations, Newton %u; surface u %.8f / %.8f\n",
+              picard.iterations, newton.iterations, picard.surface, newton.surface);
+  EXPECT_NEAR(newton.surface, picard.surface, 1e-8 * picard.surface);
+  EXPECT_NEAR(newton.error, picard.error, 1e-6);
+  EXPECT_LT(newton.iterations, 20u);
+  EXPECT_LT(4 * newton.iterations, picard.iterations);
 }
