@@ -49,6 +49,12 @@ void run_collapse_mu_i_2d(RunContext& ctx)
   io.checkpoint.hint = "continue with the same command and --set checkpoint/restart=true";
   if (root)
   {
+    const std::string cap = mu_i_2d::viscosity_cap_warning(settings, material, column, law);
+    if (!cap.empty())
+    {
+      ctx.out.log(cap);
+      std::cerr << "viscol collapse: " << cap << "\n";
+    }
     io.log = [&ctx](const std::string& line) { ctx.out.log(line); };
     io.progress = [&progress](double t, double t_end) { progress.update(t / t_end, t); };
   }
@@ -98,7 +104,7 @@ void run_collapse_mu_i_2d(RunContext& ctx)
         {"solves", run.flow_solves},
         {"mean", double(run.flow_iterations) / double(run.flow_solves)},
         {"max", run.flow_max_iterations}};
-  solver["nonlinear"] = {{"method", settings.newton ? "newton" : "picard"},
+  solver["nonlinear"] = {{"method", "picard"},
                          {"iterations", run.nonlinear_iterations},
                          {"mean_per_step", run.steps > 0 ? double(run.nonlinear_iterations) /
                                                                double(run.steps) : 0.0},

@@ -48,6 +48,25 @@ void validate(const Settings& s, const ColumnGeometry& column, const Material& m
     throw InputError("mu_i_2d/cfl: the explicit level-set transport is unstable above 1");
 }
 
+std::string viscosity_cap_warning(const Settings& s, const Material& material,
+                                  const ColumnGeometry& column, const rheology::RheologyLaw& law)
+{
+  // Below yield the capped viscosity lets a layer of depth H0 at the yield stress mu_s p move
+  // its surface at mu_s rho_g g H0^2 / (2 eta_max): an upper bound of the deposit's creep.
+  const double phi = law.phi(0, 0).value;
+  const double rho_g = phi * material.rho_p + (1 - phi) * s.fluid_density;
+  const double creep = law.mu_static() * rho_g * standard_gravity * column.height * column.height /
+                       (2 * s.viscosity_cap);
+  if (!(creep > s.rest_speed))
+    return "";
+  std::ostringstream m;
+  m << std::setprecision(3) << "warning: mu_i_2d/viscosity_cap = " << s.viscosity_cap
+    << " Pa s lets the deposit creep at up to " << creep << " m/s, above mu_i_2d/rest_speed = "
+    << s.rest_speed << " m/s: it may not come to rest before end_time (a cap >= "
+    << creep / s.rest_speed * s.viscosity_cap << " Pa s holds it)";
+  return m.str();
+}
+
 CollapseRun run_collapse(const Settings& s, const Material& material, const ColumnGeometry& column,
                          const rheology::RheologyLaw& law, MPI_Comm comm, const CollapseIO& io)
 {
@@ -88,7 +107,6 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
   cfg.track_phase = true;
   cfg.interface_width_cells = s.interface_width;
   cfg.reinit_steps = s.reinit_steps;
-  cfg.newton = s.newton;
   cfg.nonlinear_iterations = s.nonlinear_iterations;
   cfg.nonlinear_tolerance = s.nonlinear_tolerance;
   cfg.direct_solver = s.direct_solver == "mumps" ? "Amesos_Mumps" : "Amesos_Klu";

@@ -68,6 +68,11 @@ struct CollapseIO
 /// Checks settings that cannot work together (InputError "mu_i_2d/key: why").
 void validate(const Settings& s, const ColumnGeometry& column, const Material& material);
 
+/// Empty, or one line when the viscosity cap lets the deposit creep faster than rest_speed
+/// (bound mu_s rho_g g H0^2 / (2 eta_max)): the run may then never come to rest.
+std::string viscosity_cap_warning(const Settings& s, const Material& material,
+                                  const ColumnGeometry& column, const rheology::RheologyLaw& law);
+
 /// Runs the collapse on `comm` (every rank calls it; results are identical on every rank).
 /// With io.checkpoint.directory set: checkpoints every `interval` s of wall time, and on
 /// SIGINT/SIGTERM (any rank's) or at `stop_at_step` a checkpoint and then Interrupted on every

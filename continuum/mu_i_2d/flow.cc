@@ -33,6 +33,7 @@
 #include <deal.II/lac/trilinos_solver.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <stdexcept>
 
@@ -106,7 +107,7 @@ public:
 };
 }  // namespace
 
-void TwoPhaseSolver::assemble_flow(double dt)
+void TwoPhaseSolver::assemble_flow(double dt, bool newton_terms)
 {
   flow_matrix = 0;
   flow_rhs = 0;
@@ -133,7 +134,7 @@ void TwoPhaseSolver::assemble_flow(double dt)
   std::vector<SymmetricTensor<2, 2>> sym(n);
   std::vector<double> div(n), psi(n), Dsym(n);
   const Tensor<1, 2> g({cfg.gx, cfg.gz});
-  const bool newton = cfg.newton && have_iterate;
+  const bool newton = newton_terms && have_iterate;
   // Block preconditioner: the velocity block of A and the 1/eta pressure mass matrix.
   const bool blocks = cfg.iterative_solver;
   std::vector<unsigned int> u_local, p_local;
@@ -386,17 +387,40 @@ double TwoPhaseSolver::velocity_norm(const TrilinosWrappers::MPI::Vector& v) con
   return std::sqrt(total);
 }
 
+double TwoPhaseSolver::flow_residual_norm(double dt, const TrilinosWrappers::MPI::Vector& x)
+{
+  // || b(x) - A(x) x || with the Picard (secant) operator at x: the residual of the nonlinear
+  // system. Continuity rows are linear and met by every iterate; the momentum rows remain.
+  const auto t0 = std::chrono::steady_clock::now();
+  assemble_flow(dt, false);
+  TrilinosWrappers::MPI::Vector r(flow_owned, comm);
+  flow_matrix.vmult(r, x);
+  r -= flow_rhs;
+  // Constrained rows (hanging nodes, periodicity, Dirichlet) hold a_ii x_i, not an equation of
+  // the distributed x: they are not part of the residual.
+  flow_constraints.set_zero(r);
+  residual_scale = flow_rhs.l2_norm();
+  time_spent.assemble += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r.l2_norm();
+}
+
 StepInfo TwoPhaseSolver::step(double dt)
 {
   StepInfo info;
   old_solution = solution;
+  double residual = -1;  // Newton: residual norm at the current iterate (< 0: not yet known)
   for (unsigned int it = 0; it < std::max(1u, cfg.nonlinear_iterations); ++it)
   {
     TrilinosWrappers::MPI::Vector previous(flow_owned, comm);
     previous = solution;
+    const bool newton = cfg.newton && have_iterate;
     const auto t0 = std::chrono::steady_clock::now();
+    // The range tally sees the state at the start of the step (its first assembly).
     tally_weight = range_tally && dt > 0 && cfg.track_phase && it == 0 ? dt : 0.0;
-    assemble_flow(dt);
+    if (newton && residual < 0)
+      residual = flow_residual_norm(dt, previous);
+    tally_weight = range_tally && dt > 0 && cfg.track_phase && it == 0 && !newton ? dt : 0.0;
+    assemble_flow(dt, newton);
     tally_weight = 0;
     const auto t1 = std::chrono::steady_clock::now();
     solve_flow();
@@ -404,16 +428,61 @@ StepInfo TwoPhaseSolver::step(double dt)
     time_spent.assemble += std::chrono::duration<double>(t1 - t0).count();
     time_spent.solve += std::chrono::duration<double>(t2 - t1).count();
     // Norms on owned (non-ghosted) copies: Trilinos refuses them on ghosted vectors.
-    TrilinosWrappers::MPI::Vector diff(flow_owned, comm);
-    diff = solution;
-    if (!std::isfinite(diff.l2_norm()))
+    TrilinosWrappers::MPI::Vector x(flow_owned, comm);
+    x = solution;
+    if (!std::isfinite(x.l2_norm()))
       throw std::runtime_error("mu_i_2d: the flow solve produced NaN/Inf (time step too large, "
                                "or a setting the model cannot represent)");
-    const double norm = velocity_norm(diff);
-    diff -= previous;
-    info.picard_change = norm > 0 ? velocity_norm(diff) / norm : 0;
+    TrilinosWrappers::MPI::Vector delta(flow_owned, comm);
+    delta = x;
+    delta -= previous;
+    double lambda = 1;
+    if (newton)
+    {
+      // Backtracking on the residual norm (Newton's direction descends on it): the full step
+      // overshoots where the tangent along D is soft (mu(I) nearly flat) or the iterate crosses
+      // the yield surface. After max_halvings without decrease: a Picard iterate instead.
+      constexpr unsigned int max_halvings = 8;
+      unsigned int halvings = 0;
+      double r = flow_residual_norm(dt, x);
+      // Armijo decrease, or a residual at round-off (where no decrease can be seen).
+      const auto accepted = [&](double r_new) {
+        return r_new <= (1 - 1e-4 * lambda) * residual || r_new <= 1e-11 * residual_scale;
+      };
+      while (!accepted(r) && halvings < max_halvings)
+      {
+        lambda *= 0.5;
+        ++halvings;
+        x = previous;
+        x.add(lambda, delta);
+        solution = x;
+        r = flow_residual_norm(dt, x);
+      }
+      stats.halvings += halvings;
+      if (!accepted(r))
+      {
+        ++stats.newton_fallbacks;
+        solution = previous;
+        const auto t3 = std::chrono::steady_clock::now();
+        assemble_flow(dt, false);
+        const auto t4 = std::chrono::steady_clock::now();
+        solve_flow();
+        time_spent.assemble += std::chrono::duration<double>(t4 - t3).count();
+        time_spent.solve += std::chrono::duration<double>(std::chrono::steady_clock::now() - t4).count();
+        x = solution;
+        delta = x;
+        delta -= previous;
+        lambda = 1;
+        r = -1;  // recomputed at the next iterate
+      }
+      residual = r;
+      info.residual = r;
+    }
+    const double norm = velocity_norm(x);
+    info.picard_change = norm > 0 ? lambda * velocity_norm(delta) / norm : 0;
     info.iterations = it + 1;
-    if (info.picard_change < cfg.nonlinear_tolerance)
+    // A damped Newton step is not a converged one.
+    if (info.picard_change < cfg.nonlinear_tolerance && lambda == 1)
       break;
   }
   stats.nonlinear_iterations += info.iterations;

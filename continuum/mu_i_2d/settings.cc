@@ -28,12 +28,9 @@ void Settings::declare(Parameters& prm, const std::string& s)
               "Stop here if the deposit has not come to rest before");
   prm.declare(s + "/rest_speed", "2e-3", Pattern::real(1e-8, 10), "m/s",
               "The deposit is final once the largest granular speed falls below this");
-  prm.declare(s + "/nonlinear_solver", "picard", Pattern::choice({"picard", "newton"}), "",
-              "Per time step: picard (viscosity lagged from the last iterate) or newton (the stress "
-              "linearised in velocity and pressure; the stop does not depend on viscosity_cap)");
-  prm.declare(s + "/nonlinear_iterations", "1", Pattern::integer(1, 50), "-",
-              "Most nonlinear (Picard or Newton) iterates per time step");
-  prm.declare(s + "/nonlinear_tolerance", "1e-3", Pattern::real(0, 1), "-",
+  prm.declare(s + "/nonlinear_iterations", "20", Pattern::integer(1, 100), "-",
+              "Most Picard (lagged-viscosity) iterates per time step");
+  prm.declare(s + "/nonlinear_tolerance", "1e-2", Pattern::real(0, 1), "-",
               "Fewer iterates once the relative change of the velocity falls below this");
   prm.declare(s + "/reinit_steps", "2", Pattern::integer(0, 20), "-",
               "Conservative level-set re-initialisation steps per time step");
@@ -80,7 +77,6 @@ Settings Settings::parse(const Parameters& prm, const std::string& s)
   r.max_time_step = prm.get_double(s + "/max_time_step");
   r.end_time = prm.get_double(s + "/end_time");
   r.rest_speed = prm.get_double(s + "/rest_speed");
-  r.newton = prm.get(s + "/nonlinear_solver") == "newton";
   r.nonlinear_iterations = static_cast<unsigned int>(prm.get_integer(s + "/nonlinear_iterations"));
   r.nonlinear_tolerance = prm.get_double(s + "/nonlinear_tolerance");
   r.reinit_steps = static_cast<unsigned int>(prm.get_integer(s + "/reinit_steps"));

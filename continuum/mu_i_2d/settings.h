@@ -22,9 +22,8 @@ struct Settings
   double max_time_step = 2e-3;         // s
   double end_time = 3;                 // s
   double rest_speed = 2e-3;            // m/s, the deposit is at rest below this granular speed
-  bool newton = false;                   // nonlinear_solver = newton (else picard)
-  unsigned int nonlinear_iterations = 1;  // most nonlinear iterates per time step
-  double nonlinear_tolerance = 1e-3;      // relative velocity change that ends them
+  unsigned int nonlinear_iterations = 20;  // most Picard iterates per time step
+  double nonlinear_tolerance = 1e-2;       // relative velocity change that ends them
   unsigned int reinit_steps = 2;       // conservative level-set re-initialisation steps per step
   double interface_width = 0.6;        // eps, in finest cells
   unsigned int refine_interval = 4;    // time steps between mesh adaptations

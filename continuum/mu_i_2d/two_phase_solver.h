@@ -83,8 +83,12 @@ struct FlowConfig
   double interface_width_cells = 0.6;  // eps of the conservative level set, in finest cells
   unsigned int reinit_steps = 2;
   // Nonlinear iterates per time step: at most nonlinear_iterations, fewer once the relative
-  // change of (u, p) falls below nonlinear_tolerance. newton: the stress 2 eta(|gamma_dot|, p) D
-  // linearised in u and p (consistent tangent, docs/mu_i_2d.md "Newton"); else Picard (lagged eta).
+  // change of the velocity falls below nonlinear_tolerance. Picard (lagged eta) unless newton:
+  // the stress 2 eta(|gamma_dot|, p) D linearised in u and p (consistent tangent) with a
+  // backtracking line search on the momentum residual. Newton is for steady flows
+  // (solve_steady: the Bagnold layer in 7 iterates against Picard's 245); on a collapse, where
+  // the iterates cross the cap's kink at many points, it ran ~10x slower than Picard
+  // (docs/mu_i_2d.md "Nonlinear iteration"), so the collapse driver does not offer it.
   bool newton = false;
   unsigned int nonlinear_iterations = 1;
   double nonlinear_tolerance = 0;
@@ -95,8 +99,9 @@ struct FlowConfig
 
 struct StepInfo
 {
-  double picard_change = 0;   // relative change of (u, p) in the last nonlinear iterate
+  double picard_change = 0;   // relative change of the velocity in the last nonlinear iterate
   unsigned int iterations = 0;  // nonlinear iterates done in this step
+  double residual = 0;          // Newton: momentum residual norm after the last iterate (N/m)
   double max_speed = 0;       // m/s, in the granular phase (c >= 0.5)
 };
 
@@ -160,6 +165,7 @@ public:
     // every flow step (direct or iterative): steps, their nonlinear iterates, the most in one
     unsigned long steps = 0, nonlinear_iterations = 0;
     unsigned int max_nonlinear_iterations = 0;
+    unsigned long halvings = 0, newton_fallbacks = 0;  // Newton line search: step halvings, Picard fallbacks
   };
   const SolverStats& solver_stats() const { return stats; }
 
@@ -178,7 +184,11 @@ public:
 private:
   void make_coarse_mesh();
   void setup_dofs();
-  void assemble_flow(double dt);
+  /// The flow system at the current iterate: Picard (lagged eta), or with newton_terms the
+  /// Newton linearisation (the solve then gives the next iterate).
+  void assemble_flow(double dt, bool newton_terms);
+  /// || b(x) - A(x) x ||, A and b the Picard system assembled at x (= the current solution).
+  double flow_residual_norm(double dt, const dealii::TrilinosWrappers::MPI::Vector& x);
   void solve_flow();
   void solve_flow_iterative(dealii::TrilinosWrappers::MPI::Vector& x);
   /// Euclidean norm of the velocity coefficients of an owned (non-ghosted) flow vector.
@@ -192,6 +202,7 @@ private:
   MPI_Comm comm;
   double h_fine = 0, eps = 0;
   bool have_iterate = false;  // false until the first flow solve
+  double residual_scale = 0;  // || b || of the last flow_residual_norm (its round-off scale)
   rheology::RangeTally* range_tally = nullptr;
   double tally_weight = 0;    // dt of the assembly that feeds range_tally (0: none)
   Timings time_spent;

@@ -116,9 +116,27 @@ TEST(MuI2dCollapse, IterativeFlowSolverGivesTheDirectAnswer)
               iterative.flow_max_iterations);
   ASSERT_EQ(direct.steps, iterative.steps);
   EXPECT_EQ(direct.flow_solves, 0u);
-  EXPECT_EQ(iterative.flow_solves, iterative.steps);
+  EXPECT_EQ(iterative.flow_solves, iterative.nonlinear_iterations);  // one solve per iterate
+  EXPECT_GE(iterative.nonlinear_iterations, iterative.steps);
   const auto& a = direct.history.back().h;
   const auto& b = iterative.history.back().h;
   for (std::size_t j = 0; j < a.size(); ++j)
     EXPECT_NEAR(a[j], b[j], 1e-6) << "column " << j;
+}
+
+TEST(MuI2dCollapse, WarnsWhereTheCapCannotHoldTheDeposit)
+{
+  // Creep bound mu_s rho_g g H0^2 / (2 eta_max) against rest_speed (2e-3 m/s): the default
+  // 25 mm FAM column with the paper's law (mu_s 0.265, rho_g 1998 kg/m^3) needs eta_max >= 812.
+  Settings s;
+  const ColumnGeometry column;
+  const Material material;
+  const auto law = rheology::RheologyLaw::paper_default();
+  EXPECT_EQ(viscosity_cap_warning(s, material, column, law), "");  // default 1e4
+  s.viscosity_cap = 1e2;
+  const std::string w = viscosity_cap_warning(s, material, column, law);
+  std::printf("%s\n", w.c_str());
+  EXPECT_NE(w.find("mu_i_2d/viscosity_cap = 100 Pa s"), std::string::npos);
+  EXPECT_NE(w.find("0.0162 m/s"), std::string::npos);
+  EXPECT_NE(w.find("a cap >= 812 Pa s"), std::string::npos);
 }

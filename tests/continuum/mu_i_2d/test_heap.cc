@@ -36,9 +36,13 @@ double surface_angle_deg(const SurfaceProfile& p)
   const double slope = (n * sxz - sx * sz) / (n * sxx - sx * sx);
   return -std::atan(slope) * 180 / pi;
 }
-}  // namespace
+struct HeapRun
+{
+  double angle0 = 0, angle = 0, time = 0, speed = 0, volume_error = 0, repose = 0;
+  unsigned int steps = 0;
+};
 
-TEST(MuI2dHeap, RelaxesToTheReposeAngle)
+HeapRun relax_heap(double eta_max = 1e4, unsigned int iterations = 1, double tolerance = 0)
 {
   FlowConfig c;
   c.length = 0.08;
@@ -49,6 +53,9 @@ TEST(MuI2dHeap, RelaxesToTheReposeAngle)
   // Dry grains (eta_f = 0: no I_v term): the heap relaxes in about 0.5 s. With the FAM fluid
   // (eta_f = 0.12 Pa s) the viscous friction slows the relaxation to seconds (docs/mu_i_2d.md).
   c.granular.eta_f = 0;
+  c.granular.eta_max = eta_max;
+  c.nonlinear_iterations = iterations;
+  c.nonlinear_tolerance = tolerance;
   const double phi = c.law.phi(0, 0).value;
   c.rho_granular = phi * c.granular.rho_p + (1 - phi) * 1000;
   TwoPhaseSolver solver(c, MPI_COMM_WORLD);
@@ -56,31 +63,57 @@ TEST(MuI2dHeap, RelaxesToTheReposeAngle)
   solver.setup([t0, c0](double x, double z) { return (heap_height - x * t0 - z) * c0; });
 
   const unsigned int columns = static_cast<unsigned int>(std::lround(c.length / (0.5 * solver.finest_cell_size())));
-  const double angle0 = surface_angle_deg(solver.surface_profile(columns, 0));
+  HeapRun r;
+  r.angle0 = surface_angle_deg(solver.surface_profile(columns, 0));
   const double V0 = solver.phase_volume();
   constexpr double end_time = 1.0, rest_speed = 2e-3;
-  double t = 0, speed = 0;
-  unsigned int steps = 0;
+  double& t = r.time;
   while (t < end_time)
   {
     const double dt = std::min(2e-3, solver.advective_time_step(0.4));
-    speed = solver.step(dt).max_speed;
+    r.speed = solver.step(dt).max_speed;
     t += dt;
-    if (++steps % 4 == 0)
+    if (++r.steps % 4 == 0)
       solver.adapt_mesh();
-    if (steps % 50 == 0)
-      std::printf("  t %.3f s  speed %.4f m/s  angle %.2f deg\n", t, speed,
+    if (r.steps % 50 == 0)
+      std::printf("  t %.3f s  speed %.4f m/s  angle %.2f deg\n", t, r.speed,
                   surface_angle_deg(solver.surface_profile(columns, t)));
-    if (t > 0.2 && speed < rest_speed)
+    if (t > 0.2 && r.speed < rest_speed)
       break;
   }
-  const double angle = surface_angle_deg(solver.surface_profile(columns, t));
-  const double repose = std::atan(c.law.mu_static()) * 180 / pi;
-  std::printf("heap: %.1f deg -> %.2f deg at t = %.3f s (%u steps, speed %.2e m/s), "
-              "atan(mu_s) = %.2f deg, volume error %.1e\n", angle0, angle, t, steps, speed, repose,
-              std::abs(solver.phase_volume() - V0) / V0);
-  EXPECT_NEAR(angle0, initial_angle_deg, 1.0);
-  EXPECT_NEAR(angle, repose, 2.0);
-  EXPECT_LT(speed, rest_speed);  // came to rest before end_time
-  EXPECT_LT(std::abs(solver.phase_volume() - V0) / V0, 5e-3);
+  r.angle = surface_angle_deg(solver.surface_profile(columns, t));
+  r.repose = std::atan(c.law.mu_static()) * 180 / pi;
+  r.volume_error = std::abs(solver.phase_volume() - V0) / V0;
+  std::printf("heap (cap %.0e Pa s, %u iterates, tolerance %.0e): %.1f deg -> %.2f deg at t = "
+              "%.3f s (%u steps, speed %.2e m/s), atan(mu_s) = %.2f deg, volume error %.1e\n",
+              eta_max, iterations, tolerance, r.angle0, r.angle, t, r.steps, r.speed, r.repose,
+              r.volume_error);
+  return r;
+}
+}  // namespace
+
+TEST(MuI2dHeap, RelaxesToTheReposeAngle)
+{
+  const HeapRun r = relax_heap();
+  EXPECT_NEAR(r.angle0, initial_angle_deg, 1.0);
+  EXPECT_NEAR(r.angle, r.repose, 2.0);
+  EXPECT_LT(r.speed, 2e-3);  // came to rest before end_time
+  EXPECT_LT(r.volume_error, 5e-3);
+}
+
+TEST(MuI2dHeap, ViscosityCapDoesNotChangeTheHeapAtRest)
+{
+  // The regularisation eta <= eta_max over two decades: the same angle and stop; one lagged
+  // iterate per step (the default) and iterates to a relative change of 1e-2 (docs/mu_i_2d.md).
+  const HeapRun a = relax_heap(1e4), b = relax_heap(1e6);
+  const HeapRun c = relax_heap(1e4, 20, 1e-2), d = relax_heap(1e6, 20, 1e-2);
+  for (const HeapRun* r : {&a, &b, &c, &d})
+  {
+    EXPECT_LT(r->speed, 2e-3);
+    EXPECT_NEAR(r->angle, r->repose, 2.0);
+  }
+  EXPECT_NEAR(a.angle, b.angle, 0.3);
+  EXPECT_NEAR(c.angle, d.angle, 0.3);
+  EXPECT_NEAR(a.time, b.time, 0.1 * a.time);
+  EXPECT_NEAR(c.time, d.time, 0.1 * c.time);
 }

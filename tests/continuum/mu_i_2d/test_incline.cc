@@ -89,7 +89,9 @@ TEST(MuI2dIncline, BagnoldProfileConverges)
     std::printf("Bagnold nz = %u: relative L2 error %.3e, surface u %.6f (exact 2.06631), %u "
                 "Picard iterations\n", n[k], r.error, r.surface, r.iterations);
     if (k == 2)
+    {
       EXPECT_NEAR(r.surface, bagnold_u(alpha, 1.0), 2e-3 * bagnold_u(alpha, 1.0));
+    }
   }
   const double rate1 = std::log2(e[0] / e[1]), rate2 = std::log2(e[1] / e[2]);
   std::printf("Bagnold observed L2 rates: %.2f %.2f\n", rate1, rate2);
