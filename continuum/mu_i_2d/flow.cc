@@ -414,12 +414,14 @@ StepInfo TwoPhaseSolver::step(double dt)
     TrilinosWrappers::MPI::Vector previous(flow_owned, comm);
     previous = solution;
     const bool newton = cfg.newton && have_iterate;
-    const auto t0 = std::chrono::steady_clock::now();
-    // The range tally sees the state at the start of the step (its first assembly).
+    // The range tally sees the state at the start of the step: the step's first assembly.
     tally_weight = range_tally && dt > 0 && cfg.track_phase && it == 0 ? dt : 0.0;
     if (newton && residual < 0)
-      residual = flow_residual_norm(dt, previous);
-    tally_weight = range_tally && dt > 0 && cfg.track_phase && it == 0 && !newton ? dt : 0.0;
+    {
+      residual = flow_residual_norm(dt, previous);  // times itself as assembly
+      tally_weight = 0;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
     assemble_flow(dt, newton);
     tally_weight = 0;
     const auto t1 = std::chrono::steady_clock::now();
