@@ -87,8 +87,9 @@ struct FlowConfig
   // the stress 2 eta(|gamma_dot|, p) D linearised in u and p (consistent tangent) with a
   // backtracking line search on the momentum residual. Newton is for steady flows
   // (solve_steady: the Bagnold layer in 7 iterates against Picard's 245); on a collapse, where
-  // the iterates cross the cap's kink at many points, it ran ~10x slower than Picard
-  // (docs/mu_i_2d.md "Nonlinear iteration"), so the collapse driver does not offer it.
+  // the iterates cross the cap's kink at many points, it matched Picard iterated to 1e-3 at more
+  // cost (471 vs 411 s) and crawled at cap 1e6 (docs/mu_i_2d.md "Nonlinear iteration and the
+  // viscosity cap"), so the collapse driver does not offer it.
   bool newton = false;
   unsigned int nonlinear_iterations = 1;
   double nonlinear_tolerance = 0;
