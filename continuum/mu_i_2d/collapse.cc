@@ -48,13 +48,23 @@ void validate(const Settings& s, const ColumnGeometry& column, const Material& m
     throw InputError("mu_i_2d/cfl: the explicit level-set transport is unstable above 1");
 }
 
+namespace
+{
+/// Bulk density of the granular phase: phi rho_p + (1 - phi) rho_f with phi = phi_s(0, 0).
+double granular_bulk_density(const Settings& s, const Material& material,
+                             const rheology::RheologyLaw& law)
+{
+  const double phi = law.phi(0, 0).value;
+  return phi * material.rho_p + (1 - phi) * s.fluid_density;
+}
+}  // namespace
+
 std::string viscosity_cap_warning(const Settings& s, const Material& material,
                                   const ColumnGeometry& column, const rheology::RheologyLaw& law)
 {
   // Below yield the capped viscosity lets a layer of depth H0 at the yield stress mu_s p move
   // its surface at mu_s rho_g g H0^2 / (2 eta_max): an upper bound of the deposit's creep.
-  const double phi = law.phi(0, 0).value;
-  const double rho_g = phi * material.rho_p + (1 - phi) * s.fluid_density;
+  const double rho_g = granular_bulk_density(s, material, law);
   const double creep = law.mu_static() * rho_g * standard_gravity * column.height * column.height /
                        (2 * s.viscosity_cap);
   if (!(creep > s.rest_speed))
@@ -100,8 +110,7 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
   cfg.granular.rho_p = material.rho_p;
   cfg.granular.eta_f = material.eta_f;
   cfg.granular.eta_max = s.viscosity_cap;
-  const double phi = law.phi(0, 0).value;
-  cfg.rho_granular = phi * material.rho_p + (1 - phi) * s.fluid_density;
+  cfg.rho_granular = granular_bulk_density(s, material, law);
   cfg.rho_ambient = s.ambient_density;
   cfg.eta_ambient = s.ambient_viscosity;
   cfg.track_phase = true;

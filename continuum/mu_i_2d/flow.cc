@@ -33,7 +33,6 @@
 #include <deal.II/lac/trilinos_solver.h>
 
 #include <chrono>
-#include <cstdio>
 #include <cmath>
 #include <stdexcept>
 
@@ -377,8 +376,8 @@ void TwoPhaseSolver::solve_flow()
 
 double TwoPhaseSolver::velocity_norm(const TrilinosWrappers::MPI::Vector& v) const
 {
-  // Velocity dofs are numbered first ([0, n_velocity)) on every rank.
-  // velocity_owned is the view [0, n_velocity) of flow_owned: the same global indices.
+  // Velocity dofs are numbered first: velocity_owned is the view [0, n_velocity) of flow_owned,
+  // with the same global indices.
   double sum = 0;
   for (const types::global_dof_index i : velocity_owned)
     sum += v[i] * v[i];
@@ -478,7 +477,6 @@ StepInfo TwoPhaseSolver::step(double dt)
         r = -1;  // recomputed at the next iterate
       }
       residual = r;
-      info.residual = r;
     }
     const double norm = velocity_norm(x);
     info.picard_change = norm > 0 ? lambda * velocity_norm(delta) / norm : 0;

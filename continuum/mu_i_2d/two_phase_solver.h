@@ -102,7 +102,6 @@ struct StepInfo
 {
   double picard_change = 0;   // relative change of the velocity in the last nonlinear iterate
   unsigned int iterations = 0;  // nonlinear iterates done in this step
-  double residual = 0;          // Newton: momentum residual norm after the last iterate (N/m)
   double max_speed = 0;       // m/s, in the granular phase (c >= 0.5)
 };
 

@@ -55,6 +55,7 @@ struct Result
 {
   double error, surface;
   unsigned int iterations;
+  unsigned long halvings, fallbacks;  // Newton's line search: step halvings, Picard fallbacks
 };
 
 Result solve_incline(double alpha, unsigned int nz, double eta_max = 1e4, bool newton = false)
@@ -67,6 +68,8 @@ Result solve_incline(double alpha, unsigned int nz, double eta_max = 1e4, bool n
   r.iterations = s.solve_steady(1e-11, 2000);
   r.error = s.relative_l2_error_ux([alpha](double y) { return bagnold_u(alpha, y); });
   r.surface = s.velocity_x_at(0.1, 1.0);
+  r.halvings = s.solver_stats().halvings;
+  r.fallbacks = s.solver_stats().newton_fallbacks;
   return r;
 }
 }  // namespace
@@ -120,10 +123,14 @@ TEST(MuI2dIncline, NewtonGivesThePicardProfileInFewIterations)
   // The same steady Bagnold layer by Newton's method on the stress 2 eta(|gamma_dot|, p) D:
   // the same solution, and quadratic convergence instead of Picard's linear one.
   const Result picard = solve_incline(0.43, 8), newton = solve_incline(0.43, 8, 1e4, true);
-  std::printf("Bagnold nz = 8: Picard %u iterations, Newton %u; surface u %.8f / %.8f\n",
-              picard.iterations, newton.iterations, picard.surface, newton.surface);
+  std::printf("Bagnold nz = 8: Picard %u iterations, Newton %u (%lu halvings, %lu fallbacks); "
+              "surface u %.8f / %.8f\n", picard.iterations, newton.iterations, newton.halvings,
+              newton.fallbacks, picard.surface, newton.surface);
   EXPECT_NEAR(newton.surface, picard.surface, 1e-8 * picard.surface);
   EXPECT_NEAR(newton.error, picard.error, 1e-6);
   EXPECT_LT(newton.iterations, 20u);
   EXPECT_LT(4 * newton.iterations, picard.iterations);
+  // Full Newton steps near the solution: no Picard fallback (every iterate fell back while the
+  // residual still counted the constrained rows).
+  EXPECT_EQ(newton.fallbacks, 0u);
 }
