@@ -12,6 +12,7 @@
 #include "coupling/common/summary.h"
 
 #include <algorithm>
+#include <iomanip>
 #include <iostream>
 #include <sstream>
 
@@ -99,20 +100,47 @@ Command calibrate_command()
       sweep_summary = sweep.summary;
     }
     source = "fitted by viscol calibrate to " + source;
-    // The whole table is kept; unsteady points are left out of the fits when asked.
+    // The whole table is kept; unsteady points (when asked) and points whose walls do not
+    // carry the imposed normal stress are left out of the fits.
     std::vector<CalibrationPoint> fitted;
     const bool require_steady = ctx.prm.get_bool("sweep/require_steady");
-    for (const auto& p : points)
-      if (!require_steady || !(p.steady == 0))
-        fitted.push_back(p);
-    if (fitted.size() < points.size())
-    {
-      const std::string line = "calibrate: " + std::to_string(points.size() - fitted.size()) +
-                               " point(s) did not reach a steady state and are not fitted "
-                               "(sweep/require_steady; see points.csv, column steady)";
+    const double max_sigma_error = ctx.prm.get_double("sweep/max_normal_stress_error");
+    std::size_t n_unsteady = 0;
+    Json not_fitted = Json::array();
+    const auto say = [&](const std::string& line) {
       std::cout << line << "\n";
       ctx.out.log(line);
+    };
+    for (const auto& p : points)
+    {
+      const Json controls = {{"sigma", p.sigma}, {"U_w", p.U_w}, {"eta_f", p.eta_f}};
+      if (require_steady && p.steady == 0)
+      {
+        ++n_unsteady;
+        not_fitted.push_back({{"controls", controls}, {"reason", "not steady"}});
+        continue;
+      }
+      const double e = normal_stress_error(p);
+      if (e > max_sigma_error)
+      {
+        std::ostringstream o;
+        o << std::setprecision(4) << "calibrate: the point at sigma " << p.sigma << " Pa, U_w "
+          << p.U_w << " m/s, eta_f " << p.eta_f << " Pa s (I_c " << p.I_c.value << ", phi_s "
+          << p.phi_s.value << ") is not fitted: its walls carry " << p.sigma_wall.value
+          << " Pa, " << 100 * e << " % from sigma (sweep/max_normal_stress_error = "
+          << max_sigma_error << "): not a homogeneous steady shear";
+        say(o.str());
+        not_fitted.push_back({{"controls", controls},
+                              {"reason", "normal stress error"},
+                              {"normal_stress_error", e}});
+        continue;
+      }
+      fitted.push_back(p);
     }
+    if (n_unsteady > 0)
+      say("calibrate: " + std::to_string(n_unsteady) +
+          " point(s) did not reach a steady state and are not fitted "
+          "(sweep/require_steady; see points.csv, column steady)");
     write_points_hdf5(ctx.out.path("points.h5"), points, source);
     std::cout << "calibrate: " << points.size() << " points, " << fitted.size() << " fitted\n";
     ctx.out.write("points.csv", to_csv(points));
@@ -133,6 +161,7 @@ Command calibrate_command()
     Json results;
     results["n_points"] = points.size();
     results["n_fitted"] = fitted.size();
+    results["not_fitted"] = not_fitted;
     results["held_parameters"] = options.held;
     results["points_table"] = {{"csv", ctx.out.path("points.csv")}, {"hdf5", ctx.out.path("points.h5")}};
     if (!sweep_summary.is_null())

@@ -50,6 +50,11 @@ void declare_calibration_sweep(Parameters& prm)
               "OpenMP threads");
   prm.declare("sweep/require_steady", "true", Pattern::boolean(), "",
               "Fit only points whose steady state was detected (the others stay in the table)");
+  prm.declare("sweep/max_normal_stress_error", "0.1", Pattern::real(0, 1e9), "-",
+              "Fit only points whose walls' mean normal stress is within this fraction of the "
+              "imposed sigma, |sigma_wall / sigma - 1| (a cell not in homogeneous steady shear, "
+              "e.g. a granular gas, misses it; the others stay in the table); a large value "
+              "fits every point");
   prm.declare("sweep/resume", "true", Pattern::boolean(), "",
               "Keep finished points found in OUTPUT/points/ that have the same settings");
   // Each point's cell checkpoints into OUTPUT/points/<label>/checkpoint.h5.

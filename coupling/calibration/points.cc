@@ -246,4 +246,11 @@ std::vector<CalibrationPoint> read_csv(const std::string& path)
   return from_csv(ss.str(), path);
 }
 
+double normal_stress_error(const CalibrationPoint& p)
+{
+  if (!std::isfinite(p.sigma) || !(p.sigma > 0) || !p.sigma_wall.has())
+    return missing;
+  return std::abs(p.sigma_wall.value / p.sigma - 1);
+}
+
 } // namespace viscol::calibration

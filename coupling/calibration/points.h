@@ -67,6 +67,12 @@ void write_csv(const std::string& path, const std::vector<CalibrationPoint>& poi
 std::vector<CalibrationPoint> from_csv(const std::string& text, const std::string& name = "points");
 std::vector<CalibrationPoint> read_csv(const std::string& path);
 
+/// |sigma_wall / sigma - 1|: how far the walls' mean normal stress is from the imposed one. A
+/// cell in homogeneous steady shear carries its sigma to the walls (the default sweep's cells:
+/// <= 4 %); one that is not (a granular gas: the FAM cell at I_c ~ 1 reads 62 Pa at 100 Pa and
+/// its two walls' shear stresses differ by 97 %) misses it. NaN where either is missing.
+double normal_stress_error(const CalibrationPoint& p);
+
 struct FitAllOptions
 {
   double dry_Iv_max = 1e-3;     // Jop row fitted to points with I_v <= this (paper Fig. 6a)

@@ -5,6 +5,7 @@
 #include "coupling/rheology/rheology_json.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -37,6 +38,13 @@ TEST(CalibrateCommand, FitsPointsFileAndWritesReadableRheology)
       p.phi_s = {law.phi(Ic, Iv).value * (1 + 0.1 * noise(rng)), 0.001 * law.phi(Ic, Iv).value};
       points.push_back(p);
     }
+  // A cell that did not carry its sigma to the walls (a granular gas: 62 Pa at 100 Pa) with a
+  // wild mu_eff: left out of the fits, so the parameters below hold.
+  viscol::calibration::CalibrationPoint gas = points.back();
+  gas.U_w = 2.29;
+  gas.sigma_wall = {62, 7};
+  gas.mu_eff = {3.0, 0.03};
+  points.push_back(gas);
   viscol::calibration::write_csv((dir / "points.csv").string(), points);
   const std::string cmd = std::string(VISCOL_BINARY) + " calibrate --set calibrate/points_file=" +
                           (dir / "points.csv").string() + " --set calibrate/plots=false --output " +
@@ -50,7 +58,14 @@ TEST(CalibrateCommand, FitsPointsFileAndWritesReadableRheology)
   EXPECT_NEAR(p.beta_c, 0.25, 0.05);
   EXPECT_GT(record.errors.at("mu_1c"), 0);
   EXPECT_TRUE(fs::exists(dir / "out" / "fit_report.json"));
-  EXPECT_TRUE(fs::exists(dir / "out" / "summary.json"));
+  std::ifstream sf(dir / "out" / "summary.json");
+  const auto summary = nlohmann::json::parse(sf);
+  EXPECT_EQ(summary["results"]["n_points"], 37);
+  EXPECT_EQ(summary["results"]["n_fitted"], 36);
+  ASSERT_EQ(summary["results"]["not_fitted"].size(), 1u);
+  EXPECT_EQ(summary["results"]["not_fitted"][0]["reason"], "normal stress error");
+  EXPECT_NEAR(summary["results"]["not_fitted"][0]["normal_stress_error"].get<double>(), 0.38, 1e-12);
+  EXPECT_DOUBLE_EQ(summary["results"]["not_fitted"][0]["controls"]["U_w"].get<double>(), 2.29);
   fs::remove_all(dir);
 }
 

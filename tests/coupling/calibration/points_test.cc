@@ -56,6 +56,22 @@ TEST(CalibrationPoints, CsvRoundTripIsExact)
   EXPECT_EQ(csv_header().substr(0, 40), "sigma[Pa],U_w[m/s],eta_f[Pa s],I_c[1],I_");
 }
 
+TEST(CalibrationPoints, NormalStressErrorIsTheWallsMissOfTheImposedSigma)
+{
+  CalibrationPoint p;
+  EXPECT_TRUE(std::isnan(normal_stress_error(p)));
+  p.sigma = 100;
+  EXPECT_TRUE(std::isnan(normal_stress_error(p))); // no wall stress measured
+  p.sigma_wall = {96.1, 1};
+  EXPECT_NEAR(normal_stress_error(p), 0.039, 1e-12);
+  p.sigma_wall = {62.4, 7};
+  EXPECT_NEAR(normal_stress_error(p), 0.376, 1e-12);
+  p.sigma_wall = {138, 7};
+  EXPECT_NEAR(normal_stress_error(p), 0.38, 1e-12);
+  p.sigma = 0;
+  EXPECT_TRUE(std::isnan(normal_stress_error(p)));
+}
+
 TEST(CalibrationPoints, CsvReaderToleratesOrderCommentsAndUnknownColumns)
 {
   const std::string text = "# a hand-written table\n"
