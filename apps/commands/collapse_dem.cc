@@ -52,9 +52,14 @@ void run_collapse_dem(RunContext& ctx)
                                dem::parameter_fingerprint(ctx.prm, {"checkpoint/"}), hint);
   checkpoint.log = hooks.log;
   hooks.checkpoint = &checkpoint;
-  hooks.progress = [&](const std::string& stage, double t, double fraction) {
-    // Deposition counts for the first third of the bar.
-    progress.update(stage == "deposition" ? fraction / 3 : 1.0 / 3 + 2.0 / 3 * fraction, t, -1, "");
+  hooks.progress = [&](const std::string& stage, double t, double fraction,
+                       const std::string& detail) {
+    // Deposition counts for the first third of the bar; settling has no fraction.
+    if (fraction < 0)
+      progress.update(-1, t, -1, "", stage + ": " + detail);
+    else
+      progress.update(stage == "deposition" ? fraction / 3 : 1.0 / 3 + 2.0 / 3 * fraction, t, -1,
+                      "");
   };
   dem::CollapseScene scene;
   if (checkpoint.restarting() && checkpoint.restored().text("stage") != "depositing")

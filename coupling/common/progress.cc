@@ -20,11 +20,12 @@ double Progress::elapsed() const
 }
 
 std::string Progress::line(double fraction, double sim_time, double count,
-                           const char* rate_unit) const
+                           const char* rate_unit, const std::string& detail) const
 {
   const double t = elapsed();
   char buf[256];
-  int k = std::snprintf(buf, sizeof buf, "%s %5.1f%%", label.c_str(), 100 * fraction);
+  int k = fraction >= 0 ? std::snprintf(buf, sizeof buf, "%s %5.1f%%", label.c_str(), 100 * fraction)
+                        : std::snprintf(buf, sizeof buf, "%s", label.c_str());
   const auto add = [&](const char* fmt, double v) {
     if (k >= 0 && k < static_cast<int>(sizeof buf))
       k += std::snprintf(buf + k, sizeof buf - k, fmt, v);
@@ -39,10 +40,14 @@ std::string Progress::line(double fraction, double sim_time, double count,
   }
   if (fraction > 1e-6)
     add("  ETA %.0f s", t * (1 - fraction) / fraction);
-  return buf;
+  std::string out = buf;
+  if (!detail.empty())
+    out += "  " + detail;
+  return out;
 }
 
-void Progress::update(double fraction, double sim_time, double count, const char* rate_unit)
+void Progress::update(double fraction, double sim_time, double count, const char* rate_unit,
+                      const std::string& detail)
 {
   if (finished)
     return;
@@ -53,7 +58,7 @@ void Progress::update(double fraction, double sim_time, double count, const char
     if (now - last_draw < std::chrono::seconds(log_interval_s) || fraction >= 1)
       return;
     last_draw = now;
-    std::printf("%s  (%.0f s elapsed)\n", line(fraction, sim_time, count, rate_unit).c_str(),
+    std::printf("%s  (%.0f s elapsed)\n", line(fraction, sim_time, count, rate_unit, detail).c_str(),
                 elapsed());
     std::fflush(stdout);
     return;
@@ -61,7 +66,7 @@ void Progress::update(double fraction, double sim_time, double count, const char
   if (now - last_draw < std::chrono::milliseconds(200) && fraction < 1)
     return;
   last_draw = now;
-  std::printf("\r%s   ", line(fraction, sim_time, count, rate_unit).c_str());
+  std::printf("\r%s   ", line(fraction, sim_time, count, rate_unit, detail).c_str());
   std::fflush(stdout);
 }
 

@@ -14,9 +14,10 @@ public:
   /// `label` names the run; `force` draws even when stdout is not a terminal (tests).
   explicit Progress(std::string label, bool force = false);
   ~Progress();
-  /// fraction in [0, 1]; sim_time in s (negative: not shown); rate_unit e.g. "steps".
+  /// fraction in [0, 1] (negative: unknown, no percentage and no ETA); sim_time in s
+  /// (negative: not shown); rate_unit e.g. "steps"; `detail` ends the line when not empty.
   void update(double fraction, double sim_time = -1, double count = -1,
-              const char* rate_unit = "steps");
+              const char* rate_unit = "steps", const std::string& detail = "");
   void finish();
   bool enabled() const { return on; }
   static constexpr int log_interval_s = 60;  // s between the plain lines off a terminal
@@ -24,8 +25,9 @@ public:
   double elapsed() const;
 
 private:
-  /// "label  25.0%  t=0.5 s  1.2e+03 steps/s  ETA 30 s" (the parts that are known).
-  std::string line(double fraction, double sim_time, double count, const char* rate_unit) const;
+  /// "label  25.0%  t=0.5 s  1.2e+03 steps/s  ETA 30 s  detail" (the parts that are known).
+  std::string line(double fraction, double sim_time, double count, const char* rate_unit,
+                   const std::string& detail) const;
   std::string label;
   bool on;
   bool finished = false;

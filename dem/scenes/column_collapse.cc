@@ -356,7 +356,7 @@ CollapseScene prepare_column(const ColumnGeometry& column, const ColumnCollapseS
     }
     const double ek = sim.particles().kinetic_energy();
     if (hooks.progress)
-      hooks.progress("deposition", sim.time(), std::min(0.99, sim.time() / (1.5 * t_fall)));
+      hooks.progress("deposition", sim.time(), std::min(0.99, sim.time() / (1.5 * t_fall)), "");
     if (sim.time() > t_fall && ek < e_rest)
       break;
     if (sim.time() > spec.max_deposition_time)
@@ -537,7 +537,18 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
     sample(++k);
     const MotionSample& m = res.motion.back();
     if (hooks.progress)
-      hooks.progress("collapse", sim.time(), std::min(0.99, sim.time() / (3 * t_min)));
+    {
+      // The flow's own time scale (3 t_min) gives the fraction; past it the deposit settles
+      // (creep above rest_speed) for a time nothing predicts: say how far from rest it is.
+      const double f = sim.time() / (3 * t_min);
+      if (f < 0.99)
+        hooks.progress("collapse", sim.time(), f, "");
+      else
+        hooks.progress("settling", sim.time(), -1,
+                       "fastest network grain " + fmt(m.max_speed_network) + " m/s, " +
+                           std::to_string(m.n_moving) + " of " + std::to_string(m.n_network) +
+                           " faster than the rest speed " + fmt(res.rest_speed) + " m/s");
+    }
     const bool quiet = rest.add(m);
     if (quiet && !(gate >= 0 && sim.rigid_group(gate).velocity.z != 0))
     {

@@ -99,8 +99,10 @@ struct CollapseResult
 struct CollapseHooks
 {
   std::function<void(const std::string&)> log;
-  /// stage ("deposition" | "collapse"), simulated time in the stage, fraction estimate.
-  std::function<void(const std::string&, double, double)> progress;
+  /// stage ("deposition" | "collapse" | "settling"), simulated time in the stage, fraction
+  /// estimate (< 0: unknown, while the deposit settles past the flow's time scale) and a line of
+  /// detail (while settling: the fastest network grain against the rest speed).
+  std::function<void(const std::string&, double, double, const std::string&)> progress;
   /// Called at each output time of the collapse with the simulation and the new profile.
   std::function<void(const Simulation&, const SurfaceProfile&, int)> output;
   /// Restart in the collapse stage: called once with the profiles restored from the checkpoint

@@ -33,3 +33,19 @@ TEST(Progress, ForcedLineShowsFractionTimeAndEnd)
   EXPECT_NE(out.find("t=0.5 s"), std::string::npos) << out;
   EXPECT_NE(out.find("run done in"), std::string::npos) << out;
 }
+
+TEST(Progress, UnknownFractionShowsTheDetailWithoutPercentOrEta)
+{
+  testing::internal::CaptureStdout();
+  {
+    Progress p("dem collapse", true);
+    p.update(-1, 1.27, -1, "", "settling: fastest network grain 0.035 m/s");
+    p.finish();
+  }
+  const std::string out = testing::internal::GetCapturedStdout();
+  EXPECT_NE(out.find("dem collapse  t=1.27 s  settling: fastest network grain 0.035 m/s"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(out.find('%'), std::string::npos) << out;
+  EXPECT_EQ(out.find("ETA"), std::string::npos) << out;
+}

@@ -73,8 +73,8 @@ TEST(ColumnCollapse, SmallLubricatedColumnRunsToRest)
   if (std::getenv("VISCOL_TEST_VERBOSE"))
   {
     hooks.log = [](const std::string& l) { std::printf("%s\n", l.c_str()); };
-    hooks.progress = [](const std::string& s, double t, double) {
-      std::printf("%s t = %.4f s\n", s.c_str(), t);
+    hooks.progress = [](const std::string& s, double t, double, const std::string& detail) {
+      std::printf("%s t = %.4f s %s\n", s.c_str(), t, detail.c_str());
       std::fflush(stdout);
     };
   }
