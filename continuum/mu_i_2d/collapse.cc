@@ -118,6 +118,7 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
   cfg.reinit_steps = s.reinit_steps;
   cfg.nonlinear_iterations = s.nonlinear_iterations;
   cfg.nonlinear_tolerance = s.nonlinear_tolerance;
+  cfg.anderson_depth = s.anderson_depth;
   cfg.direct_solver = s.direct_solver == "mumps" ? "Amesos_Mumps" : "Amesos_Klu";
   cfg.iterative_solver = s.linear_solver == "iterative";
   cfg.flowing_shear_rate = s.flowing_shear_rate;

@@ -31,8 +31,10 @@
 #include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_solver.h>
+#include <deal.II/lac/vector.h>
 
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 
@@ -374,6 +376,17 @@ void TwoPhaseSolver::solve_flow()
   have_iterate = true;
 }
 
+double TwoPhaseSolver::velocity_dot(const TrilinosWrappers::MPI::Vector& a,
+                                    const TrilinosWrappers::MPI::Vector& b) const
+{
+  double sum = 0;
+  for (const types::global_dof_index i : velocity_owned)
+    sum += a[i] * b[i];
+  double total = 0;
+  MPI_Allreduce(&sum, &total, 1, MPI_DOUBLE, MPI_SUM, comm);
+  return total;
+}
+
 double TwoPhaseSolver::velocity_norm(const TrilinosWrappers::MPI::Vector& v) const
 {
   // Velocity dofs are numbered first: velocity_owned is the view [0, n_velocity) of flow_owned,
@@ -408,6 +421,9 @@ StepInfo TwoPhaseSolver::step(double dt)
   StepInfo info;
   old_solution = solution;
   double residual = -1;  // Newton: residual norm at the current iterate (< 0: not yet known)
+  // Anderson: the last Picard solves g_j and their residuals f_j = g_j - x_j of this step.
+  std::vector<TrilinosWrappers::MPI::Vector> g_history, f_history;
+  double last_change = std::numeric_limits<double>::infinity();
   for (unsigned int it = 0; it < std::max(1u, cfg.nonlinear_iterations); ++it)
   {
     TrilinosWrappers::MPI::Vector previous(flow_owned, comm);
@@ -481,6 +497,21 @@ StepInfo TwoPhaseSolver::step(double dt)
     const double norm = velocity_norm(x);
     info.picard_change = norm > 0 ? lambda * velocity_norm(delta) / norm : 0;
     info.iterations = it + 1;
+    if (!newton && cfg.anderson_depth > 0 && info.picard_change >= cfg.nonlinear_tolerance &&
+        it + 1 < cfg.nonlinear_iterations)
+    {
+      // Mix only while the iterates contract: from a rigid start the capped material's Picard
+      // map is nearly linear, u -> 1.2 u, whose extrapolated fixed point is u = 0, not the
+      // flow. A change that did not fall restarts the history (this solve starts the next).
+      const double change = velocity_norm(delta);
+      if (!(change < last_change))
+      {
+        g_history.clear();
+        f_history.clear();
+      }
+      last_change = change;
+      anderson_mix(x, delta, g_history, f_history);
+    }
     // A damped Newton step is not a converged one.
     if (info.picard_change < cfg.nonlinear_tolerance && lambda == 1)
       break;
@@ -502,11 +533,98 @@ StepInfo TwoPhaseSolver::step(double dt)
   return info;
 }
 
+void TwoPhaseSolver::anderson_mix(TrilinosWrappers::MPI::Vector& g,
+                                  const TrilinosWrappers::MPI::Vector& f,
+                                  std::vector<TrilinosWrappers::MPI::Vector>& g_history,
+                                  std::vector<TrilinosWrappers::MPI::Vector>& f_history)
+{
+  // min_gamma || f - sum_j gamma_j (f - f_j) || over the velocity coefficients, then
+  // x = g - sum_j gamma_j (g - g_j): the combination sum_j alpha_j g_j (sum alpha_j = 1) of the
+  // Picard solves whose residuals combine smallest (Walker & Ni 2011, in differences against the
+  // newest). Differences of iterates meet the homogeneous constraints, so x meets them all.
+  const unsigned int m = f_history.size();
+  TrilinosWrappers::MPI::Vector mixed(g);
+  if (m > 0)
+  {
+    std::vector<TrilinosWrappers::MPI::Vector> df(m, f), dg(m, g);
+    for (unsigned int j = 0; j < m; ++j)
+    {
+      df[j] -= f_history[j];
+      dg[j] -= g_history[j];
+    }
+    FullMatrix<double> M(m, m);
+    Vector<double> rhs(m), gamma(m);
+    double trace = 0;
+    for (unsigned int i = 0; i < m; ++i)
+    {
+      rhs(i) = velocity_dot(df[i], f);
+      for (unsigned int j = 0; j <= i; ++j)
+        M(i, j) = M(j, i) = velocity_dot(df[i], df[j]);
+      trace += M(i, i);
+    }
+    if (trace > 0)
+    {
+      // Normal equations with a tiny Tikhonov term against nearly parallel differences.
+      for (unsigned int i = 0; i < m; ++i)
+        M(i, i) += 1e-10 * trace;
+      M.gauss_jordan();
+      M.vmult(gamma, rhs);
+      // Weights of the combination: alpha_j = gamma_j on the history, 1 - sum gamma on g.
+      // A wild extrapolation (sum |alpha| > max_weight) is refused: plain Picard, new history.
+      // (A linear contraction by lambda asks for 1/(1 - lambda): 8 at lambda = 0.88.)
+      constexpr double max_weight = 100;
+      double sum_gamma = 0, sum_abs = 0;
+      for (unsigned int j = 0; j < m; ++j)
+      {
+        sum_gamma += gamma(j);
+        sum_abs += std::abs(gamma(j));
+      }
+      sum_abs += std::abs(1 - sum_gamma);
+      if (std::isfinite(sum_abs) && sum_abs <= max_weight)
+        for (unsigned int j = 0; j < m; ++j)
+          mixed.add(-gamma(j), dg[j]);
+      else
+      {
+        g_history.clear();
+        f_history.clear();
+      }
+    }
+  }
+  g_history.push_back(g);
+  f_history.push_back(f);
+  if (g_history.size() > cfg.anderson_depth)
+  {
+    g_history.erase(g_history.begin());
+    f_history.erase(f_history.begin());
+  }
+  flow_constraints.distribute(mixed);
+  solution = mixed;
+  g = mixed;
+}
+
 unsigned int TwoPhaseSolver::solve_steady(double tol, unsigned int max_iterations)
 {
-  for (unsigned int it = 1; it <= max_iterations; ++it)
-    if (step(0).picard_change < tol)
-      return it;
+  // One step of zero length iterated to tol: the nonlinear loop (and its Anderson history) of
+  // step() with these limits.
+  const unsigned int iterations = cfg.nonlinear_iterations;
+  const double tolerance = cfg.nonlinear_tolerance;
+  cfg.nonlinear_iterations = max_iterations;
+  cfg.nonlinear_tolerance = tol;
+  StepInfo info;
+  try
+  {
+    info = step(0);
+  }
+  catch (...)
+  {
+    cfg.nonlinear_iterations = iterations;
+    cfg.nonlinear_tolerance = tolerance;
+    throw;
+  }
+  cfg.nonlinear_iterations = iterations;
+  cfg.nonlinear_tolerance = tolerance;
+  if (info.picard_change < tol)
+    return info.iterations;
   throw std::runtime_error(std::string("mu_i_2d: the steady ") + (cfg.newton ? "Newton" : "Picard") +
                            " iteration did not converge");
 }

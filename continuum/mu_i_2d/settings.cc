@@ -32,6 +32,9 @@ void Settings::declare(Parameters& prm, const std::string& s)
               "Most Picard (lagged-viscosity) iterates per time step");
   prm.declare(s + "/nonlinear_tolerance", "1e-2", Pattern::real(0, 1), "-",
               "Fewer iterates once the relative change of the velocity falls below this");
+  prm.declare(s + "/anderson_depth", "0", Pattern::integer(0, 10), "-",
+              "Anderson acceleration of the Picard iterates: the next iterate combines the last "
+              "this + 1 solves (0: plain Picard)");
   prm.declare(s + "/reinit_steps", "2", Pattern::integer(0, 20), "-",
               "Conservative level-set re-initialisation steps per time step");
   prm.declare(s + "/interface_width", "0.6", Pattern::real(0.2, 5), "cells",
@@ -79,6 +82,7 @@ Settings Settings::parse(const Parameters& prm, const std::string& s)
   r.rest_speed = prm.get_double(s + "/rest_speed");
   r.nonlinear_iterations = static_cast<unsigned int>(prm.get_integer(s + "/nonlinear_iterations"));
   r.nonlinear_tolerance = prm.get_double(s + "/nonlinear_tolerance");
+  r.anderson_depth = static_cast<unsigned int>(prm.get_integer(s + "/anderson_depth"));
   r.reinit_steps = static_cast<unsigned int>(prm.get_integer(s + "/reinit_steps"));
   r.interface_width = prm.get_double(s + "/interface_width");
   r.refine_interval = static_cast<unsigned int>(prm.get_integer(s + "/refine_interval"));

@@ -91,6 +91,10 @@ struct FlowConfig
   // cost (471 vs 411 s) and crawled at cap 1e6 (docs/mu_i_2d.md "Nonlinear iteration and the
   // viscosity cap"), so the collapse driver does not offer it.
   bool newton = false;
+  // Anderson acceleration of the Picard iterates (Walker & Ni, SINUM 2011): the next iterate is
+  // the combination of the last anderson_depth + 1 Picard solves whose residuals g - x combine to
+  // the smallest velocity norm. 0: plain Picard. Not with newton.
+  unsigned int anderson_depth = 0;
   unsigned int nonlinear_iterations = 1;
   double nonlinear_tolerance = 0;
   std::string direct_solver = "Amesos_Mumps";  // Trilinos Amesos solver of the flow system
@@ -190,9 +194,18 @@ private:
   /// || b(x) - A(x) x ||, A and b the Picard system assembled at x (= the current solution).
   double flow_residual_norm(double dt, const dealii::TrilinosWrappers::MPI::Vector& x);
   void solve_flow();
+  /// Anderson step: g (the Picard solve from the current iterate) and f = g - x (its change)
+  /// enter the history; `solution` (and g) become the mixed next iterate.
+  void anderson_mix(dealii::TrilinosWrappers::MPI::Vector& g,
+                    const dealii::TrilinosWrappers::MPI::Vector& f,
+                    std::vector<dealii::TrilinosWrappers::MPI::Vector>& g_history,
+                    std::vector<dealii::TrilinosWrappers::MPI::Vector>& f_history);
   void solve_flow_iterative(dealii::TrilinosWrappers::MPI::Vector& x);
   /// Euclidean norm of the velocity coefficients of an owned (non-ghosted) flow vector.
   double velocity_norm(const dealii::TrilinosWrappers::MPI::Vector& v) const;
+  /// Dot product of the velocity coefficients of two owned flow vectors.
+  double velocity_dot(const dealii::TrilinosWrappers::MPI::Vector& a,
+                      const dealii::TrilinosWrappers::MPI::Vector& b) const;
   void setup_block_preconditioner_matrices();
   void advect_phase(double dt);
   void reinitialise_phase();

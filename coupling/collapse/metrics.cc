@@ -143,6 +143,8 @@ CollapseMetrics measure_collapse(const ColumnGeometry& column,
   m.relative_runout = (m.runout - column.length) / column.length;
   if (last.h.empty())
     return m;
+  for (std::size_t k = 0; k < m.extent.size(); ++k)
+    m.extent[k] = front_position(last, CollapseMetrics::extent_fractions[k] * column.height);
 
   // H_inf and the right-most sample where it is reached (the top of the descending flank).
   std::size_t i_top = 0;
@@ -178,6 +180,7 @@ nlohmann::ordered_json CollapseMetrics::to_json() const
                      {"x_max_m", repose_fit_x_max},
                      {"points", repose_fit_points}};
   j["max_volume_error"] = max_volume_error;
+  j["deposit_extent"] = {{"h_over_H0", extent_fractions}, {"x_m", extent}};
   j["front"] = {{"time_s", times}, {"x_f_m", front}};
   j["volume_m2"] = volume;
   j["final_profile"] = {{"time_s", final_profile.time}, {"x_m", final_profile.x}, {"h_m", final_profile.h}};

@@ -15,6 +15,7 @@
 #include "coupling/collapse/column.h"
 #include "coupling/common/parameters.h"
 
+#include <array>
 #include <nlohmann/json.hpp>
 
 #include <vector>
@@ -44,6 +45,11 @@ struct CollapseMetrics
   double repose_fit_x_min = 0, repose_fit_x_max = 0;
   int repose_fit_points = 0;
   double max_volume_error = 0;  // relative
+  /// Extent of the final deposit where it is at least extent_fractions[k] H0 thick (m): the
+  /// body's front, resolved where the runout's film of about a grain is not (a continuum mesh
+  /// resolves a film of a few cells at best).
+  static constexpr std::array<double, 3> extent_fractions{0.05, 0.1, 0.2};
+  std::array<double, 3> extent{};
   std::vector<double> times, front;  // x_f(t)
   std::vector<double> volume;        // m^2, per unit width
   SurfaceProfile final_profile;

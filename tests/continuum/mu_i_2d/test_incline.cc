@@ -58,10 +58,12 @@ struct Result
   unsigned long halvings, fallbacks;  // Newton's line search: step halvings, Picard fallbacks
 };
 
-Result solve_incline(double alpha, unsigned int nz, double eta_max = 1e4, bool newton = false)
+Result solve_incline(double alpha, unsigned int nz, double eta_max = 1e4, bool newton = false,
+                     unsigned int anderson_depth = 0)
 {
   FlowConfig cfg = incline(alpha, nz, eta_max);
   cfg.newton = newton;
+  cfg.anderson_depth = anderson_depth;
   TwoPhaseSolver s(cfg, MPI_COMM_WORLD);
   s.setup([](double, double) { return 1.0; });
   Result r;
@@ -133,4 +135,22 @@ TEST(MuI2dIncline, NewtonGivesThePicardProfileInFewIterations)
   // Full Newton steps near the solution: no Picard fallback (every iterate fell back while the
   // residual still counted the constrained rows).
   EXPECT_EQ(newton.fallbacks, 0u);
+}
+
+TEST(MuI2dIncline, AndersonAcceleratedPicardGivesTheProfileInFewIterations)
+{
+  // Anderson mixing of the Picard solves: the same fixed point, reached in a fraction of the
+  // iterates once they contract (Picard's linear rate here is about 0.88 per iterate).
+  const Result picard = solve_incline(0.43, 8);
+  for (unsigned int m : {1u, 3u, 5u})
+  {
+    const Result aa = solve_incline(0.43, 8, 1e4, false, m);
+    std::printf("Bagnold nz = 8: Picard %u iterations, Anderson(%u) %u; surface u %.8f / %.8f\n",
+                picard.iterations, m, aa.iterations, picard.surface, aa.surface);
+    EXPECT_NEAR(aa.surface, picard.surface, 1e-8 * picard.surface);
+    EXPECT_NEAR(aa.error, picard.error, 1e-6);
+    // Measured 143 / 82 / 84 against Picard's 245: the first ~60 iterates (the flowing layer
+    // growing down from the rigid start, |g - x| rising) are plain Picard by the safeguard.
+    EXPECT_LT(aa.iterations, (m == 1 ? 0.7 : 0.4) * picard.iterations);
+  }
 }

@@ -120,4 +120,12 @@ TEST(Metrics, PlateauWithFlankAndVolumeError)
   EXPECT_EQ(j["front"]["x_f_m"].size(), 2u);
   EXPECT_EQ(j["final_profile"]["h_m"].size(), p.h.size());
   EXPECT_TRUE(j.contains("runout_m") && j.contains("relative_runout") && j.contains("final_height_m"));
+  // Deposit extent at h = f H0 on the linear flank: x = 0.05 + (0.02 - f H0) / tan 20.
+  for (std::size_t k = 0; k < m.extent.size(); ++k)
+  {
+    const double f = CollapseMetrics::extent_fractions[k];
+    EXPECT_NEAR(m.extent[k], 0.05 + (0.02 - f * column.height) / t20, 1e-12) << f;
+    EXPECT_DOUBLE_EQ(j["deposit_extent"]["x_m"][k].get<double>(), m.extent[k]);
+    EXPECT_DOUBLE_EQ(j["deposit_extent"]["h_over_H0"][k].get<double>(), f);
+  }
 }
