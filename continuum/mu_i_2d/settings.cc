@@ -32,7 +32,7 @@ void Settings::declare(Parameters& prm, const std::string& s)
               "Most Picard (lagged-viscosity) iterates per time step");
   prm.declare(s + "/nonlinear_tolerance", "1e-2", Pattern::real(0, 1), "-",
               "Fewer iterates once the relative change of the velocity falls below this");
-  prm.declare(s + "/anderson_depth", "0", Pattern::integer(0, 10), "-",
+  prm.declare(s + "/anderson_depth", "3", Pattern::integer(0, 10), "-",
               "Anderson acceleration of the Picard iterates: the next iterate combines the last "
               "this + 1 solves (0: plain Picard)");
   prm.declare(s + "/reinit_steps", "2", Pattern::integer(0, 20), "-",

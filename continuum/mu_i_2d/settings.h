@@ -24,7 +24,7 @@ struct Settings
   double rest_speed = 2e-3;            // m/s, the deposit is at rest below this granular speed
   unsigned int nonlinear_iterations = 20;  // most Picard iterates per time step
   double nonlinear_tolerance = 1e-2;       // relative velocity change that ends them
-  unsigned int anderson_depth = 0;         // Anderson acceleration depth (0: plain Picard)
+  unsigned int anderson_depth = 3;         // Anderson acceleration depth (0: plain Picard)
   unsigned int reinit_steps = 2;       // conservative level-set re-initialisation steps per step
   double interface_width = 0.6;        // eps, in finest cells
   unsigned int refine_interval = 4;    // time steps between mesh adaptations
