@@ -34,8 +34,8 @@
 #include <deal.II/lac/vector.h>
 
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace viscol::mu_i_2d
@@ -379,6 +379,8 @@ void TwoPhaseSolver::solve_flow()
 double TwoPhaseSolver::velocity_dot(const TrilinosWrappers::MPI::Vector& a,
                                     const TrilinosWrappers::MPI::Vector& b) const
 {
+  // Velocity dofs are numbered first: velocity_owned is the view [0, n_velocity) of flow_owned,
+  // with the same global indices.
   double sum = 0;
   for (const types::global_dof_index i : velocity_owned)
     sum += a[i] * b[i];
@@ -389,14 +391,7 @@ double TwoPhaseSolver::velocity_dot(const TrilinosWrappers::MPI::Vector& a,
 
 double TwoPhaseSolver::velocity_norm(const TrilinosWrappers::MPI::Vector& v) const
 {
-  // Velocity dofs are numbered first: velocity_owned is the view [0, n_velocity) of flow_owned,
-  // with the same global indices.
-  double sum = 0;
-  for (const types::global_dof_index i : velocity_owned)
-    sum += v[i] * v[i];
-  double total = 0;
-  MPI_Allreduce(&sum, &total, 1, MPI_DOUBLE, MPI_SUM, comm);
-  return std::sqrt(total);
+  return std::sqrt(velocity_dot(v, v));
 }
 
 double TwoPhaseSolver::flow_residual_norm(double dt, const TrilinosWrappers::MPI::Vector& x)
@@ -418,13 +413,18 @@ double TwoPhaseSolver::flow_residual_norm(double dt, const TrilinosWrappers::MPI
 
 StepInfo TwoPhaseSolver::step(double dt)
 {
+  return iterate_step(dt, cfg.nonlinear_iterations, cfg.nonlinear_tolerance);
+}
+
+StepInfo TwoPhaseSolver::iterate_step(double dt, unsigned int max_iterations, double tol)
+{
   StepInfo info;
   old_solution = solution;
   double residual = -1;  // Newton: residual norm at the current iterate (< 0: not yet known)
   // Anderson: the last Picard solves g_j and their residuals f_j = g_j - x_j of this step.
   std::vector<TrilinosWrappers::MPI::Vector> g_history, f_history;
   double last_change = std::numeric_limits<double>::infinity();
-  for (unsigned int it = 0; it < std::max(1u, cfg.nonlinear_iterations); ++it)
+  for (unsigned int it = 0; it < std::max(1u, max_iterations); ++it)
   {
     TrilinosWrappers::MPI::Vector previous(flow_owned, comm);
     previous = solution;
@@ -494,16 +494,14 @@ StepInfo TwoPhaseSolver::step(double dt)
       }
       residual = r;
     }
-    const double norm = velocity_norm(x);
-    info.picard_change = norm > 0 ? lambda * velocity_norm(delta) / norm : 0;
+    const double norm = velocity_norm(x), change = velocity_norm(delta);
+    info.picard_change = norm > 0 ? lambda * change / norm : 0;
     info.iterations = it + 1;
-    if (!newton && cfg.anderson_depth > 0 && info.picard_change >= cfg.nonlinear_tolerance &&
-        it + 1 < cfg.nonlinear_iterations)
+    if (!newton && cfg.anderson_depth > 0 && info.picard_change >= tol && it + 1 < max_iterations)
     {
       // Mix only while the iterates contract: from a rigid start the capped material's Picard
       // map is nearly linear, u -> 1.2 u, whose extrapolated fixed point is u = 0, not the
       // flow. A change that did not fall restarts the history (this solve starts the next).
-      const double change = velocity_norm(delta);
       if (!(change < last_change))
       {
         g_history.clear();
@@ -513,7 +511,7 @@ StepInfo TwoPhaseSolver::step(double dt)
       anderson_mix(x, delta, g_history, f_history);
     }
     // A damped Newton step is not a converged one.
-    if (info.picard_change < cfg.nonlinear_tolerance && lambda == 1)
+    if (info.picard_change < tol && lambda == 1)
       break;
   }
   stats.nonlinear_iterations += info.iterations;
@@ -604,25 +602,8 @@ void TwoPhaseSolver::anderson_mix(TrilinosWrappers::MPI::Vector& g,
 
 unsigned int TwoPhaseSolver::solve_steady(double tol, unsigned int max_iterations)
 {
-  // One step of zero length iterated to tol: the nonlinear loop (and its Anderson history) of
-  // step() with these limits.
-  const unsigned int iterations = cfg.nonlinear_iterations;
-  const double tolerance = cfg.nonlinear_tolerance;
-  cfg.nonlinear_iterations = max_iterations;
-  cfg.nonlinear_tolerance = tol;
-  StepInfo info;
-  try
-  {
-    info = step(0);
-  }
-  catch (...)
-  {
-    cfg.nonlinear_iterations = iterations;
-    cfg.nonlinear_tolerance = tolerance;
-    throw;
-  }
-  cfg.nonlinear_iterations = iterations;
-  cfg.nonlinear_tolerance = tolerance;
+  // One step of zero length iterated to tol (one nonlinear loop, one Anderson history).
+  const StepInfo info = iterate_step(0, max_iterations, tol);
   if (info.picard_change < tol)
     return info.iterations;
   throw std::runtime_error(std::string("mu_i_2d: the steady ") + (cfg.newton ? "Newton" : "Picard") +

@@ -194,6 +194,8 @@ private:
   /// || b(x) - A(x) x ||, A and b the Picard system assembled at x (= the current solution).
   double flow_residual_norm(double dt, const dealii::TrilinosWrappers::MPI::Vector& x);
   void solve_flow();
+  /// step(): at most max_iterations nonlinear iterates, fewer below the relative change tol.
+  StepInfo iterate_step(double dt, unsigned int max_iterations, double tol);
   /// Anderson step: g (the Picard solve from the current iterate) and f = g - x (its change)
   /// enter the history; `solution` (and g) become the mixed next iterate.
   void anderson_mix(dealii::TrilinosWrappers::MPI::Vector& g,
