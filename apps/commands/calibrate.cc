@@ -61,6 +61,10 @@ Command calibrate_command()
                 "Comma-separated parameters held at the paper's values in every fit (e.g. "
                 "mu_3v, I_v0, beta_v for a dry-only sweep); names: mu_1c mu_2c I_c0 mu_3v I_v0 "
                 "phi_m beta_c beta_v");
+    prm.declare("calibrate/inertial_part", "auto", Pattern::choice({"auto", "joint", "dry_fit"}), "",
+                "Eq. 3.1a/b's inertial part mu_1c, mu_2c, I_c0: fitted with the fluid part (joint), "
+                "held at the dry cells' Jop fit as the paper does (dry_fit), or auto: joint unless "
+                "that fit fails or its saturation runs past the data (I_c0 > 20 x the largest I_c)");
     prm.declare("calibrate/plots", "true", Pattern::boolean(), "",
                 "Write the paper's figures for the swept material (PNG, needs matplotlib)");
     Material::declare(prm);
@@ -148,6 +152,10 @@ Command calibrate_command()
     FitAllOptions options;
     options.held = held_parameters(ctx.prm);
     options.chosen_mu = ctx.prm.get("calibrate/law") == "eq3_1b" ? LawId::eq3_1b_mu : LawId::eq3_1a_mu;
+    const std::string inertial = ctx.prm.get("calibrate/inertial_part");
+    options.inertial_part = inertial == "joint"     ? FitAllOptions::InertialPart::joint
+                            : inertial == "dry_fit" ? FitAllOptions::InertialPart::dry_fit
+                                                    : FitAllOptions::InertialPart::automatic;
     const FitReport report = fit_all(fitted, options);
     ctx.out.write("fit_report.json", report.json.dump(2) + "\n");
     std::string held_text;

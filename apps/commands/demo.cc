@@ -282,6 +282,10 @@ std::string calibration_section(const std::string& dir, const std::string& rheol
       md << "| " << name << " | " << number_text(value, 4) << " | "
          << number_text(law.contains("errors") ? law["errors"].value(name, Json()) : Json(), 2)
          << " | " << (paper.count(name) ? number_text(paper.at(name)) : "-") << " |\n";
+    if (law.contains("inertial_part") && law["inertial_part"].value("from", "") != "joint fit")
+      md << "\nThe inertial part (mu_1c, mu_2c, I_c0) is the dry cells' Jop fit, as in the paper's "
+            "Eq. 3.1a, with its errors: "
+         << law["inertial_part"].value("reason", std::string()) << ".\n";
     if (law.contains("validity"))
       md << "\nCalibrated range: I_c in [" << number_text(law["validity"]["Ic_min"]) << ", "
          << number_text(law["validity"]["Ic_max"]) << "], I_v in ["

@@ -423,7 +423,7 @@ nlohmann::ordered_json to_json(const FitResult& r, bool with_residuals)
   {
     nlohmann::ordered_json e;
     e["value"] = r.p[i];
-    e["se"] = r.fixed[i] ? 0.0 : r.se[i];
+    e["se"] = r.se[i]; // 0 for a held parameter, unless it carries the error of its source
     e["fixed"] = static_cast<bool>(r.fixed[i]);
     e["paper_value"] = info.parameters[i].paper_value;
     prm[info.parameters[i].name] = e;

@@ -1,6 +1,7 @@
 // fit_all(): every law of the registry fitted to a point table, with the JSON report.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "coupling/calibration/points.h"
 
@@ -211,6 +212,88 @@ void add_curves(nlohmann::ordered_json& out, const FitResult& r,
   }
 }
 
+// Eq. 3.1a/3.1b with the inertial part (parameters 0-2: mu_1c, mu_2c, I_c0) held at the Jop
+// fit of the dry cells (`jop`: mu_1c, delta_mu_c, I_c0), the fluid part refitted. Returns true
+// and replaces `r` when that was asked for (or, automatic, needed) and could be done; `note`
+// says what was done and why, for the report.
+bool inertial_part_from_dry_fit(LawId id, const FitData& data, const FitOptions& fo,
+                                const FitAllOptions& o, const FitResult& jop, FitResult& r,
+                                nlohmann::ordered_json& note)
+{
+  using IP = FitAllOptions::InertialPart;
+  for (const std::string& h : o.held)
+    if (h == "mu_1c" || h == "mu_2c" || h == "I_c0")
+    {
+      note = {{"from", "joint fit"}, {"reason", h + " held (calibrate/hold)"}};
+      return false;
+    }
+  const bool runaway = r.ok() && r.p[2] > o.saturation_factor * r.range.Ic_max;
+  std::string reason;
+  if (o.inertial_part == IP::dry_fit)
+    reason = "asked for (calibrate/inertial_part = dry_fit)";
+  else if (o.inertial_part == IP::automatic && !r.ok())
+    reason = std::string("the joint fit is ") + status_name(r.status);
+  else if (o.inertial_part == IP::automatic && runaway)
+  {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "the joint fit's saturation runs past the data (I_c0 %.3g > %.3g x the largest "
+                  "fitted I_c %.3g; mu_2c %.3g): only (mu_2c - mu_1c) / I_c0 = %.3g is set by "
+                  "the points",
+                  r.p[2], o.saturation_factor, r.range.Ic_max, r.p[1],
+                  (r.p[1] - r.p[0]) / r.p[2]);
+    reason = buf;
+  }
+  else
+  {
+    note = {{"from", "joint fit"}};
+    return false;
+  }
+  const bool jop_sane = jop.ok() && jop.n_free == 3 && jop.p[2] <= o.saturation_factor * jop.range.Ic_max;
+  if (!jop_sane)
+  {
+    note = {{"from", "joint fit"},
+            {"reason", reason + "; but the dry cells' jop_mu fit is " +
+                           (jop.ok() ? std::string("itself unsaturated") : status_name(jop.status)) +
+                           ", so the joint fit is kept"}};
+    if (!r.ok() || runaway)
+      r.warnings.push_back("inertial part: " + note["reason"].get<std::string>());
+    return false;
+  }
+  FitOptions f = fo;
+  f.initial[0] = jop.p[0];
+  f.initial[1] = jop.p[0] + jop.p[1];
+  f.initial[2] = jop.p[2];
+  f.fixed[0] = f.fixed[1] = f.fixed[2] = true;
+  FitResult held = fit_law(id, data, f);
+  if (!held.ok())
+  {
+    note = {{"from", "joint fit"},
+            {"reason", reason + "; the fit with the dry part held is " + status_name(held.status) +
+                           " (" + held.message + "), so the joint fit is kept"}};
+    return false;
+  }
+  // The held parameters carry the dry fit's errors (mu_2c = mu_1c + delta_mu_c); the fluid
+  // part's errors are conditional on them.
+  held.se[0] = jop.se[0];
+  held.se[1] = std::sqrt(std::max(0.0, jop.cov(0, 0) + jop.cov(1, 1) + 2 * jop.cov(0, 1)));
+  held.se[2] = jop.se[2];
+  held.warnings.push_back("inertial part (mu_1c, mu_2c, I_c0) held at the dry cells' jop_mu fit: " +
+                          reason);
+  note = {{"from", "jop_mu (dry cells)"},
+          {"reason", reason},
+          {"joint_fit",
+           {{"status", status_name(r.status)},
+            {"mu_1c", r.p[0]},
+            {"mu_2c", r.p[1]},
+            {"I_c0", r.p[2]},
+            {"rmse", r.rmse}}},
+          {"note", "the held parameters' se are the dry fit's; those of the fluid part are "
+                   "conditional on them"}};
+  r = std::move(held);
+  return true;
+}
+
 } // namespace
 
 FitReport fit_all(const std::vector<CalibrationPoint>& points, const FitAllOptions& o)
@@ -273,7 +356,13 @@ FitReport fit_all(const std::vector<CalibrationPoint>& points, const FitAllOptio
     if (!o.input_errors)
       data.x_se.clear();
     FitResult r = fit_law(id, data, fo);
+    nlohmann::ordered_json inertial;
+    if (id == LawId::eq3_1a_mu || id == LawId::eq3_1b_mu) // after jop_mu (registry order)
+      inertial_part_from_dry_fit(id, data, fo, o, report.results[static_cast<std::size_t>(LawId::jop_mu)],
+                                 r, inertial);
     nlohmann::ordered_json lj = to_json(r, o.with_residuals);
+    if (!inertial.is_null())
+      lj["inertial_part"] = inertial;
     lj["regime"] = info.regime == Regime::dry       ? "dry"
                    : info.regime == Regime::viscous ? "viscous"
                                                     : "all";
@@ -301,6 +390,8 @@ FitReport fit_all(const std::vector<CalibrationPoint>& points, const FitAllOptio
   chosen["phi_law"] = law_info(LawId::eq3_2_phi).name;
   report.chosen_ok = rm.ok() && rp.ok();
   chosen["status"] = report.chosen_ok ? "ok" : "not identifiable";
+  if (laws[law_info(mu_law).name].contains("inertial_part"))
+    chosen["inertial_part"] = laws[law_info(mu_law).name]["inertial_part"];
   if (!report.chosen_ok)
   {
     chosen["message"] = std::string(law_info(mu_law).name) + ": " + status_name(rm.status) + " (" +

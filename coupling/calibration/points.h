@@ -88,6 +88,15 @@ struct FitAllOptions
   /// Parameter names held at the paper's values in every law that has them (a dry-only sweep
   /// holds the viscous ones: mu_3v, I_v0, beta_v).
   std::vector<std::string> held;
+  /// Eq. 3.1a/3.1b's inertial part mu_1c + (mu_2c - mu_1c) / (1 + I_c0 / I_c): fitted with the
+  /// fluid part (joint), taken from the dry cells' Jop fit as the paper does (its section 3.3,
+  /// Fig. 8a: mu_F = mu_eff - mu_inert), or automatic: joint, unless that fit fails or its
+  /// saturation runs past the data (I_c0 > saturation_factor x the largest fitted I_c: then
+  /// only (mu_2c - mu_1c) / I_c0 is set and both grow without bound), then the dry fit's.
+  /// A hold (above) of mu_1c, mu_2c or I_c0 keeps the joint fit.
+  enum class InertialPart { automatic, joint, dry_fit };
+  InertialPart inertial_part = InertialPart::automatic;
+  double saturation_factor = 20;
 };
 
 struct FitReport

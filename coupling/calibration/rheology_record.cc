@@ -47,6 +47,8 @@ nlohmann::ordered_json rheology_json_from_report(const FitReport& report, const 
         s[k] = law_json[k];
     others[name] = s;
   }
+  if (chosen.contains("inertial_part"))
+    j["inertial_part"] = chosen["inertial_part"];
   j["other_laws"] = others;
   return j;
 }

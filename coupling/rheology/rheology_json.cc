@@ -213,7 +213,7 @@ RheologyRecord rheology_from_json(const nlohmann::json& j, const std::string& or
     throw InputError(origin + ": must be a JSON object");
   for (auto it = j.begin(); it != j.end(); ++it)
     if (!std::set<std::string>{"schema", "law", "parameters", "phi_law", "phi_parameters", "errors",
-                               "validity", "source", "other_laws"}.count(it.key()))
+                               "validity", "source", "other_laws", "inertial_part"}.count(it.key()))
       throw InputError(origin + ": " + it.key() + ": unknown key");
   if (!j.contains("schema") || j["schema"] != schema_name)
     throw InputError(origin + ": schema: must be \"" + std::string(schema_name) + "\"");

@@ -274,3 +274,88 @@ TEST(CalibrationPoints, Hdf5TableHoldsTheCsvNumbersWithUnits)
   EXPECT_THROW(read_points_hdf5((dir / "missing.h5").string()), std::runtime_error);
   std::filesystem::remove_all(dir);
 }
+
+// The eleven cells of the demo's default sweep (FAM material, revision 755ec88, 2026-12-22):
+// the dry mu_eff rises almost linearly to I_c 0.5, and fitted jointly with the lubricated
+// cells Eq. 3.1a's saturation runs away (I_c0 ~ 4e6, mu_2c ~ 2e6).
+const char* const demo_points_csv =
+    "I_c[1],I_c_se[1],I_v[1],I_v_se[1],mu_eff[1],mu_eff_se[1],phi_s[1],phi_s_se[1]\n"
+    "0.00968084,0.000145324,0.0193693,0.000290941,0.796161,0.0104128,0.504696,0.00154286\n"
+    "0.0077441,0.000219282,0.0387138,0.00109636,1.02028,0.0129487,0.475536,0.000824459\n"
+    "0.0288884,0.00106908,0,0,0.366404,0.00598346,0.600872,0.000544843\n"
+    "0.0825881,0.00293452,0,0,0.391565,0.0105276,0.594741,0.000851713\n"
+    "0.256849,0.00867836,0,0,0.491455,0.0109915,0.563636,0.00131313\n"
+    "0.503414,0.0120379,0,0,0.588399,0.0137323,0.520183,0.00184207\n"
+    "0.0558143,0.00148834,0.00932089,0.0002568,0.706061,0.00796511,0.53478,0.00137809\n"
+    "0.088538,0.00252704,0.0176915,0.000576202,0.821135,0.00797385,0.508082,0.000620456\n"
+    "0.176334,0.00620552,0.0268115,0.00120606,0.889961,0.0124677,0.486025,0.00036782\n"
+    "0.0748486,0.00174503,0.0374091,0.000931066,1.00914,0.0125483,0.471559,0.00178108\n"
+    "0.139284,0.00249054,0.0695127,0.00210663,1.16258,0.0123494,0.437642,0.00164176\n";
+
+TEST(CalibrationPoints, RunawaySaturationOfTheJointFitFallsBackToTheDryFit)
+{
+  const std::vector<CalibrationPoint> pts = from_csv(demo_points_csv, "demo points");
+  ASSERT_EQ(pts.size(), 11u);
+  FitAllOptions joint;
+  joint.inertial_part = FitAllOptions::InertialPart::joint;
+  const FitReport j = fit_all(pts, joint);
+  const auto& jl = j.json["laws"]["eq3_1a_mu"];
+  ASSERT_EQ(jl["status"], "ok");
+  EXPECT_GT(jl["parameters"]["I_c0"]["value"].get<double>(), 20 * 0.503414);  // the runaway
+  EXPECT_EQ(jl["inertial_part"]["from"], "joint fit");
+
+  const FitReport a = fit_all(pts);  // automatic
+  const auto& al = a.json["laws"]["eq3_1a_mu"];
+  const auto& jop = a.json["laws"]["jop_mu"]["parameters"];
+  ASSERT_EQ(al["status"], "ok") << al.dump();
+  EXPECT_EQ(al["inertial_part"]["from"], "jop_mu (dry cells)");
+  const auto& p = al["parameters"];
+  EXPECT_TRUE(p["mu_1c"]["fixed"].get<bool>());
+  EXPECT_DOUBLE_EQ(p["mu_1c"]["value"].get<double>(), jop["mu_1c"]["value"].get<double>());
+  EXPECT_DOUBLE_EQ(p["I_c0"]["value"].get<double>(), jop["I_c0"]["value"].get<double>());
+  EXPECT_NEAR(p["mu_2c"]["value"].get<double>(),
+              jop["mu_1c"]["value"].get<double>() + jop["delta_mu_c"]["value"].get<double>(), 1e-12);
+  EXPECT_DOUBLE_EQ(p["I_c0"]["se"].get<double>(), jop["I_c0"]["se"].get<double>());
+  // mu_2c = mu_1c + delta_mu_c: its se from the dry fit's covariance lies between that of
+  // delta_mu_c alone and the sum of the two (they are anti-correlated, so nearer the first).
+  const double se2 = p["mu_2c"]["se"].get<double>();
+  EXPECT_GT(se2, 0.3 * jop["delta_mu_c"]["se"].get<double>());
+  EXPECT_LT(se2, jop["delta_mu_c"]["se"].get<double>() + jop["mu_1c"]["se"].get<double>());
+  // The dry fit saturates inside a few I_c_max (1.52 +- 1.0 at revision 755ec88).
+  EXPECT_NEAR(p["I_c0"]["value"].get<double>(), 1.52, 0.05);
+  // The fluid part refitted, and the fit costs little against the runaway one.
+  EXPECT_NEAR(p["mu_3v"]["value"].get<double>(), 0.956, 0.01);
+  EXPECT_GT(p["mu_3v"]["se"].get<double>(), 0);
+  EXPECT_LT(al["rmse"].get<double>(), 1.2 * jl["rmse"].get<double>());
+  // The chosen law, and so rheology.json, carries the held values and their errors.
+  ASSERT_TRUE(a.chosen_ok);
+  EXPECT_DOUBLE_EQ(a.json["chosen"]["parameters"]["I_c0"].get<double>(),
+                   p["I_c0"]["value"].get<double>());
+  EXPECT_DOUBLE_EQ(a.json["chosen"]["standard_errors"]["mu_2c"].get<double>(), se2);
+  EXPECT_EQ(a.json["chosen"]["inertial_part"]["from"], "jop_mu (dry cells)");
+
+  // A hold of an inertial parameter keeps the joint fit (with that parameter held).
+  FitAllOptions hold;
+  hold.held = {"I_c0"};
+  EXPECT_EQ(fit_all(pts, hold).json["laws"]["eq3_1a_mu"]["inertial_part"]["from"], "joint fit");
+}
+
+TEST(CalibrationPoints, SaturatingDataKeepTheJointFitAndDryFitIsAvailableOnRequest)
+{
+  const std::vector<CalibrationPoint> pts = synthetic_points(0.01, 11);
+  const FitReport a = fit_all(pts);
+  EXPECT_EQ(a.json["laws"]["eq3_1a_mu"]["inertial_part"]["from"], "joint fit");
+  FitAllOptions o;
+  o.inertial_part = FitAllOptions::InertialPart::dry_fit;
+  const FitReport d = fit_all(pts, o);
+  const auto& p = d.json["laws"]["eq3_1a_mu"]["parameters"];
+  ASSERT_EQ(d.json["laws"]["eq3_1a_mu"]["status"], "ok");
+  EXPECT_DOUBLE_EQ(p["I_c0"]["value"].get<double>(),
+                   d.json["laws"]["jop_mu"]["parameters"]["I_c0"]["value"].get<double>());
+  // The synthetic truth is one law: the fluid part refitted on the dry fit's inertial part
+  // still finds mu_3v, I_v0 (truth: the paper's values) to 5 %. Not to two of their own se:
+  // those are conditional on the held part, and the dry fit's points (I_v <= 1e-3) carry a
+  // little of the fluid part (I_v0 came out 0.0522 +- 0.0009 with seed 11).
+  for (const auto& [name, value] : {std::pair{"mu_3v", 1.1}, std::pair{"I_v0", 0.05}})
+    EXPECT_NEAR(p[name]["value"].get<double>(), value, 0.05 * value) << name << " " << p[name].dump();
+}
