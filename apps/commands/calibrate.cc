@@ -65,6 +65,10 @@ Command calibrate_command()
                 "Eq. 3.1a/b's inertial part mu_1c, mu_2c, I_c0: fitted with the fluid part (joint), "
                 "held at the dry cells' Jop fit as the paper does (dry_fit), or auto: joint unless "
                 "that fit fails or its saturation runs past the data (I_c0 > 20 x the largest I_c)");
+    prm.declare("calibrate/fit", "true", Pattern::boolean(), "",
+                "Fit the laws and write rheology.json; false: run (or read) the points and write "
+                "only the table (points.csv, points.h5) and summary.json, e.g. to time cells "
+                "that are not run to a steady state");
     prm.declare("calibrate/plots", "true", Pattern::boolean(), "",
                 "Write the paper's figures for the swept material (PNG, needs matplotlib)");
     Material::declare(prm);
@@ -148,6 +152,19 @@ Command calibrate_command()
     write_points_hdf5(ctx.out.path("points.h5"), points, source);
     std::cout << "calibrate: " << points.size() << " points, " << fitted.size() << " fitted\n";
     ctx.out.write("points.csv", to_csv(points));
+    if (!ctx.prm.get_bool("calibrate/fit"))
+    {
+      Json results;
+      results["n_points"] = points.size();
+      results["n_fittable"] = fitted.size();
+      results["not_fittable"] = not_fitted;
+      results["points_table"] = {{"csv", ctx.out.path("points.csv")}, {"hdf5", ctx.out.path("points.h5")}};
+      if (!sweep_summary.is_null())
+        results["sweep"] = sweep_summary;
+      say("calibrate: calibrate/fit = false: the table is written, no law fitted");
+      write_summary(ctx.out, "calibrate", ctx.prm, results);
+      return;
+    }
 
     FitAllOptions options;
     options.held = held_parameters(ctx.prm);

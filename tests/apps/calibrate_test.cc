@@ -83,3 +83,29 @@ TEST(CalibrateCommand, BadPointsFileIsInputError)
   EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
   fs::remove_all(dir);
 }
+
+TEST(CalibrateCommand, FitFalseWritesTheTableWithoutFittingTooFewPoints)
+{
+  const fs::path dir = fs::temp_directory_path() / ("viscol_calibrate_nofit_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "points.csv") << "I_c[1],I_v[1],mu_eff[1],phi_s[1]\n0.1,0,0.4,0.58\n0.2,0,0.45,0.57\n";
+  const std::string base = std::string(VISCOL_BINARY) + " calibrate --set calibrate/points_file=" +
+                           (dir / "points.csv").string() + " --set calibrate/plots=false";
+  // Two points fit no law: with fitting, the run fails (the table is written first).
+  int status = std::system((base + " --output " + (dir / "fit").string() + " > /dev/null 2>&1").c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_TRUE(fs::exists(dir / "fit" / "points.csv"));
+  status = std::system((base + " --set calibrate/fit=false --output " + (dir / "nofit").string() +
+                        " > /dev/null 2>&1").c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_TRUE(fs::exists(dir / "nofit" / "points.csv"));
+  EXPECT_TRUE(fs::exists(dir / "nofit" / "points.h5"));
+  EXPECT_FALSE(fs::exists(dir / "nofit" / "rheology.json"));
+  EXPECT_FALSE(fs::exists(dir / "nofit" / "fit_report.json"));
+  std::ifstream sf(dir / "nofit" / "summary.json");
+  const auto summary = nlohmann::json::parse(sf);
+  EXPECT_EQ(summary["results"]["n_points"], 2);
+  EXPECT_EQ(summary["results"]["n_fittable"], 2);
+  fs::remove_all(dir);
+}
