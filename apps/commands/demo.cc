@@ -53,7 +53,9 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
        {{"calibrate", {"shear_cell/max_wall_time=900"}},  // calibrate's default sweep; a safety cap (its viscous cells take ~7 min)
         {"collapse-mu-i-2d",
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
-          "mu_i_2d/cells_per_height=16", "mu_i_2d/adaptive_levels=1", "mu_i_2d/end_time=1.5",
+          // 24 cells per H0: the deposit's angle at this rest test reads 22.2, 30.0, 34.4 and
+          // 33.9 deg at 8, 16, 24, 32 cells (runout 24.2, 22.2, 22.3, 22.4 mm; docs/mu_i_2d.md)
+          "mu_i_2d/cells_per_height=24", "mu_i_2d/adaptive_levels=1", "mu_i_2d/end_time=1.5",
           // at rest by the DEM's own test, 0.1 sqrt(g d_mean) = 9.9 mm/s for the FAM's 1 mm
           // (dem_collapse/rest_speed): both deposits are compared at the same definition of rest
           "mu_i_2d/rest_speed=0.0099"}},
@@ -153,7 +155,11 @@ std::string size_note(const std::string& size)
   if (size == "default")
     return "calibrate's default sweep (small soft cells: kappa 1e3, a few hundred grains; "
            "mu_eff to about +-0.015, phi_s to +-0.003 per point, cell-size effects of the order "
-           "of 0.02 in mu, docs/shear_cell.md), a 12 mm column in every collapse model.";
+           "of 0.02 in mu, docs/shear_cell.md), a 12 mm column in every collapse model; the 2-D "
+           "collapse at 24 cells per H0 (at the DEM's rest test, 9.9 mm/s, its repose angle is 0.5 "
+           "deg from 32 cells' and its runout 0.3 %; 16 cells read the angle 4.4 deg lower). The "
+           "continuum is still slumping at that test: stopped at 2 mm/s the 32-cell deposit "
+           "reads 28.9 deg and 24.6 mm (docs/mu_i_2d.md, \"The demo's column\").";
   return "2500-grain cells at kappa 1e4 and a 40 mm column (12 500 DEM grains) in every collapse model.";
 }
 
