@@ -150,9 +150,11 @@ Command calibrate_command()
           " point(s) did not reach a steady state and are not fitted "
           "(sweep/require_steady; see points.csv, column steady)");
     write_points_hdf5(ctx.out.path("points.h5"), points, source);
-    std::cout << "calibrate: " << points.size() << " points, " << fitted.size() << " fitted\n";
+    const bool fit = ctx.prm.get_bool("calibrate/fit");
+    std::cout << "calibrate: " << points.size() << " points, " << fitted.size()
+              << (fit ? " fitted\n" : " fittable\n");
     ctx.out.write("points.csv", to_csv(points));
-    if (!ctx.prm.get_bool("calibrate/fit"))
+    if (!fit)
     {
       Json results;
       results["n_points"] = points.size();
