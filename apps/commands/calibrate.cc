@@ -154,15 +154,15 @@ Command calibrate_command()
     std::cout << "calibrate: " << points.size() << " points, " << fitted.size()
               << (fit ? " fitted\n" : " fittable\n");
     ctx.out.write("points.csv", to_csv(points));
+    Json results;
+    results["n_points"] = points.size();
+    results[fit ? "n_fitted" : "n_fittable"] = fitted.size();
+    results[fit ? "not_fitted" : "not_fittable"] = not_fitted;
+    results["points_table"] = {{"csv", ctx.out.path("points.csv")}, {"hdf5", ctx.out.path("points.h5")}};
+    if (!sweep_summary.is_null())
+      results["sweep"] = sweep_summary;
     if (!fit)
     {
-      Json results;
-      results["n_points"] = points.size();
-      results["n_fittable"] = fitted.size();
-      results["not_fittable"] = not_fitted;
-      results["points_table"] = {{"csv", ctx.out.path("points.csv")}, {"hdf5", ctx.out.path("points.h5")}};
-      if (!sweep_summary.is_null())
-        results["sweep"] = sweep_summary;
       say("calibrate: calibrate/fit = false: the table is written, no law fitted");
       write_summary(ctx.out, "calibrate", ctx.prm, results);
       return;
@@ -185,14 +185,7 @@ Command calibrate_command()
     const auto rheology = rheology_json_from_report(report, source + " (viscol " + git_revision() + ")");
     ctx.out.write("rheology.json", rheology.dump(2) + "\n");
 
-    Json results;
-    results["n_points"] = points.size();
-    results["n_fitted"] = fitted.size();
-    results["not_fitted"] = not_fitted;
     results["held_parameters"] = options.held;
-    results["points_table"] = {{"csv", ctx.out.path("points.csv")}, {"hdf5", ctx.out.path("points.h5")}};
-    if (!sweep_summary.is_null())
-      results["sweep"] = sweep_summary;
     results["rheology"] = rheology;
     results["rheology_file"] = ctx.out.path("rheology.json");
     Json laws = Json::object();

@@ -213,10 +213,10 @@ void add_curves(nlohmann::ordered_json& out, const FitResult& r,
 }
 
 // Eq. 3.1a/3.1b with the inertial part (parameters 0-2: mu_1c, mu_2c, I_c0) held at the Jop
-// fit of the dry cells (`jop`: mu_1c, delta_mu_c, I_c0), the fluid part refitted. Returns true
-// and replaces `r` when that was asked for (or, automatic, needed) and could be done; `note`
-// says what was done and why, for the report.
-bool inertial_part_from_dry_fit(LawId id, const FitData& data, const FitOptions& fo,
+// fit of the dry cells (`jop`: mu_1c, delta_mu_c, I_c0), the fluid part refitted. Replaces `r`
+// when that was asked for (or, automatic, needed) and could be done; `note` says what was done
+// and why, for the report; a dry fit asked for or needed but not done is also a warning of `r`.
+void inertial_part_from_dry_fit(LawId id, const FitData& data, const FitOptions& fo,
                                 const FitAllOptions& o, const FitResult& jop, FitResult& r,
                                 nlohmann::ordered_json& note)
 {
@@ -225,7 +225,7 @@ bool inertial_part_from_dry_fit(LawId id, const FitData& data, const FitOptions&
     if (h == "mu_1c" || h == "mu_2c" || h == "I_c0")
     {
       note = {{"from", "joint fit"}, {"reason", h + " held (calibrate/hold)"}};
-      return false;
+      return;
     }
   const bool runaway = r.ok() && r.p[2] > o.saturation_factor * r.range.Ic_max;
   std::string reason;
@@ -247,7 +247,7 @@ bool inertial_part_from_dry_fit(LawId id, const FitData& data, const FitOptions&
   else
   {
     note = {{"from", "joint fit"}};
-    return false;
+    return;
   }
   const bool jop_sane = jop.ok() && jop.n_free == 3 && jop.p[2] <= o.saturation_factor * jop.range.Ic_max;
   if (!jop_sane)
@@ -256,9 +256,8 @@ bool inertial_part_from_dry_fit(LawId id, const FitData& data, const FitOptions&
             {"reason", reason + "; but the dry cells' jop_mu fit is " +
                            (jop.ok() ? std::string("itself unsaturated") : status_name(jop.status)) +
                            ", so the joint fit is kept"}};
-    if (!r.ok() || runaway)
-      r.warnings.push_back("inertial part: " + note["reason"].get<std::string>());
-    return false;
+    r.warnings.push_back("inertial part: " + note["reason"].get<std::string>());
+    return;
   }
   FitOptions f = fo;
   f.initial[0] = jop.p[0];
@@ -271,7 +270,8 @@ bool inertial_part_from_dry_fit(LawId id, const FitData& data, const FitOptions&
     note = {{"from", "joint fit"},
             {"reason", reason + "; the fit with the dry part held is " + status_name(held.status) +
                            " (" + held.message + "), so the joint fit is kept"}};
-    return false;
+    r.warnings.push_back("inertial part: " + note["reason"].get<std::string>());
+    return;
   }
   // The held parameters carry the dry fit's errors (mu_2c = mu_1c + delta_mu_c); the fluid
   // part's errors are conditional on them.
@@ -291,7 +291,6 @@ bool inertial_part_from_dry_fit(LawId id, const FitData& data, const FitOptions&
           {"note", "the held parameters' se are the dry fit's; those of the fluid part are "
                    "conditional on them"}};
   r = std::move(held);
-  return true;
 }
 
 } // namespace
