@@ -44,6 +44,12 @@ void DemParameters::declare_fluid(Parameters& prm, const std::string& s)
               "in between; fewer when their damping rate asks (far rate x interval x dt <= 0.1). "
               "Exact lubrication: largest number of steps the pairs' decay factors are held "
               "(fewer when the fastest |v_n|/gap x interval x dt > 0.01)");
+  prm.declare(s + "/lubrication_far_geometry_accuracy", "0.01", Pattern::real(0, 0.1), "-",
+              "Explicit lubrication: the far pairs' geometry (normal, lever arms, the "
+              "coefficients of Eq. 2.2/2.3/2.5) is held between refreshes while the fastest "
+              "relative gap change |v_n|/max(gap, gap_min) x steps x dt stays below this (at most 50 "
+              "steps); their forces use every evaluation's velocities. "
+              "0: recomputed at every evaluation (docs/dem.md)");
   prm.declare(s + "/drag", "false", Pattern::boolean(), "",
               "Stokes drag 3 pi d eta_f (u_f - v) against the scene's fluid profile");
   prm.declare(s + "/time_step_safety", "0.2", Pattern::real(1e-3, 1), "-",
@@ -66,6 +72,7 @@ void parse_fluid(const Parameters& prm, const std::string& s, DemParameters& d)
   d.tangential_lubrication = prm.get_bool(s + "/tangential_lubrication");
   d.lubrication_integration = lubrication_integration_from(prm.get(s + "/lubrication_integration"));
   d.lubrication_far_interval = static_cast<int>(prm.get_integer(s + "/lubrication_far_interval"));
+  d.lubrication_far_geometry_accuracy = prm.get_double(s + "/lubrication_far_geometry_accuracy");
   d.drag = prm.get_bool(s + "/drag");
   d.time_step_safety = prm.get_double(s + "/time_step_safety");
 }
@@ -80,6 +87,7 @@ void set_lubrication(const DemParameters& d, double d_mean, Lubrication& l)
   l.tangential = d.tangential_lubrication;
   l.integration = d.lubrication_integration;
   l.far_interval = d.lubrication_far_interval;
+  l.far_geometry_accuracy = d.lubrication_far_geometry_accuracy;
 }
 }  // namespace
 

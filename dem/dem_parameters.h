@@ -22,6 +22,7 @@ struct DemParameters
   bool tangential_lubrication = true;    // Eq. 2.3 on (false: normal lubrication only)
   LubricationIntegration lubrication_integration = LubricationIntegration::automatic;  // lubrication.h
   int lubrication_far_interval = 20;     // steps, Lubrication::far_interval
+  double lubrication_far_geometry_accuracy = 0.01;  // -, Lubrication::far_geometry_accuracy
   bool drag = false;                     // Stokes drag against the imposed fluid profile
   double time_step = 2e-7;               // s
   double time_step_safety = 0.2;         // -

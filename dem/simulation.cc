@@ -18,6 +18,9 @@ namespace
 {
 constexpr std::size_t min_grains_per_thread = 1000;
 constexpr double far_interval_accuracy = 0.1;  // S_far x interval x dt, per grain (simulation.h)
+// Held far-pair geometry: at most this many steps between refreshes, however slow the grains
+// (their velocities, and so the gap rates, are the refresh's).
+constexpr long far_geometry_max_steps = 50;
 constexpr double explicit_lubrication_limit = 2;  // c dt / m of one pair (see check_blow_up)
 }
 
@@ -107,6 +110,9 @@ void Simulation::allocate_buffers()
   buffers.assign(n_threads, std::vector<double>((explicit_lub ? 17 : 9) * n, 0.0));
   if (far_held.size() != (explicit_lub ? 6 * n : 0))  // kept when resuming from a checkpoint
     far_held.assign(explicit_lub ? 6 * n : 0, 0.0);
+  geo_hold = explicit_lub && s.lubrication.far_geometry_accuracy > 0;
+  far_sf.assign(geo_hold ? n : 0, 0.0);
+  geo_wait = 0;
   overlap_flags.assign(n_threads, {});
   wall_hist.resize(walls.size());
   for (auto& h : wall_hist)
@@ -200,6 +206,7 @@ void Simulation::set_time_step(double dt)
 {
   s.dt = dt;
   far_wait = 0;  // the held lubrication (far forces' interval, the exact sweep's factors) assumed the old step
+  geo_wait = 0;
   check_time_step();
 }
 
@@ -245,6 +252,7 @@ void Simulation::rebuild()
   }
   update_pair_constants();  // after ref_x: the near/far split uses the reference positions
   far_wait = 0;             // the far pairs changed: evaluate them at the next force call
+  geo_wait = 0;
   for (std::size_t w = 0; w < walls.size(); ++w)
   {
     wall_ref[w] = walls[w].point;
@@ -327,6 +335,7 @@ void Simulation::drift()
 void Simulation::compute_forces()
 {
   far_now = far_wait <= 0;
+  geo_now = !geo_hold || geo_wait <= 0;
   (this->*pair_kernel)();
   if (!far_held.empty())
   {
@@ -340,6 +349,7 @@ void Simulation::compute_forces()
       double rate = 0;
       grain_rate = 0;
       grain_rate_i = 0;
+      const bool held = geo_hold && !geo_now;  // the far rates are the refresh's
       for (std::size_t i = 0; i < n; ++i)
       {
         double sf = 0, sn = 0;
@@ -348,6 +358,10 @@ void Simulation::compute_forces()
           sf += b[15 * n + i];
           sn += b[16 * n + i];
         }
+        if (held)
+          sf = far_sf[i];
+        else if (geo_hold)
+          far_sf[i] = sf;
         rate = std::max(rate, sf);
         if (sf + sn > grain_rate)
         {
@@ -359,9 +373,39 @@ void Simulation::compute_forces()
       const double by_rate = rate > 0 ? far_interval_accuracy / (rate * s.dt) : double(cap);
       far_k = std::clamp(static_cast<long>(std::min(by_rate, double(cap))), 1L, cap);
       far_wait = far_k - 1;
+      if (geo_hold && geo_now)
+      {
+        // The far geometry is held while the fastest relative gap change stays below the
+        // accuracy (as the exact sweep holds its factors), at most far_interval steps; the far
+        // pairs' largest c/m of the refresh is checked at every step until the next one.
+        double gap_rate = 0;
+        held_far_rate = 0;
+        for (const auto& f : overlap_flags)
+        {
+          gap_rate = std::max(gap_rate, f.gap_rate);
+          if (f.far_lub_rate > held_far_rate)
+          {
+            held_far_rate = f.far_lub_rate;
+            held_far_rate_i = f.far_lub_i;
+          }
+        }
+        const long geo_cap = far_geometry_max_steps;
+        const double by_gap = gap_rate > 0
+                                  ? s.lubrication.far_geometry_accuracy / (gap_rate * s.dt)
+                                  : double(geo_cap);
+        geo_k = std::clamp(static_cast<long>(std::min(by_gap, double(geo_cap))), 1L, geo_cap);
+        geo_wait = geo_k;
+      }
+      else if (geo_hold && held_far_rate > overlap_flags[0].lub_rate)
+      {
+        overlap_flags[0].lub_rate = held_far_rate;
+        overlap_flags[0].lub_i = held_far_rate_i;
+      }
     }
     else
       --far_wait;
+    if (geo_hold)
+      --geo_wait;  // steps, whether or not the far pairs were evaluated
   }
   reduce_and_sum_groups();
   wall_forces();

@@ -125,6 +125,14 @@ public:
   /// Steps between the last two evaluations of the far lubrication pairs (explicit) or refreshes
   /// of the exact sweep's factors (1 without lubrication).
   long far_interval_in_use() const { return far_k; }
+  /// Steps the far pairs' geometry was last held (explicit lubrication with
+  /// dem/lubrication_far_geometry_accuracy > 0; 1 otherwise).
+  long far_geometry_interval_in_use() const { return geo_k; }
+  /// A point a run may be resumed from (Checkpointer::poll calls it, whether it writes or not):
+  /// the held far-pair geometry, which a checkpoint does not carry, is refreshed at the next
+  /// force evaluation, as it is in a run resumed here; so a resumed run follows the same
+  /// trajectory bit for bit.
+  void restart_point() { geo_wait = 0; }
   /// After restoring a state (io/hdf5): re-derive buffers; neither rebuilds nor evaluates.
   void resume();
 
@@ -194,6 +202,19 @@ private:
   std::vector<double> far_held;
   long far_wait = 0, far_k = 1;
   bool far_now = true;
+  // Held far-pair geometry (explicit lubrication, Lubrication::far_geometry_accuracy > 0): per
+  // far slot (far_entry order) c_n, c_t, n_x, n_y, n_z, a_i, a_j, refreshed at a far evaluation
+  // when geo_wait has run out (and after every rebuild, step change or restart point); the
+  // far evaluations in between recompute the forces from them with the current velocities.
+  // Per grain the far pairs' summed damping rate of the refresh (far_sf); the largest far
+  // pair's c/m and its grain (held_far_rate, _i: checked every step as at the refresh). geo_k:
+  // steps held, accuracy / (max |v_n|/max(gap, gap_min) x dt), at most 50 (simulation.cc).
+  std::vector<double> far_geo, far_sf;
+  double held_far_rate = 0;
+  std::size_t held_far_rate_i = 0;
+  long geo_wait = 0, geo_k = 1;
+  bool geo_now = true;    // this force evaluation refreshes the far geometry (or it is not held)
+  bool geo_hold = false;  // the far geometry is held between evaluations (accuracy > 0, explicit)
   double grain_rate = 0;  // 1/s, largest per-grain sum of lubrication damping rates (last far call)
   std::size_t grain_rate_i = 0;
 
@@ -208,6 +229,9 @@ private:
     std::size_t i = 0;
     double lub_rate = 0;  // 1/s, largest c / m of a lubricated pair (explicit scheme)
     std::size_t lub_i = 0;
+    double gap_rate = 0;  // 1/s, largest |v_n| / max(gap, gap_min) of a far pair (geometry refresh)
+    double far_lub_rate = 0;  // 1/s, largest c / m of a far pair (geometry refresh)
+    std::size_t far_lub_i = 0;
   };
   std::vector<OverlapFlag> overlap_flags;  // per thread
   void (Simulation::*pair_kernel)() = nullptr;

@@ -124,6 +124,9 @@ void Simulation::pair_forces()
   const double dt = s.dt, gap_max = lub.gap_max, gap_min = lub.gap_min;
   const double frac = s.max_overlap_fraction;
   const bool far = far_now;  // evaluate the far pairs in this call (else their held forces count)
+  // With far_now: refresh (and, when held, store) the far pairs' geometry, or use the stored one.
+  const bool geo_fresh = geo_now, geo_store = geo_hold;
+  double* geo = far_geo.data();
 
 #pragma omp parallel if (n_threads > 1) num_threads(n_threads)
   {
@@ -252,67 +255,123 @@ void Simulation::pair_forces()
         // weighted by 0) so that the row vectorises; the j of one row are distinct (a periodic
         // box is at least 3 cut-offs long), so the scatter has no conflicts. Into the far
         // buffers (held between evaluations, see simulation.h).
-        double rate_row = 0;
+        double rate_row = 0, gap_row = 0;
         double glx = 0, gly = 0, glz = 0, gtx = 0, gty = 0, gtz = 0, sfi = 0;
-#pragma omp simd reduction(+ : glx, gly, glz, gtx, gty, gtz, sfi) reduction(max : rate_row)
-        for (std::uint32_t k = far_off[i]; k < far_off[i + 1]; ++k)
+        if (!geo_fresh)
         {
-          const std::uint32_t e = far_idx[k];
-          const std::uint32_t j = nb[e];
-          const Vec3& sh = shift[img[e]];
-          const double dx = xi - x[j] + sh.x, dy = yi - y[j] + sh.y, dz = zi - z[j] + sh.z;
-          const double r2 = dx * dx + dy * dy + dz * dz;
-          const double rj = rad[j];
-          const double reach = ri + rj + gap_max;
-          const double live = r2 < reach * reach ? 1.0 : 0.0;
-          const double dist = std::sqrt(r2);
-          const double inv = 1.0 / dist;
-          const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
-          const double gap = dist - ri - rj;
-          const LubricationPairConstants& kc = pl_all[e];
-          const double g = std::max(gap, gap_min);
-          const double inv_g = 1.0 / g;
-          const double G = 1.0 - 1.0 / std::sqrt(1.0 + kc.v_over * inv_g * inv_g);
-          const double G2 = kc.v_over > 0 ? G * G : 1.0;
-          const double cn = live * kc.normal0 * G2 * inv_g;
-          double ux = vxi - vx[j], uy = vyi - vy[j], uz = vzi - vz[j];
-          if constexpr (Tangential)
+          // The held geometry (refreshed at most 50 steps ago, while the fastest
+          // relative gap change stayed below far_geometry_accuracy): the same forces as below
+          // from the stored normal, lever arms and coefficients, with this step's velocities.
+          // The damping rates are the refresh's (far_sf, held_far_rate).
+          for (std::uint32_t k = far_off[i]; k < far_off[i + 1]; ++k)
           {
-            const double ct =
-                live * kc.tangential0 *
-                std::max(lubrication_log_factor * (kc.log_R_eff - log_branch_free(g)) +
-                             lubrication_tangential_constant,
-                         0.0);
-            rate_row = std::max(rate_row, std::max(cn * kc.inv_m_n, ct * kc.inv_m_t));
-            // Contact-point velocity: lever arms a = R + gap/2 (= R - overlap/2).
-            const double ai = ri + 0.5 * gap, aj = rj + 0.5 * gap;
-            sfi += (cn + ct) * imi + ct * ai * ai * iii;
-            SF[j] += (cn + ct) * im[j] + ct * aj * aj * ii[j];
-            const double sx = ai * wxi + aj * wx[j], sy = ai * wyi + aj * wy[j],
-                         sz = ai * wzi + aj * wz[j];
-            ux -= sy * nz - sz * ny;
-            uy -= sz * nx - sx * nz;
-            uz -= sx * ny - sy * nx;
-            const double un = ux * nx + uy * ny + uz * nz;
-            const double tx = ux - un * nx, ty = uy - un * ny, tz = uz - un * nz;
-            const double ftx = -ct * tx, fty = -ct * ty, ftz = -ct * tz;
-            const double fx = -cn * un * nx + ftx, fy = -cn * un * ny + fty,
-                         fz = -cn * un * nz + ftz;
-            glx += fx; gly += fy; glz += fz;
-            GLx[j] -= fx; GLy[j] -= fy; GLz[j] -= fz;
-            const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz,
-                         cz = nx * fty - ny * ftx;  // n x F_t
-            gtx -= ai * cx; gty -= ai * cy; gtz -= ai * cz;
-            GTx[j] -= aj * cx; GTy[j] -= aj * cy; GTz[j] -= aj * cz;
+            const std::uint32_t j = nb[far_idx[k]];
+            const double* q = geo + 7 * static_cast<std::size_t>(k);
+            const double cn = q[0], ct = q[1], nx = q[2], ny = q[3], nz = q[4];
+            double ux = vxi - vx[j], uy = vyi - vy[j], uz = vzi - vz[j];
+            if constexpr (Tangential)
+            {
+              const double ai = q[5], aj = q[6];
+              const double sx = ai * wxi + aj * wx[j], sy = ai * wyi + aj * wy[j],
+                           sz = ai * wzi + aj * wz[j];
+              ux -= sy * nz - sz * ny;
+              uy -= sz * nx - sx * nz;
+              uz -= sx * ny - sy * nx;
+              const double un = ux * nx + uy * ny + uz * nz;
+              const double tx = ux - un * nx, ty = uy - un * ny, tz = uz - un * nz;
+              const double ftx = -ct * tx, fty = -ct * ty, ftz = -ct * tz;
+              const double fx = -cn * un * nx + ftx, fy = -cn * un * ny + fty,
+                           fz = -cn * un * nz + ftz;
+              glx += fx; gly += fy; glz += fz;
+              GLx[j] -= fx; GLy[j] -= fy; GLz[j] -= fz;
+              const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz,
+                           cz = nx * fty - ny * ftx;  // n x F_t
+              gtx -= ai * cx; gty -= ai * cy; gtz -= ai * cz;
+              GTx[j] -= aj * cx; GTy[j] -= aj * cy; GTz[j] -= aj * cz;
+            }
+            else
+            {
+              const double fn = -cn * (ux * nx + uy * ny + uz * nz);
+              glx += fn * nx; gly += fn * ny; glz += fn * nz;
+              GLx[j] -= fn * nx; GLy[j] -= fn * ny; GLz[j] -= fn * nz;
+            }
           }
-          else
+        }
+        else
+        {
+#pragma omp simd reduction(+ : glx, gly, glz, gtx, gty, gtz, sfi) reduction(max : rate_row, gap_row)
+          for (std::uint32_t k = far_off[i]; k < far_off[i + 1]; ++k)
           {
-            rate_row = std::max(rate_row, cn * kc.inv_m_n);
-            sfi += cn * imi;
-            SF[j] += cn * im[j];
-            const double fn = -cn * (ux * nx + uy * ny + uz * nz);
-            glx += fn * nx; gly += fn * ny; glz += fn * nz;
-            GLx[j] -= fn * nx; GLy[j] -= fn * ny; GLz[j] -= fn * nz;
+            const std::uint32_t e = far_idx[k];
+            const std::uint32_t j = nb[e];
+            const Vec3& sh = shift[img[e]];
+            const double dx = xi - x[j] + sh.x, dy = yi - y[j] + sh.y, dz = zi - z[j] + sh.z;
+            const double r2 = dx * dx + dy * dy + dz * dz;
+            const double rj = rad[j];
+            const double reach = ri + rj + gap_max;
+            const double live = r2 < reach * reach ? 1.0 : 0.0;
+            const double dist = std::sqrt(r2);
+            const double inv = 1.0 / dist;
+            const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+            const double gap = dist - ri - rj;
+            const LubricationPairConstants& kc = pl_all[e];
+            const double g = std::max(gap, gap_min);
+            const double inv_g = 1.0 / g;
+            const double G = 1.0 - 1.0 / std::sqrt(1.0 + kc.v_over * inv_g * inv_g);
+            const double G2 = kc.v_over > 0 ? G * G : 1.0;
+            const double cn = live * kc.normal0 * G2 * inv_g;
+            double ux = vxi - vx[j], uy = vyi - vy[j], uz = vzi - vz[j];
+            if constexpr (Tangential)
+            {
+              const double ct =
+                  live * kc.tangential0 *
+                  std::max(lubrication_log_factor * (kc.log_R_eff - log_branch_free(g)) +
+                               lubrication_tangential_constant,
+                           0.0);
+              rate_row = std::max(rate_row, std::max(cn * kc.inv_m_n, ct * kc.inv_m_t));
+              // Contact-point velocity: lever arms a = R + gap/2 (= R - overlap/2).
+              const double ai = ri + 0.5 * gap, aj = rj + 0.5 * gap;
+              sfi += (cn + ct) * imi + ct * ai * ai * iii;
+              SF[j] += (cn + ct) * im[j] + ct * aj * aj * ii[j];
+              const double sx = ai * wxi + aj * wx[j], sy = ai * wyi + aj * wy[j],
+                           sz = ai * wzi + aj * wz[j];
+              ux -= sy * nz - sz * ny;
+              uy -= sz * nx - sx * nz;
+              uz -= sx * ny - sy * nx;
+              const double un = ux * nx + uy * ny + uz * nz;
+              const double tx = ux - un * nx, ty = uy - un * ny, tz = uz - un * nz;
+              const double ftx = -ct * tx, fty = -ct * ty, ftz = -ct * tz;
+              const double fx = -cn * un * nx + ftx, fy = -cn * un * ny + fty,
+                           fz = -cn * un * nz + ftz;
+              glx += fx; gly += fy; glz += fz;
+              GLx[j] -= fx; GLy[j] -= fy; GLz[j] -= fz;
+              const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz,
+                           cz = nx * fty - ny * ftx;  // n x F_t
+              gtx -= ai * cx; gty -= ai * cy; gtz -= ai * cz;
+              GTx[j] -= aj * cx; GTy[j] -= aj * cy; GTz[j] -= aj * cz;
+              if (geo_store)
+              {
+                double* q = geo + 7 * static_cast<std::size_t>(k);
+                q[0] = cn; q[1] = ct; q[2] = nx; q[3] = ny; q[4] = nz; q[5] = ai; q[6] = aj;
+                gap_row = std::max(gap_row, live * std::abs(un) * inv_g);
+              }
+            }
+            else
+            {
+              rate_row = std::max(rate_row, cn * kc.inv_m_n);
+              sfi += cn * imi;
+              SF[j] += cn * im[j];
+              const double un = ux * nx + uy * ny + uz * nz;
+              const double fn = -cn * un;
+              glx += fn * nx; gly += fn * ny; glz += fn * nz;
+              GLx[j] -= fn * nx; GLy[j] -= fn * ny; GLz[j] -= fn * nz;
+              if (geo_store)
+              {
+                double* q = geo + 7 * static_cast<std::size_t>(k);
+                q[0] = cn; q[1] = 0; q[2] = nx; q[3] = ny; q[4] = nz; q[5] = 0; q[6] = 0;
+                gap_row = std::max(gap_row, live * std::abs(un) * inv_g);
+              }
+            }
           }
         }
         GLx[i] += glx; GLy[i] += gly; GLz[i] += glz;
@@ -324,6 +383,12 @@ void Simulation::pair_forces()
           flag.lub_rate = rate_row;
           flag.lub_i = i;
         }
+        if (rate_row > flag.far_lub_rate)
+        {
+          flag.far_lub_rate = rate_row;
+          flag.far_lub_i = i;
+        }
+        flag.gap_rate = std::max(flag.gap_rate, gap_row);
       }
       Fx[i] += fxi; Fy[i] += fyi; Fz[i] += fzi;
       Tx[i] += txi; Ty[i] += tyi; Tz[i] += tzi;
@@ -689,6 +754,8 @@ void Simulation::update_pair_constants()
     near_eta_n[k] = pair_eta_n[e];
     near_lub[k] = pair_lub[e];
   }
+  far_geo.resize(geo_hold ? 7 * far_entry.size() : 0);
+  geo_wait = 0;  // the far slots changed
 }
 
 template void Simulation::pair_forces<false, false, false>();

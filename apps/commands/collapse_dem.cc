@@ -48,8 +48,12 @@ void run_collapse_dem(RunContext& ctx)
   hooks.log = [&](const std::string& line) { ctx.out.log(line); };
   const dem::CheckpointSettings cks = dem::CheckpointSettings::parse(ctx.prm);
   const std::string hint = "continue with the same command and --set checkpoint/restart=true";
+  // dem_collapse/max_time and min_time only decide when the run may stop (give up before rest,
+  // or test for rest at all), not its trajectory: a restart may change them (a run that will
+  // not be at rest by max_time goes on with more time).
   dem::Checkpointer checkpoint(cks, ctx.out.path("checkpoint.h5"),
-                               dem::parameter_fingerprint(ctx.prm, {"checkpoint/"}), hint);
+                               dem::parameter_fingerprint(ctx.prm, {"checkpoint/"}), hint, true,
+                               {"dem_collapse/max_time", "dem_collapse/min_time"});
   checkpoint.log = hooks.log;
   hooks.checkpoint = &checkpoint;
   hooks.progress = [&](const std::string& stage, double t, double fraction,
@@ -120,6 +124,7 @@ void run_collapse_dem(RunContext& ctx)
   results["time_step_limited_by"] = r.time_step_limited_by;
   results["lubrication_integration"] = r.lubrication_integration;
   results["far_lubrication_interval_steps"] = r.far_lubrication_interval;
+  results["far_geometry_interval_steps"] = r.far_geometry_interval;
   results["youngs_modulus_pa"] = spec.youngs_modulus > 0 ? spec.youngs_modulus : material.youngs_modulus;
   results["kappa"] = r.kappa;
   results["n_particles"] = r.n_free;

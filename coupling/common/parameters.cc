@@ -556,26 +556,58 @@ std::string parameter_fingerprint(const Parameters& prm, const std::vector<std::
 }
 
 /// See parameters.h.
-std::string fingerprint_difference(const std::string& there, const std::string& here)
+std::string fingerprint_difference(const std::string& there, const std::string& here,
+                                   const std::vector<std::string>& may_differ)
 {
-  std::istringstream a(there), b(here);
-  std::string la, lb;
-  while (true)
-  {
-    const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
-    if (!ga && !gb)
-      return "";
-    if (!ga || !gb || la != lb)
+  // Parameters added after checkpoints were first written, with the value that reproduces what
+  // the program did before they existed: an older checkpoint lacks them and matches that value.
+  static const std::map<std::string, std::string> added_later = {
+      {"dem/lubrication_far_geometry_accuracy", "0"},
+  };
+  const auto skipped = [&](const std::string& key) {
+    for (const auto& m : may_differ)
+      if (key.rfind(m, 0) == 0)
+        return true;
+    return false;
+  };
+  // key -> value, and the keys of `here` in their order.
+  const auto parse = [&](const std::string& f, std::vector<std::string>* order) {
+    std::map<std::string, std::string> m;
+    std::istringstream in(f);
+    std::string line;
+    while (std::getline(in, line))
     {
-      const auto key = [](const std::string& l) { return l.substr(0, l.find('=')); };
-      const auto val = [](const std::string& l) {
-        const auto e = l.find('=');
-        return e == std::string::npos ? std::string("(absent)") : "'" + printable(l.substr(e + 1)) + "'";
-      };
-      if (ga && gb && key(la) == key(lb))
-        return key(la) + " = " + val(la) + " there, " + val(lb) + " here";
-      return "parameter " + printable(key(ga ? la : lb)) + " differs";
+      const auto e = line.find('=');
+      const std::string key = line.substr(0, e);
+      if (skipped(key))
+        continue;
+      m[key] = e == std::string::npos ? std::string() : line.substr(e + 1);
+      if (order)
+        order->push_back(key);
     }
+    return m;
+  };
+  std::vector<std::string> order;
+  const auto a = parse(there, nullptr), b = parse(here, &order);
+  for (const auto& key : order)
+  {
+    const auto it = a.find(key);
+    if (it == a.end())
+    {
+      const auto old = added_later.find(key);
+      if (old != added_later.end() && old->second == b.at(key))
+        continue;
+      return "parameter " + printable(key) + " differs (absent there, '" +
+             printable(b.at(key)) + "' here)";
+    }
+    if (it->second != b.at(key))
+      return printable(key) + " = '" + printable(it->second) + "' there, '" +
+             printable(b.at(key)) + "' here";
   }
+  for (const auto& [key, value] : a)
+    if (!b.count(key))
+      return "parameter " + printable(key) + " differs ('" + printable(value) +
+             "' there, absent here)";
+  return "";
 }
 }  // namespace viscol

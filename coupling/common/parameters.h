@@ -93,8 +93,13 @@ private:
 /// "path=value\n" for every parameter except those under the `excluded` prefixes: what must
 /// match when a run continues from a checkpoint (DEM and continuum alike).
 std::string parameter_fingerprint(const Parameters& prm, const std::vector<std::string>& excluded);
-/// The first line that differs between two fingerprints, as "key = 'A' there, 'B' here"
-/// (printable); empty when they are equal.
-std::string fingerprint_difference(const std::string& there, const std::string& here);
+/// The first parameter (in the order of `here`) in which two fingerprints differ, as "key = 'A'
+/// there, 'B' here" or "parameter K differs" (absent on one side), printable; empty when they
+/// match. Keys under the `may_differ` prefixes are not compared (keys that only decide when a run
+/// stops). A key absent there, i.e. a parameter added after the checkpoint was written, matches
+/// when it has here the value that gives the older program's behaviour (a short table in
+/// parameters.cc; docs/checkpoints.md).
+std::string fingerprint_difference(const std::string& there, const std::string& here,
+                                   const std::vector<std::string>& may_differ = {});
 
 }  // namespace viscol

@@ -52,6 +52,12 @@ struct Lubrication
   // steps at most and their per-grain forces and torques held in between (multiple time
   // stepping; fewer steps when the far pairs' damping rate asks, see simulation.h). 1: every step.
   int far_interval = 1;
+  // Explicit scheme: the far pairs' geometry (unit normal, lever arms and the coefficients of
+  // Eq. 2.2/2.3/2.5, all functions of the positions only) is held between refreshes while the
+  // fastest relative gap change |v_n| k dt / max(gap, gap_min) stays below this, at most 50
+  // steps; their forces are recomputed from it with every evaluation's velocities.
+  // 0: recomputed at every evaluation.
+  double far_geometry_accuracy = 0;
 
   bool active() const { return eta_f > 0; }
   double volume() const { return std::pow(gap_max / (1.0 + 0.5 * theta_c), 3); }

@@ -25,6 +25,8 @@ void Lubrication::validate() const
     throw std::invalid_argument("lubrication: need 0 < gap_min < gap_max");
   if (far_interval < 1)
     throw std::invalid_argument("lubrication: far_interval must be >= 1");
+  if (!(far_geometry_accuracy >= 0 && far_geometry_accuracy <= 0.1))
+    throw std::invalid_argument("lubrication: far_geometry_accuracy must lie in [0, 0.1]");
 }
 
 }  // namespace viscol::dem

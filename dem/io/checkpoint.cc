@@ -36,7 +36,7 @@ CheckpointSettings CheckpointSettings::parse(const Parameters& prm, const std::s
 
 Checkpointer::Checkpointer(const CheckpointSettings& settings, std::string path,
                            std::string fingerprint_, std::string restart_hint,
-                           bool missing_is_error)
+                           bool missing_is_error, std::vector<std::string> may_differ)
     : s(settings), file(std::move(path)), fingerprint(std::move(fingerprint_)),
       hint(std::move(restart_hint)), last(std::chrono::steady_clock::now()), born(last)
 {
@@ -53,7 +53,7 @@ Checkpointer::Checkpointer(const CheckpointSettings& settings, std::string path,
   data = read_scene_data(file);
   if (!data.has_text("fingerprint"))
     throw InputError(file + ": not a usable checkpoint: no parameter fingerprint");
-  const std::string diff = fingerprint_difference(data.text("fingerprint"), fingerprint);
+  const std::string diff = fingerprint_difference(data.text("fingerprint"), fingerprint, may_differ);
   if (!diff.empty())
     throw InputError("checkpoint/restart: " + file +
                      " was written with other parameters (" + diff + ")");
@@ -88,6 +88,8 @@ void Checkpointer::write(Simulation* sim, SceneData scene, long step)
 
 void Checkpointer::poll(Simulation* sim, long step, const std::function<void(SceneData&)>& fill)
 {
+  if (sim)
+    sim->restart_point();  // every poll, written or not: a resumed run starts from the same state
   const int sig = interrupt_signal();
   const bool stop = s.stop_at_step >= 0 && step >= s.stop_at_step;
   const bool interval =

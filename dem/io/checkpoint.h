@@ -37,10 +37,12 @@ using ::viscol::parameter_fingerprint;  // coupling/common/parameters.h
 class Checkpointer
 {
 public:
-  /// `path`: the checkpoint file; `fingerprint`: what must match on restart; `what`: the run's
-  /// name in messages ("shear cell", "sweep point ..."); `restart_hint`: how to continue.
+  /// `path`: the checkpoint file; `fingerprint`: what must match on restart; `restart_hint`:
+  /// how to continue; `may_differ`: fingerprint keys (prefixes) a restart may change, keys that
+  /// only decide when the run stops (fingerprint_difference).
   Checkpointer(const CheckpointSettings& settings, std::string path, std::string fingerprint,
-               std::string restart_hint, bool missing_is_error = true);
+               std::string restart_hint, bool missing_is_error = true,
+               std::vector<std::string> may_differ = {});
 
   /// True when this run continues from the checkpoint (restart asked and the file found).
   bool restarting() const { return resuming; }

@@ -576,6 +576,7 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
   res.collapse_time = sim.time();
   res.collapse_steps = sim.step_count();
   res.far_lubrication_interval = sim.far_interval_in_use();
+  res.far_geometry_interval = sim.far_geometry_interval_in_use();
   res.metrics = measure_collapse(column, res.profiles, metrics);
   const DepositSolidFraction f =
       deposit_solid_fraction(sim.particles(), res.profiles.back(), b, sc.width, sc.d_mean);

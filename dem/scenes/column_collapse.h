@@ -88,6 +88,7 @@ struct CollapseResult
   std::string time_step_limited_by;
   std::string lubrication_integration = "none";  // explicit | exact (what auto chose) | none (dry)
   long far_lubrication_interval = 1;   // at the end: steps between far-pair evaluations (explicit) or factor refreshes (exact)
+  long far_geometry_interval = 1;      // at the end: steps the far pairs' geometry is held (explicit, dem/lubrication_far_geometry_accuracy > 0)
   double kappa = 0;                    // (E / (rho g H0))^(2/3)
   double solid_fraction_bulk = 0;      // deposit interior, at rest
   double solid_fraction_envelope = 0;  // grain volume / (W integral h dx)

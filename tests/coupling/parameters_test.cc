@@ -138,3 +138,28 @@ TEST(Parameters, SetDefaultChangesTheDefaultThatPrintShows)
   EXPECT_THROW(p.set_default("cell/n", "0"), std::logic_error);       // outside the pattern
   EXPECT_THROW(p.set_default("cell/none", "1"), std::logic_error);    // not declared
 }
+
+TEST(Parameters, FingerprintDifferenceComparesKeysNotLines)
+{
+  using viscol::fingerprint_difference;
+  const std::string there = "a/x=1\na/y=2\ndem_collapse/max_time=3\n";
+  EXPECT_EQ(fingerprint_difference(there, "a/y=2\na/x=1\ndem_collapse/max_time=3\n"), "");
+  EXPECT_EQ(fingerprint_difference(there, "a/x=1\na/y=5\ndem_collapse/max_time=3\n"),
+            "a/y = '2' there, '5' here");
+  // A key that only decides when the run stops may change.
+  EXPECT_EQ(fingerprint_difference(there, "a/x=1\na/y=2\ndem_collapse/max_time=8\n",
+                                   {"dem_collapse/max_time"}),
+            "");
+  EXPECT_EQ(fingerprint_difference(there, "a/x=1\na/y=2\ndem_collapse/max_time=8\n"),
+            "dem_collapse/max_time = '3' there, '8' here");
+  // Absent on one side.
+  EXPECT_EQ(fingerprint_difference(there, "a/x=1\ndem_collapse/max_time=3\n"),
+            "parameter a/y differs ('2' there, absent here)");
+  EXPECT_EQ(fingerprint_difference(there, there + "a/z=0\n"),
+            "parameter a/z differs (absent there, '0' here)");
+  // A parameter added after the checkpoint was written matches an older checkpoint at the value
+  // that gives the older behaviour, and only there.
+  EXPECT_EQ(fingerprint_difference(there, there + "dem/lubrication_far_geometry_accuracy=0\n"), "");
+  EXPECT_EQ(fingerprint_difference(there, there + "dem/lubrication_far_geometry_accuracy=0.01\n"),
+            "parameter dem/lubrication_far_geometry_accuracy differs (absent there, '0.01' here)");
+}

@@ -18,9 +18,10 @@ namespace
 {
 /// A small shear-cell-like scene: periodic in y and z, a rough wall of glued grains at each x
 /// end (one moving in z, one servo in x under a normal force), lubricated, under gravity.
-Simulation scene(int far_interval = 1, double eta_f = 0.05)
+Simulation scene(int far_interval = 1, double eta_f = 0.05, double far_geometry_accuracy = 0)
 {
   SimulationSettings s = two_sphere_settings(0.9, 1e-7);
+  s.lubrication.far_geometry_accuracy = far_geometry_accuracy;
   s.domain.lo = {0, 0, 0};
   s.domain.hi = {0.02, 0.014, 0.014};
   s.domain.periodic = {false, true, true};
@@ -185,6 +186,60 @@ TEST(Lubrication, HeldFarPairsFollowTheEveryStepRun)
               b.rigid_group(1).lubrication_force.x);
   EXPECT_LT(dx, 2e-7);  // 2e-4 of a grain radius
   EXPECT_NEAR(kinetic_energy(b) / kinetic_energy(a), 1.0, 1e-4);
+}
+
+TEST(Checkpoint, RestartWithHeldFarGeometryIsBitForBit)
+{
+  // The held far geometry is not in the checkpoint: a restart point (every Checkpointer::poll)
+  // refreshes it at the next force evaluation in the running simulation, as in the resumed one.
+  const std::string file =
+      (std::filesystem::temp_directory_path() / "viscol_dem_ckpt_geo.h5").string();
+  Simulation a = scene(1, 0.05, 0.01);
+  a.run(1503);
+  a.restart_point();
+  write_checkpoint(a, file);
+  a.run(1500);
+  Simulation b = scene(1, 0.05, 0.01);
+  read_checkpoint(b, file);
+  b.run(1500);
+  EXPECT_GT(a.far_geometry_interval_in_use(), 1);
+  expect_same_state(a, b);
+  std::filesystem::remove(file);
+}
+
+TEST(Lubrication, HeldFarGeometryFollowsTheEveryStepRun)
+{
+  // The agitated wet scene with the far pairs' geometry recomputed at every step and held at
+  // 1 % accuracy: the forces use every step's velocities, only the gaps, normals and
+  // coefficients lag; after 3000 steps the states agree as closely as with held far forces.
+  Simulation a = scene(1), b = scene(1, 0.05, 0.01);
+  a.run(3000);
+  b.run(3000);
+  EXPECT_EQ(a.far_geometry_interval_in_use(), 1);
+  const long k = b.far_geometry_interval_in_use();
+  const auto& pa = a.particles();
+  const auto& pb = b.particles();
+  double dx = 0, dv = 0, v = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i)
+  {
+    dx = std::max(dx, std::abs(pa.x[i] - pb.x[i]) + std::abs(pa.y[i] - pb.y[i]) +
+                          std::abs(pa.z[i] - pb.z[i]));
+    dv = std::max(dv, std::abs(pa.vx[i] - pb.vx[i]) + std::abs(pa.vy[i] - pb.vy[i]) +
+                          std::abs(pa.vz[i] - pb.vz[i]));
+    v = std::max(v, std::abs(pa.vx[i]) + std::abs(pa.vy[i]) + std::abs(pa.vz[i]));
+  }
+  std::printf("held far geometry (interval %ld): largest position difference %.3e m, velocity "
+              "%.3e of %.3e m/s, kinetic energy %.6e vs %.6e J, servo lubrication force %.4e vs "
+              "%.4e N\n",
+              k, dx, dv, v, kinetic_energy(a), kinetic_energy(b),
+              a.rigid_group(1).lubrication_force.x, b.rigid_group(1).lubrication_force.x);
+  EXPECT_GT(k, 1);
+  EXPECT_LT(dx, 2e-7);  // 2e-4 of a grain radius
+  EXPECT_NEAR(kinetic_energy(b) / kinetic_energy(a), 1.0, 1e-4);
+  // The wall's lubrication force at one instant: each held coefficient lags by at most the
+  // accuracy (1 %) of the relative gap change; measured 0.25 % (set after that first run).
+  EXPECT_NEAR(b.rigid_group(1).lubrication_force.x, a.rigid_group(1).lubrication_force.x,
+              0.01 * std::abs(a.rigid_group(1).lubrication_force.x));
 }
 
 TEST(Lubrication, FarIntervalShrinksWhenTheFarDampingIsStiff)
