@@ -34,7 +34,7 @@ struct DemParameters
   static void declare(Parameters& prm, const std::string& section = "dem");
   static DemParameters parse(const Parameters& prm, const std::string& section = "dem");
   /// The fluid keys (gap_min, gap_max, use_G_f, theta_c, tangential_lubrication,
-  /// lubrication_integration, lubrication_far_interval, drag) and time_step_safety, for scenes that build their own
+  /// lubrication_integration, lubrication_far_interval, lubrication_far_geometry_accuracy, drag) and time_step_safety, for scenes that build their own
   /// settings (shear cell): declared here once, skipped when the command has declared them
   /// already; declare() includes them.
   static void declare_fluid(Parameters& prm, const std::string& section = "dem");
