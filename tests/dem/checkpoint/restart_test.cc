@@ -375,3 +375,32 @@ TEST(CheckpointRestart, CollapseStoppedOrTerminatedRestartsBitForBit)
   EXPECT_EQ(results(term), results(ref));
   expect_same_files(term, ref, "surface.csv");
 }
+
+// Lubricated: the far pairs' geometry is held between refreshes (not in the checkpoint); every
+// poll is a restart point, so a stopped and restarted run is still the same bit for bit. The
+// stopping keys max_time and min_time may change on restart (a run given more time goes on).
+TEST(CheckpointRestart, LubricatedCollapseWithHeldFarGeometryRestartsBitForBit)
+{
+  std::string wet = collapse_args;
+  const std::string dry = "material/eta_f=0 ";
+  wet.replace(wet.find(dry), dry.size(), "material/eta_f=0.12 ");
+  const std::string ref = scratch("wet_collapse_reference");
+  ASSERT_EQ(run(wet, ref), 0) << slurp(ref + ".err");
+  const long deposition_steps = results(ref).value("deposition_steps", 0L);
+  EXPECT_GT(results(ref).value("far_geometry_interval_steps", 0L), 1);
+
+  const std::string dir = scratch("wet_collapse_stop");
+  const std::string stop = " --set checkpoint/stop_at_step=" + std::to_string(deposition_steps + 3000);
+  ASSERT_EQ(run(wet, dir, stop), 143) << slurp(dir + ".err");
+  ASSERT_EQ(run(wet, dir, " --set checkpoint/restart=true"), 0) << slurp(dir + ".err");
+  EXPECT_EQ(results(dir), results(ref));
+  expect_same_files(dir, ref, "surface.csv");
+
+  const std::string longer = scratch("wet_collapse_longer");
+  ASSERT_EQ(run(wet, longer, stop), 143) << slurp(longer + ".err");
+  EXPECT_EQ(run(wet, longer, " --set checkpoint/restart=true --set dem/lubrication_far_geometry_accuracy=0"), 2);
+  EXPECT_NE(slurp(longer + ".err").find("dem/lubrication_far_geometry_accuracy"), std::string::npos);
+  ASSERT_EQ(run(wet, longer, " --set checkpoint/restart=true --set dem_collapse/max_time=0.07"), 0)
+      << slurp(longer + ".err");
+  EXPECT_GT(results(longer).value("collapse_time_s", 0.0), 0.0501);  // past the first max_time
+}
