@@ -89,6 +89,51 @@ template <bool Lubricated, bool Tangential = true>
   }
   out.n_cross_ft = cross(n, ft);
 }
+
+/// A far pair's lubrication (Eq. 2.2/2.3 with the coefficients c_n, c_t, normal n, lever arms
+/// a_i, a_j) from the relative centre velocity u = v_i - v_j and the two spins, added to i's row
+/// sums (force gl, torque gt) and subtracted from j's far buffers (GL, GT: force, torque).
+/// Returns v_n.
+struct FarBuffers
+{
+  double *GLx, *GLy, *GLz, *GTx, *GTy, *GTz;
+};
+template <bool Tangential>
+[[gnu::always_inline]] inline double add_far_pair(
+    double cn, double ct, double nx, double ny, double nz, double ai, double aj, double ux,
+    double uy, double uz, double wxi, double wyi, double wzi, double wxj, double wyj, double wzj,
+    std::uint32_t j, const FarBuffers& b, double& glx, double& gly, double& glz, double& gtx,
+    double& gty, double& gtz)
+{
+  if constexpr (Tangential)
+  {
+    // Contact-point velocity: u - (a_i w_i + a_j w_j) x n.
+    const double sx = ai * wxi + aj * wxj, sy = ai * wyi + aj * wyj, sz = ai * wzi + aj * wzj;
+    ux -= sy * nz - sz * ny;
+    uy -= sz * nx - sx * nz;
+    uz -= sx * ny - sy * nx;
+  }
+  const double un = ux * nx + uy * ny + uz * nz;
+  if constexpr (Tangential)
+  {
+    const double tx = ux - un * nx, ty = uy - un * ny, tz = uz - un * nz;
+    const double ftx = -ct * tx, fty = -ct * ty, ftz = -ct * tz;
+    const double fx = -cn * un * nx + ftx, fy = -cn * un * ny + fty, fz = -cn * un * nz + ftz;
+    glx += fx; gly += fy; glz += fz;
+    b.GLx[j] -= fx; b.GLy[j] -= fy; b.GLz[j] -= fz;
+    const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz,
+                 cz = nx * fty - ny * ftx;  // n x F_t
+    gtx -= ai * cx; gty -= ai * cy; gtz -= ai * cz;
+    b.GTx[j] -= aj * cx; b.GTy[j] -= aj * cy; b.GTz[j] -= aj * cz;
+  }
+  else
+  {
+    const double fn = -cn * un;
+    glx += fn * nx; gly += fn * ny; glz += fn * nz;
+    b.GLx[j] -= fn * nx; b.GLy[j] -= fn * ny; b.GLz[j] -= fn * nz;
+  }
+  return un;
+}
 }  // namespace
 
 template <bool Lubricated, bool Indexed, bool Tangential>
@@ -149,6 +194,7 @@ void Simulation::pair_forces()
     double* GTz = buf + 14 * n;
     double* SF = buf + 15 * n;  // per grain: summed damping rates of its far / near pairs (1/s)
     double* SN = buf + 16 * n;
+    const FarBuffers far_out{GLx, GLy, GLz, GTx, GTy, GTz};
     std::fill(Fx, Fx + n, 0.0); std::fill(Fy, Fy + n, 0.0); std::fill(Fz, Fz + n, 0.0);
     std::fill(Tx, Tx + n, 0.0); std::fill(Ty, Ty + n, 0.0); std::fill(Tz, Tz + n, 0.0);
     if constexpr (Lubricated)
@@ -267,34 +313,9 @@ void Simulation::pair_forces()
           {
             const std::uint32_t j = nb[far_idx[k]];
             const double* q = geo + 7 * static_cast<std::size_t>(k);
-            const double cn = q[0], ct = q[1], nx = q[2], ny = q[3], nz = q[4];
-            double ux = vxi - vx[j], uy = vyi - vy[j], uz = vzi - vz[j];
-            if constexpr (Tangential)
-            {
-              const double ai = q[5], aj = q[6];
-              const double sx = ai * wxi + aj * wx[j], sy = ai * wyi + aj * wy[j],
-                           sz = ai * wzi + aj * wz[j];
-              ux -= sy * nz - sz * ny;
-              uy -= sz * nx - sx * nz;
-              uz -= sx * ny - sy * nx;
-              const double un = ux * nx + uy * ny + uz * nz;
-              const double tx = ux - un * nx, ty = uy - un * ny, tz = uz - un * nz;
-              const double ftx = -ct * tx, fty = -ct * ty, ftz = -ct * tz;
-              const double fx = -cn * un * nx + ftx, fy = -cn * un * ny + fty,
-                           fz = -cn * un * nz + ftz;
-              glx += fx; gly += fy; glz += fz;
-              GLx[j] -= fx; GLy[j] -= fy; GLz[j] -= fz;
-              const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz,
-                           cz = nx * fty - ny * ftx;  // n x F_t
-              gtx -= ai * cx; gty -= ai * cy; gtz -= ai * cz;
-              GTx[j] -= aj * cx; GTy[j] -= aj * cy; GTz[j] -= aj * cz;
-            }
-            else
-            {
-              const double fn = -cn * (ux * nx + uy * ny + uz * nz);
-              glx += fn * nx; gly += fn * ny; glz += fn * nz;
-              GLx[j] -= fn * nx; GLy[j] -= fn * ny; GLz[j] -= fn * nz;
-            }
+            add_far_pair<Tangential>(q[0], q[1], q[2], q[3], q[4], q[5], q[6], vxi - vx[j],
+                                     vyi - vy[j], vzi - vz[j], wxi, wyi, wzi, wx[j], wy[j], wz[j],
+                                     j, far_out, glx, gly, glz, gtx, gty, gtz);
           }
         }
         else
@@ -320,57 +341,34 @@ void Simulation::pair_forces()
             const double G = 1.0 - 1.0 / std::sqrt(1.0 + kc.v_over * inv_g * inv_g);
             const double G2 = kc.v_over > 0 ? G * G : 1.0;
             const double cn = live * kc.normal0 * G2 * inv_g;
-            double ux = vxi - vx[j], uy = vyi - vy[j], uz = vzi - vz[j];
+            double ct = 0, ai = 0, aj = 0;
             if constexpr (Tangential)
             {
-              const double ct =
-                  live * kc.tangential0 *
-                  std::max(lubrication_log_factor * (kc.log_R_eff - log_branch_free(g)) +
-                               lubrication_tangential_constant,
-                           0.0);
+              ct = live * kc.tangential0 *
+                   std::max(lubrication_log_factor * (kc.log_R_eff - log_branch_free(g)) +
+                                lubrication_tangential_constant,
+                            0.0);
               rate_row = std::max(rate_row, std::max(cn * kc.inv_m_n, ct * kc.inv_m_t));
-              // Contact-point velocity: lever arms a = R + gap/2 (= R - overlap/2).
-              const double ai = ri + 0.5 * gap, aj = rj + 0.5 * gap;
+              // Lever arms a = R + gap/2 (= R - overlap/2).
+              ai = ri + 0.5 * gap;
+              aj = rj + 0.5 * gap;
               sfi += (cn + ct) * imi + ct * ai * ai * iii;
               SF[j] += (cn + ct) * im[j] + ct * aj * aj * ii[j];
-              const double sx = ai * wxi + aj * wx[j], sy = ai * wyi + aj * wy[j],
-                           sz = ai * wzi + aj * wz[j];
-              ux -= sy * nz - sz * ny;
-              uy -= sz * nx - sx * nz;
-              uz -= sx * ny - sy * nx;
-              const double un = ux * nx + uy * ny + uz * nz;
-              const double tx = ux - un * nx, ty = uy - un * ny, tz = uz - un * nz;
-              const double ftx = -ct * tx, fty = -ct * ty, ftz = -ct * tz;
-              const double fx = -cn * un * nx + ftx, fy = -cn * un * ny + fty,
-                           fz = -cn * un * nz + ftz;
-              glx += fx; gly += fy; glz += fz;
-              GLx[j] -= fx; GLy[j] -= fy; GLz[j] -= fz;
-              const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz,
-                           cz = nx * fty - ny * ftx;  // n x F_t
-              gtx -= ai * cx; gty -= ai * cy; gtz -= ai * cz;
-              GTx[j] -= aj * cx; GTy[j] -= aj * cy; GTz[j] -= aj * cz;
-              if (geo_store)
-              {
-                double* q = geo + 7 * static_cast<std::size_t>(k);
-                q[0] = cn; q[1] = ct; q[2] = nx; q[3] = ny; q[4] = nz; q[5] = ai; q[6] = aj;
-                gap_row = std::max(gap_row, live * std::abs(un) * inv_g);
-              }
             }
             else
             {
               rate_row = std::max(rate_row, cn * kc.inv_m_n);
               sfi += cn * imi;
               SF[j] += cn * im[j];
-              const double un = ux * nx + uy * ny + uz * nz;
-              const double fn = -cn * un;
-              glx += fn * nx; gly += fn * ny; glz += fn * nz;
-              GLx[j] -= fn * nx; GLy[j] -= fn * ny; GLz[j] -= fn * nz;
-              if (geo_store)
-              {
-                double* q = geo + 7 * static_cast<std::size_t>(k);
-                q[0] = cn; q[1] = 0; q[2] = nx; q[3] = ny; q[4] = nz; q[5] = 0; q[6] = 0;
-                gap_row = std::max(gap_row, live * std::abs(un) * inv_g);
-              }
+            }
+            const double un = add_far_pair<Tangential>(
+                cn, ct, nx, ny, nz, ai, aj, vxi - vx[j], vyi - vy[j], vzi - vz[j], wxi, wyi, wzi,
+                wx[j], wy[j], wz[j], j, far_out, glx, gly, glz, gtx, gty, gtz);
+            if (geo_store)
+            {
+              double* q = geo + 7 * static_cast<std::size_t>(k);
+              q[0] = cn; q[1] = ct; q[2] = nx; q[3] = ny; q[4] = nz; q[5] = ai; q[6] = aj;
+              gap_row = std::max(gap_row, live * std::abs(un) * inv_g);
             }
           }
         }
