@@ -376,7 +376,7 @@ void Simulation::compute_forces()
       if (geo_hold && geo_now)
       {
         // The far geometry is held while the fastest relative gap change stays below the
-        // accuracy (as the exact sweep holds its factors), at most far_interval steps; the far
+        // accuracy (as the exact sweep holds its factors), at most far_geometry_max_steps; the far
         // pairs' largest c/m of the refresh is checked at every step until the next one.
         double gap_rate = 0;
         held_far_rate = 0;
