@@ -47,8 +47,9 @@ void DemParameters::declare_fluid(Parameters& prm, const std::string& s)
   prm.declare(s + "/lubrication_far_geometry_accuracy", "0.01", Pattern::real(0, 0.1), "-",
               "Explicit lubrication: the far pairs' geometry (normal, lever arms, the "
               "coefficients of Eq. 2.2/2.3/2.5) is held between refreshes while the fastest "
-              "relative gap change |v_n|/max(gap, gap_min) x steps x dt stays below this (at most 50 "
-              "steps); their forces use every evaluation's velocities. "
+              "relative gap change |v_n|/max(gap, gap_min) x steps x dt, and the normal's "
+              "rotation |v_ij|/dist x steps x dt, stay below this (at most 50 steps); their "
+              "forces use every evaluation's velocities. "
               "0: recomputed at every evaluation (docs/dem.md)");
   prm.declare(s + "/drag", "false", Pattern::boolean(), "",
               "Stokes drag 3 pi d eta_f (u_f - v) against the scene's fluid profile");

@@ -375,9 +375,10 @@ void Simulation::compute_forces()
       far_wait = far_k - 1;
       if (geo_hold && geo_now)
       {
-        // The far geometry is held while the fastest relative gap change stays below the
-        // accuracy (as the exact sweep holds its factors), at most far_geometry_max_steps; the far
-        // pairs' largest c/m of the refresh is checked at every step until the next one.
+        // The far geometry is held while the fastest relative gap change (and the normal's
+        // rotation) stays below the accuracy (as the exact sweep holds its factors), at most
+        // far_geometry_max_steps; the far pairs' largest c/m of the refresh is checked at every
+        // step until the next one.
         double gap_rate = 0;
         held_far_rate = 0;
         for (const auto& f : overlap_flags)

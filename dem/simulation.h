@@ -208,7 +208,7 @@ private:
   // far evaluations in between recompute the forces from them with the current velocities.
   // Per grain the far pairs' summed damping rate of the refresh (far_sf); the largest far
   // pair's c/m and its grain (held_far_rate, _i: checked every step as at the refresh). geo_k:
-  // steps held, accuracy / (max |v_n|/max(gap, gap_min) x dt), at most 50 (simulation.cc).
+  // steps held, accuracy / (max(|v_n|/max(gap, gap_min), |v_ij|/dist) x dt), at most 50 (simulation.cc).
   std::vector<double> far_geo, far_sf;
   double held_far_rate = 0;
   std::size_t held_far_rate_i = 0;
@@ -229,7 +229,7 @@ private:
     std::size_t i = 0;
     double lub_rate = 0;  // 1/s, largest c / m of a lubricated pair (explicit scheme)
     std::size_t lub_i = 0;
-    double gap_rate = 0;  // 1/s, largest |v_n| / max(gap, gap_min) of a far pair (geometry refresh)
+    double gap_rate = 0;  // 1/s, largest max(|v_n| / max(gap, gap_min), |v_ij| / dist) of a far pair (geometry refresh)
     double far_lub_rate = 0;  // 1/s, largest c / m of a far pair (geometry refresh)
     std::size_t far_lub_i = 0;
   };

@@ -368,7 +368,12 @@ void Simulation::pair_forces()
             {
               double* q = geo + 7 * static_cast<std::size_t>(k);
               q[0] = cn; q[1] = ct; q[2] = nx; q[3] = ny; q[4] = nz; q[5] = ai; q[6] = aj;
-              gap_row = std::max(gap_row, live * std::abs(un) * inv_g);
+              // How fast the held geometry goes stale: the gap's relative change |v_n| / gap
+              // and the normal's rotation, below |v_i - v_j| / dist (the lever arms follow the
+              // gap).
+              const double ux = vxi - vx[j], uy = vyi - vy[j], uz = vzi - vz[j];
+              const double turn = std::sqrt(ux * ux + uy * uy + uz * uz) * inv;
+              gap_row = std::max(gap_row, live * std::max(std::abs(un) * inv_g, turn));
             }
           }
         }

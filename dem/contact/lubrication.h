@@ -54,7 +54,8 @@ struct Lubrication
   int far_interval = 1;
   // Explicit scheme: the far pairs' geometry (unit normal, lever arms and the coefficients of
   // Eq. 2.2/2.3/2.5, all functions of the positions only) is held between refreshes while the
-  // fastest relative gap change |v_n| k dt / max(gap, gap_min) stays below this, at most 50
+  // fastest relative gap change |v_n| k dt / max(gap, gap_min), and the normal's rotation
+  // |v_ij| k dt / dist, stay below this, at most 50
   // steps; their forces are recomputed from it with every evaluation's velocities.
   // 0: recomputed at every evaluation.
   double far_geometry_accuracy = 0;
