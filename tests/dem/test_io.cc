@@ -88,6 +88,23 @@ static void expect_same_state(const Simulation& a, const Simulation& b)
   EXPECT_EQ(a.time(), b.time());
 }
 
+/// Runs make() 1503 steps, marks a restart point (as Checkpointer::poll does), writes a
+/// checkpoint to `file`, runs 1500 more; a second make() reads the checkpoint and runs 1500.
+template <class Make>
+static std::pair<Simulation, Simulation> stop_and_restart(const std::string& file, Make make)
+{
+  Simulation a = make();
+  a.run(1503);
+  a.restart_point();
+  write_checkpoint(a, file);
+  a.run(1500);
+  Simulation b = make();
+  read_checkpoint(b, file);
+  b.run(1500);
+  std::filesystem::remove(file);
+  return {std::move(a), std::move(b)};
+}
+
 TEST(Checkpoint, RestartIsBitForBit)
 {
   const std::string file = (std::filesystem::temp_directory_path() / "viscol_dem_ckpt.h5").string();
@@ -153,16 +170,9 @@ TEST(Checkpoint, RestartWithHeldFarLubricationIsBitForBit)
   // forces and the countdown are part of the checkpoint.
   const std::string file =
       (std::filesystem::temp_directory_path() / "viscol_dem_ckpt_far.h5").string();
-  Simulation a = scene(7);
-  a.run(1503);
-  write_checkpoint(a, file);
-  a.run(1500);
-  Simulation b = scene(7);
-  read_checkpoint(b, file);
-  b.run(1500);
+  const auto [a, b] = stop_and_restart(file, [] { return scene(7); });
   EXPECT_EQ(a.far_interval_in_use(), 7);
   expect_same_state(a, b);
-  std::filesystem::remove(file);
 }
 
 TEST(Lubrication, HeldFarPairsFollowTheEveryStepRun)
@@ -194,17 +204,9 @@ TEST(Checkpoint, RestartWithHeldFarGeometryIsBitForBit)
   // refreshes it at the next force evaluation in the running simulation, as in the resumed one.
   const std::string file =
       (std::filesystem::temp_directory_path() / "viscol_dem_ckpt_geo.h5").string();
-  Simulation a = scene(1, 0.05, 0.01);
-  a.run(1503);
-  a.restart_point();
-  write_checkpoint(a, file);
-  a.run(1500);
-  Simulation b = scene(1, 0.05, 0.01);
-  read_checkpoint(b, file);
-  b.run(1500);
+  const auto [a, b] = stop_and_restart(file, [] { return scene(1, 0.05, 0.01); });
   EXPECT_GT(a.far_geometry_interval_in_use(), 1);
   expect_same_state(a, b);
-  std::filesystem::remove(file);
 }
 
 TEST(Lubrication, HeldFarGeometryFollowsTheEveryStepRun)
