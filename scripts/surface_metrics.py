@@ -8,22 +8,13 @@ the creep table of docs/dem_collapse.md:
     python3 scripts/surface_metrics.py OUTPUT [front_threshold_m=1e-3] [every=1] [base_level_m=0]
 
 base_level_m: the DEM collapse's `base_level_m` (summary.json), since its frames give h above
-z = 0. Standard library only."""
+z = 0. Standard library only. `frame_metrics(x, h, threshold)` is imported by
+scripts/plots/settling_plots.py."""
 import sys, re, math
-d_mean = float(sys.argv[2]) if len(sys.argv) > 2 else 1e-3
-run = sys.argv[1]
-pvd = open(f'{run}/surface.pvd').read()
-frames = re.findall(r'timestep="([^"]+)" file="([^"]+)"', pvd)
-step = int(sys.argv[3]) if len(sys.argv) > 3 else 1
-base = float(sys.argv[4]) if len(sys.argv) > 4 else 0.0
-for k, (t, f) in enumerate(frames):
-    if k % step and k != len(frames) - 1:
-        continue
-    txt = open(f'{run}/{f}').read()
-    block = re.search(r'Name="position"[^>]*>(.*?)</DataArray>', txt, re.S).group(1).split()
-    v = list(map(float, block))
-    x = v[0::3]; h = [max(z - base, 0.0) for z in v[2::3]]
-    thr = d_mean
+
+
+def frame_metrics(x, h, thr):
+    """(runout x_f, H_inf, repose angle in degrees) of one profile h(x), h above the datum."""
     last = max((i for i in range(len(h)) if h[i] >= thr), default=None)
     if last is None:
         xf = x[0]
@@ -39,4 +30,26 @@ for k, (t, f) in enumerate(frames):
         n = len(sel); mx = sum(a for a, _ in sel) / n; my = sum(b for _, b in sel) / n
         b = sum((a - mx) * (c - my) for a, c in sel) / sum((a - mx) ** 2 for a, _ in sel)
         ang = math.degrees(math.atan(-b))
-    print(f'{float(t):.3f} s  runout {xf*1e3:6.2f} mm  H_inf {H*1e3:6.2f} mm  angle {ang:5.2f} deg')
+    return xf, H, ang
+
+
+def main():
+    thr = float(sys.argv[2]) if len(sys.argv) > 2 else 1e-3
+    run = sys.argv[1]
+    pvd = open(f'{run}/surface.pvd').read()
+    frames = re.findall(r'timestep="([^"]+)" file="([^"]+)"', pvd)
+    step = int(sys.argv[3]) if len(sys.argv) > 3 else 1
+    base = float(sys.argv[4]) if len(sys.argv) > 4 else 0.0
+    for k, (t, f) in enumerate(frames):
+        if k % step and k != len(frames) - 1:
+            continue
+        txt = open(f'{run}/{f}').read()
+        block = re.search(r'Name="position"[^>]*>(.*?)</DataArray>', txt, re.S).group(1).split()
+        v = list(map(float, block))
+        x = v[0::3]; h = [max(z - base, 0.0) for z in v[2::3]]
+        xf, H, ang = frame_metrics(x, h, thr)
+        print(f'{float(t):.3f} s  runout {xf*1e3:6.2f} mm  H_inf {H*1e3:6.2f} mm  angle {ang:5.2f} deg')
+
+
+if __name__ == "__main__":
+    main()

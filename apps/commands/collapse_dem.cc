@@ -5,6 +5,7 @@
 #include "coupling/collapse/column.h"
 #include "coupling/collapse/metrics.h"
 #include "coupling/common/material.h"
+#include "coupling/common/plots.h"
 #include "coupling/common/progress.h"
 #include "coupling/common/summary.h"
 #include "coupling/common/interrupt.h"
@@ -31,6 +32,10 @@ void declare_collapse_dem(Parameters& prm)
   prm.set_default("dem/time_step_safety", "0.5");
   dem::ColumnCollapseSpec::declare(prm);
   dem::CheckpointSettings::declare(prm);  // used by the dem and mu-i-2d models
+  prm.declare("dem_collapse/plots", "true", Pattern::boolean(), "",
+              "Write settling.png at the end: front, H_inf and repose angle over time, the fastest "
+              "network grain against the rest speed, the grains above it and the kinetic energy "
+              "(scripts/plots/settling_plots.py; needs /usr/bin/python3 with matplotlib)");
 }
 
 void run_collapse_dem(RunContext& ctx)
@@ -52,7 +57,9 @@ void run_collapse_dem(RunContext& ctx)
   // or test for rest at all), not its trajectory: a restart may change them (a run that will
   // not be at rest by max_time goes on with more time).
   dem::Checkpointer checkpoint(cks, ctx.out.path("checkpoint.h5"),
-                               dem::parameter_fingerprint(ctx.prm, {"checkpoint/"}), hint, true,
+                               // plots: output only, not part of the run
+                               dem::parameter_fingerprint(ctx.prm, {"checkpoint/", "dem_collapse/plots"}),
+                               hint, true,
                                {"dem_collapse/max_time", "dem_collapse/min_time"});
   checkpoint.log = hooks.log;
   hooks.checkpoint = &checkpoint;
@@ -159,6 +166,18 @@ void run_collapse_dem(RunContext& ctx)
   write_summary(ctx.out, "collapse", ctx.prm, results);
   std::error_code ec;
   std::filesystem::remove(checkpoint.path(), ec);  // the run is complete: nothing to continue
+
+  if (ctx.prm.get_bool("dem_collapse/plots"))
+  {
+    const auto plots = run_plot_script("settling_plots.py", {ctx.out.directory()});
+    std::string files;
+    for (const auto& f : plots.value("files", nlohmann::ordered_json::array()))
+      files += (files.empty() ? "" : ", ") + f.get<std::string>();
+    if (plots.value("status", "") == "written")
+      ctx.out.log("plots: " + files);
+    else
+      ctx.out.log("plots skipped: " + plots.value("message", std::string("no message")));
+  }
 
   std::ostringstream line;
   line << "dem collapse: runout " << r.metrics.runout << " m ((L-L0)/L0 = "

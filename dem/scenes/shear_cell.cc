@@ -811,6 +811,7 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   res.steady_start_strain = S.strain[b];
   res.steps = sim.step_count();
   res.far_lubrication_interval = sim.far_interval_in_use();
+  res.far_geometry_interval = sim.far_geometry_interval_in_use();
   res.n_samples = S.t.size();
   res.n_steady_samples = S.t.size() - b;
   res.mu_eff = measured(S.mu, b);

@@ -94,6 +94,7 @@ struct ShearCellResult
   double time_step = 0;                             // s
   std::string lubrication_integration = "none";  // explicit | exact (what auto chose) | none (dry)
   long far_lubrication_interval = 1;  // at the end: steps between far-pair evaluations (explicit) or factor refreshes (exact)
+  long far_geometry_interval = 1;     // at the end: steps the far pairs' geometry is held (k_g, docs/dem.md)
   std::size_t n_particles = 0, n_wall_particles = 0;
   double lateral_size = 0, gap = 0;                 // m; gap: mean wall-plane distance h
   double initial_solid_fraction = 0;                // -, of the generated packing

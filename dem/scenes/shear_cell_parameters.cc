@@ -179,6 +179,7 @@ nlohmann::ordered_json ShearCellResult::to_json() const
   j["model"] = {{"youngs_modulus", youngs_modulus}, {"stiffness_number", stiffness_number},
                 {"time_step", time_step}, {"lubrication_integration", lubrication_integration},
                 {"far_lubrication_interval", far_lubrication_interval},
+                {"far_geometry_interval", far_geometry_interval},
                 {"n_particles", n_particles},
                 {"n_wall_particles", n_wall_particles}, {"lateral_size", lateral_size},
                 {"gap", gap}, {"initial_solid_fraction", initial_solid_fraction},
@@ -199,7 +200,7 @@ nlohmann::ordered_json ShearCellResult::to_json() const
   j["profiles"] = {{"x", profile_x}, {"phi", profile_phi}, {"u_z", profile_uz}};
   j["units"] = {{"sigma", "Pa"}, {"U_w", "m/s"}, {"eta_f", "Pa s"}, {"tau", "Pa"},
                 {"T_g", "Pa"}, {"shear_rate", "1/s"}, {"gap", "m"}, {"time_step", "s"},
-                {"far_lubrication_interval", "steps"},
+                {"far_lubrication_interval", "steps"}, {"far_geometry_interval", "steps"},
                 {"wall_time", "s"}, {"profiles.x", "m (from the bottom wall plane)"},
                 {"profiles.u_z", "m/s"}};
   return j;

@@ -337,6 +337,13 @@ TEST(CheckpointRestart, CollapseStoppedOrTerminatedRestartsBitForBit)
 {
   const std::string ref = scratch("collapse_reference");
   ASSERT_EQ(run(collapse_args, ref), 0) << slurp(ref + ".err");
+  // dem_collapse/plots (default true): settling.png, logged; not part of the fingerprint.
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0)
+  {
+    ASSERT_TRUE(fs::exists(ref + "/settling.png")) << slurp(ref + "/log.txt");
+    EXPECT_GT(fs::file_size(ref + "/settling.png"), 20000u);
+    EXPECT_NE(slurp(ref + "/log.txt").find("plots: "), std::string::npos);
+  }
 
   // Steps count the whole run: 3000 lies in the deposition (18590 steps), deposition + 3000 in
   // the collapse stage.

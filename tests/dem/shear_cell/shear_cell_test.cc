@@ -101,6 +101,10 @@ TEST(ShearCell, LubricatedCellSplitsTheWallStress)
   EXPECT_LT(r.I_v.value, 0.2);
   EXPECT_TRUE(std::isfinite(r.St.value));
   EXPECT_NEAR(r.St.value, r.I_c.value * r.I_c.value / r.I_v.value, 1e-9 * r.St.value);
+  // The far pairs' geometry hold in use at the end (docs/dem.md): between 1 and its cap, 50.
+  EXPECT_GE(r.far_geometry_interval, 1);
+  EXPECT_LE(r.far_geometry_interval, 50);
+  EXPECT_EQ(r.to_json()["model"]["far_geometry_interval"], r.far_geometry_interval);
 }
 
 TEST(ShearCell, RejectsTooSoftGrains)
