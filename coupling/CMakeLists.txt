@@ -14,3 +14,6 @@ target_compile_definitions(viscol_coupling PRIVATE VISCOL_SOURCE_DIR="${CMAKE_SO
   VISCOL_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/viscol")
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/scripts/plots/
   DESTINATION ${CMAKE_INSTALL_DATADIR}/viscol/scripts/plots FILES_MATCHING PATTERN "*.py")
+# plots/settling_plots.py imports the frame metrics of scripts/surface_metrics.py (one level up).
+install(FILES ${CMAKE_SOURCE_DIR}/scripts/surface_metrics.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/viscol/scripts)
