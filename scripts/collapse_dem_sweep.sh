@@ -30,7 +30,7 @@ cases=(
   "wet_E5e6|--set dem_collapse/youngs_modulus=5e6"
   "wet_E1e6|--set dem_collapse/youngs_modulus=1e6"
   "wet_w12|--set dem_collapse/width=12"
-  "wet_safety02|--set dem_collapse/time_step_safety=0.2"
+  "wet_safety02|--set dem/time_step_safety=0.2"
 )
 dirs=()
 for c in "${cases[@]}"; do

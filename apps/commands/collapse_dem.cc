@@ -57,8 +57,7 @@ void run_collapse_dem(RunContext& ctx)
   // or test for rest at all), not its trajectory: a restart may change them (a run that will
   // not be at rest by max_time goes on with more time).
   dem::Checkpointer checkpoint(cks, ctx.out.path("checkpoint.h5"),
-                               // plots: output only, not part of the run
-                               dem::parameter_fingerprint(ctx.prm, {"checkpoint/", "dem_collapse/plots"}),
+                               dem::parameter_fingerprint(ctx.prm, collapse_fingerprint_excluded),
                                hint, true,
                                {"dem_collapse/max_time", "dem_collapse/min_time"});
   checkpoint.log = hooks.log;

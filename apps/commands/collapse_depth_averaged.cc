@@ -29,7 +29,7 @@ void run_collapse_depth_averaged(RunContext& ctx)
   checkpoint.interval = cks.interval;
   checkpoint.restart = cks.restart;
   checkpoint.stop_at_step = cks.stop_at_step;
-  checkpoint.fingerprint = dem::parameter_fingerprint(prm, {"checkpoint/"});
+  checkpoint.fingerprint = dem::parameter_fingerprint(prm, collapse_fingerprint_excluded);
   checkpoint.hint = "continue with the same command and --set checkpoint/restart=true";
   if (checkpoint.restart)
   {

@@ -45,7 +45,7 @@ void run_collapse_mu_i_2d(RunContext& ctx)
   io.checkpoint.interval = cks.interval;
   io.checkpoint.restart = cks.restart;
   io.checkpoint.stop_at_step = cks.stop_at_step;
-  io.checkpoint.fingerprint = dem::parameter_fingerprint(ctx.prm, {"checkpoint/"});
+  io.checkpoint.fingerprint = dem::parameter_fingerprint(ctx.prm, collapse_fingerprint_excluded);
   io.checkpoint.hint = "continue with the same command and --set checkpoint/restart=true";
   if (root)
   {

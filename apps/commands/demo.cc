@@ -392,7 +392,8 @@ Command demo_command()
   c.description = "Writes report.md in the output folder; --quick for the reduced-size chain.";
   c.declare = [](Parameters& prm) {
     prm.declare("demo/size", "default", Pattern::choice({"quick", "default", "full"}), "",
-                "quick: reduced sizes (~2 min); default: ~10 min on 2 cores; full: converged sizes");
+                "quick: reduced sizes (a smoke run, ~15-30 s on 2 cores); default: ~10 min on 2 "
+                "cores; full: converged sizes");
     prm.declare("checkpoint/restart", "false", Pattern::boolean(), "",
                 "continue an interrupted demo in the same output folder: stages that finished "
                 "with the same settings are kept, the interrupted one continues from its "

@@ -223,7 +223,9 @@ TEST(DepthAveragedCheckpoint, StoppedRunRestartsBitForBit)
   EXPECT_EQ(count_lines(slurp(dir / "cut.err")), 1) << slurp(dir / "cut.err");
   std::ofstream(cut / "checkpoint.json", std::ios::binary) << good;
 
-  ASSERT_EQ(run_into(args + " --set checkpoint/restart=true", cut), 0) << slurp(dir / "cut.err");
+  // An output-only key (collapse_fingerprint_excluded, declared for every model) may change.
+  ASSERT_EQ(run_into(args + " --set checkpoint/restart=true --set dem_collapse/plots=false", cut), 0)
+      << slurp(dir / "cut.err");
   EXPECT_NE(slurp(cut / "log.txt").find("restart from " + (cut / "checkpoint.json").string() +
                                         " at step 600"),
             std::string::npos);

@@ -33,7 +33,8 @@ TEST(MuI2dRange, NarrowRangeReportsTheFlowOutside)
   EXPECT_LT(r.range.Ic_min, 0.05);
   EXPECT_GT(r.range.Ic_max, 0.1);
   EXPECT_TRUE(rep.exceeded());
-  // The flowing measure is bounded by the granular area times the time (column 0.04 x 0.04 m).
+  // The flowing measure is bounded by the granular area times the time (0.04 x 0.04 m: the 40 mm
+  // column; a looser bound for the 25 mm default).
   EXPECT_LT(r.range.flowing, 0.04 * 0.04 * s.end_time * 1.01);
   const auto j = rep.to_json();
   EXPECT_GT(j["fraction_outside"].get<double>(), 0.05);

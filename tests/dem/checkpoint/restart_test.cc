@@ -407,7 +407,12 @@ TEST(CheckpointRestart, LubricatedCollapseWithHeldFarGeometryRestartsBitForBit)
   ASSERT_EQ(run(wet, longer, stop), 143) << slurp(longer + ".err");
   EXPECT_EQ(run(wet, longer, " --set checkpoint/restart=true --set dem/lubrication_far_geometry_accuracy=0"), 2);
   EXPECT_NE(slurp(longer + ".err").find("dem/lubrication_far_geometry_accuracy"), std::string::npos);
-  ASSERT_EQ(run(wet, longer, " --set checkpoint/restart=true --set dem_collapse/max_time=0.07"), 0)
+  // Output-only keys may change too (dem_collapse/plots is not in the fingerprint).
+  ASSERT_EQ(run(wet, longer,
+                " --set checkpoint/restart=true --set dem_collapse/max_time=0.07"
+                " --set dem_collapse/plots=false"),
+            0)
       << slurp(longer + ".err");
   EXPECT_GT(results(longer).value("collapse_time_s", 0.0), 0.0501);  // past the first max_time
+  EXPECT_FALSE(fs::exists(longer + "/settling.png"));
 }
