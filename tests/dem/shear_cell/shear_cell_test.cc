@@ -92,6 +92,7 @@ TEST(ShearCell, LubricatedCellSplitsTheWallStress)
   s.n_particles = 500;
   s.strain_budget = 1;
   s.min_steady_strain = 0.5;
+  s.lubrication_scheme.far_geometry_accuracy = 0.01;  // the dem/ parameter's default (struct: 0)
   const ShearCellResult r = run_shear_cell(s, paper_material());
   EXPECT_GT(r.eta_f, 0);
   EXPECT_GT(r.tau_v.value, 0);
@@ -101,8 +102,8 @@ TEST(ShearCell, LubricatedCellSplitsTheWallStress)
   EXPECT_LT(r.I_v.value, 0.2);
   EXPECT_TRUE(std::isfinite(r.St.value));
   EXPECT_NEAR(r.St.value, r.I_c.value * r.I_c.value / r.I_v.value, 1e-9 * r.St.value);
-  // The far pairs' geometry hold in use at the end (docs/dem.md): between 1 and its cap, 50.
-  EXPECT_GE(r.far_geometry_interval, 1);
+  // The far pairs' geometry is held (docs/dem.md; 25 steps here at the end), at most its cap 50.
+  EXPECT_GT(r.far_geometry_interval, 1);
   EXPECT_LE(r.far_geometry_interval, 50);
   EXPECT_EQ(r.to_json()["model"]["far_geometry_interval"], r.far_geometry_interval);
 }
