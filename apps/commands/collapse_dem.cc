@@ -62,6 +62,7 @@ void run_collapse_dem(RunContext& ctx)
                                {"dem_collapse/max_time", "dem_collapse/min_time"});
   checkpoint.log = hooks.log;
   hooks.checkpoint = &checkpoint;
+  hooks.checkpoint_on_limit = true;  // stopped by max_time before rest: kept to go on from
   hooks.progress = [&](const std::string& stage, double t, double fraction,
                        const std::string& detail) {
     // Deposition counts for the first third of the bar; settling has no fraction.
@@ -122,6 +123,7 @@ void run_collapse_dem(RunContext& ctx)
   results["metrics"] = r.metrics.to_json();
   results["wall_time"] = wall;
   results["at_rest"] = r.at_rest;
+  results["continuable"] = r.continuable;
   results["collapse_time_s"] = r.collapse_time;
   results["collapse_steps"] = r.collapse_steps;
   results["deposition_time_s"] = scene.deposition_time;
@@ -163,8 +165,11 @@ void run_collapse_dem(RunContext& ctx)
   results["n_network_moving"] = n_moving;
   results["threads"] = omp_get_max_threads();
   write_summary(ctx.out, "collapse", ctx.prm, results);
-  std::error_code ec;
-  std::filesystem::remove(checkpoint.path(), ec);  // the run is complete: nothing to continue
+  if (!r.continuable)
+  {
+    std::error_code ec;
+    std::filesystem::remove(checkpoint.path(), ec);  // the run is complete: nothing to continue
+  }
 
   if (ctx.prm.get_bool("dem_collapse/plots"))
   {
@@ -183,6 +188,9 @@ void run_collapse_dem(RunContext& ctx)
        << r.metrics.relative_runout << "), H_inf " << r.metrics.final_height << " m, repose "
        << r.metrics.repose_angle_deg << " deg, " << (r.at_rest ? "at rest" : "NOT at rest")
        << " after " << r.collapse_time << " s, wall time " << wall << " s";
+  if (r.continuable)
+    line << " (checkpoint kept: rerun with --set checkpoint/restart=true and a larger "
+            "dem_collapse/max_time to go on)";
   ctx.out.log(line.str());
   std::cout << line.str() << "\n";
 }

@@ -506,6 +506,10 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
     if (res.motion.size() != res.profiles.size() || res.profiles.size() != static_cast<std::size_t>(k) + 1)
       throw InputError(ck->path() + ": not a usable checkpoint: inconsistent collapse history");
     rest.restore(R.real("rest_quiet_since"));
+    if (sim.time() >= spec.max_time)
+      throw InputError("checkpoint/restart: " + ck->path() + " holds the run stopped at t = " +
+                       fmt(sim.time()) + " s, at or past dem_collapse/max_time = " +
+                       fmt(spec.max_time) + " s: give a larger max_time to go on");
     if (hooks.resumed)
       hooks.resumed(res.profiles);
     if (hooks.log)
@@ -568,6 +572,19 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
                   std::to_string(m.n_moving) + " of " + std::to_string(m.n_network) +
                   " network grains faster than " + fmt(res.rest_speed) + " m/s; the fastest at x = " +
                   fmt(m.x_fastest) + " m, z = " + fmt(m.z_fastest) + " m)");
+      // Not finished: keep the state so the run can go on with a larger max_time. The state
+      // is the one the uninterrupted run polls next (its restart point), so the continuation
+      // is the run that had the larger max_time from the start.
+      if (ck && hooks.checkpoint_on_limit)
+      {
+        SceneData d;
+        save(d);
+        ck->write(&sim, std::move(d), sc.deposition_steps + sim.step_count());
+        res.continuable = true;
+        if (hooks.log)
+          hooks.log("stopped before rest: to go on, rerun with --set checkpoint/restart=true and "
+                    "a larger dem_collapse/max_time");
+      }
       break;
     }
     if (ck)

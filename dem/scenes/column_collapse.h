@@ -81,6 +81,7 @@ struct CollapseResult
   std::vector<double> kinetic_energy;  // J, at each profile time
   std::vector<MotionSample> motion;    // at each profile time
   bool at_rest = false;
+  bool continuable = false;            // stopped by max_time with a checkpoint kept to go on from
   double rest_speed = 0;               // m/s, v_rest of the rest test
   double collapse_time = 0;            // s, simulated, gate release to rest
   long collapse_steps = 0;
@@ -111,6 +112,9 @@ struct CollapseHooks
   std::function<void(const std::vector<SurfaceProfile>&)> resumed;
   /// Wall-clock/on-signal checkpoints (dem/io/checkpoint.h), polled after each output time.
   Checkpointer* checkpoint = nullptr;
+  /// Stopped by max_time before rest: write a last checkpoint there, so a restart with a larger
+  /// max_time goes on (result.continuable); the caller keeps the file.
+  bool checkpoint_on_limit = false;
 };
 
 /// kappa = (E / (rho g H0))^(2/3): the stiffness number (overlap at the base ~ d / kappa).

@@ -416,3 +416,40 @@ TEST(CheckpointRestart, LubricatedCollapseWithHeldFarGeometryRestartsBitForBit)
   EXPECT_GT(results(longer).value("collapse_time_s", 0.0), 0.0501);  // past the first max_time
   EXPECT_FALSE(fs::exists(longer + "/settling.png"));
 }
+
+// A collapse stopped by max_time before rest is finished (summary with at_rest false, exit 0)
+// but keeps a checkpoint at the stop: a restart with a larger max_time goes on and ends as the
+// run that had the larger max_time from the start; without a larger one it is refused.
+TEST(CheckpointRestart, CollapseStoppedByMaxTimeGoesOnWithALargerOne)
+{
+  // max_time 0.035 s with min_time 1 sqrt(H0/g) = 0.023 s (max_time must exceed it): the rest
+  // window of 0.05 s cannot have passed. min_time, like max_time, may differ on restart.
+  const std::string ref = scratch("collapse_max_time_reference");
+  ASSERT_EQ(run(collapse_args, ref), 0) << slurp(ref + ".err");  // max_time 0.05
+  const std::string dir = scratch("collapse_max_time");
+  const std::string shorter = " --set dem_collapse/max_time=0.035 --set dem_collapse/min_time=1";
+  ASSERT_EQ(run(collapse_args, dir, shorter), 0) << slurp(dir + ".err");
+  const nlohmann::json first = results(dir);
+  EXPECT_FALSE(first.value("at_rest", true));
+  EXPECT_TRUE(first.value("continuable", false));
+  EXPECT_LT(first.value("collapse_time_s", 1.0), 0.0401);
+  EXPECT_TRUE(fs::exists(dir + "/checkpoint.h5"));
+  EXPECT_NE(slurp(dir + "/log.txt").find("a larger dem_collapse/max_time"), std::string::npos);
+  EXPECT_NE(slurp(dir + ".out").find("checkpoint kept"), std::string::npos) << slurp(dir + ".out");
+
+  // The same max_time again: refused with one line, the first run's summary untouched.
+  const std::string summary = slurp(dir + "/summary.json");
+  EXPECT_EQ(run(collapse_args, dir, shorter + " --set checkpoint/restart=true"), 2);
+  const std::string refused = slurp(dir + ".err");
+  EXPECT_NE(refused.find("dem_collapse/max_time"), std::string::npos) << refused;
+  EXPECT_EQ(std::count(refused.begin(), refused.end(), '\n'), 1) << refused;
+  EXPECT_EQ(slurp(dir + "/summary.json"), summary);
+
+  ASSERT_EQ(run(collapse_args, dir, " --set checkpoint/restart=true"), 0) << slurp(dir + ".err");
+  EXPECT_EQ(results(dir), results(ref));
+  expect_same_files(dir, ref, "surface.csv");
+  expect_same_files(dir, ref, "surface.pvd");
+  expect_same_files(dir, ref, "particles.pvd");
+  EXPECT_EQ(fs::exists(dir + "/checkpoint.h5"), fs::exists(ref + "/checkpoint.h5"));
+  EXPECT_EQ(fs::exists(ref + "/checkpoint.h5"), results(ref).value("continuable", false));
+}
