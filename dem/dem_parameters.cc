@@ -30,7 +30,18 @@ void DemParameters::declare_fluid(Parameters& prm, const std::string& s)
   prm.declare(s + "/theta_c", "0.5", Pattern::real(0, 3.14159), "rad",
               "Lubrication: contact angle in the effective volume V of Eq. 2.5");
   prm.declare(s + "/tangential_lubrication", "true", Pattern::boolean(), "",
-              "Lubrication: tangential force of Eq. 2.3 and its torques (false: normal only)");
+              "Lubrication: tangential force of Eq. 2.2b and its torques (false: normal only)");
+  prm.declare(s + "/tangential_form", "paper", Pattern::choice({"paper", "sphere_sphere"}), "",
+              "Lubrication: the tangential resistance: paper (Eq. 2.2b as printed, "
+              "6 pi eta R_eff [8/15 ln(R_eff/gap) + 0.9588], Goldman-Cox-Brenner's sphere beside "
+              "a plane) or sphere_sphere (two spheres a, b, Jeffrey & Onishi's leading term "
+              "6 pi eta 4ab(2a^2+ab+2b^2)/(15(a+b)^3) ln((a+b)/(2 gap)), 2.7x below the paper's "
+              "at gap_min = <d>/10) (docs/paper_reproduction.md)");
+  prm.declare(s + "/tangential_G_f", "false", Pattern::boolean(), "",
+              "Lubrication: multiply the tangential force by G_f^2 as Eq. 2.2a does the normal");
+  prm.declare(s + "/lubrication_in_contact", "true", Pattern::boolean(), "",
+              "Lubrication: overlapping pairs keep the lubrication of the clamped gap gap_min "
+              "(false: none once in contact)");
   prm.declare(s + "/lubrication_integration", "auto", Pattern::choice({"auto", "explicit", "exact"}),
               "",
               "Lubrication pair damping: explicit forces in the Verlet kicks (step limited by the "
@@ -71,6 +82,11 @@ void parse_fluid(const Parameters& prm, const std::string& s, DemParameters& d)
   d.use_G_f = prm.get_bool(s + "/use_G_f");
   d.theta_c = prm.get_double(s + "/theta_c");
   d.tangential_lubrication = prm.get_bool(s + "/tangential_lubrication");
+  d.tangential_form = prm.get(s + "/tangential_form") == "paper"
+                          ? TangentialLubricationForm::sphere_wall
+                          : TangentialLubricationForm::sphere_sphere;
+  d.tangential_G_f = prm.get_bool(s + "/tangential_G_f");
+  d.lubrication_in_contact = prm.get_bool(s + "/lubrication_in_contact");
   d.lubrication_integration = lubrication_integration_from(prm.get(s + "/lubrication_integration"));
   d.lubrication_far_interval = static_cast<int>(prm.get_integer(s + "/lubrication_far_interval"));
   d.lubrication_far_geometry_accuracy = prm.get_double(s + "/lubrication_far_geometry_accuracy");
@@ -86,6 +102,9 @@ void set_lubrication(const DemParameters& d, double d_mean, Lubrication& l)
   l.use_G_f = d.use_G_f;
   l.theta_c = d.theta_c;
   l.tangential = d.tangential_lubrication;
+  l.tangential_form = d.tangential_form;
+  l.tangential_G_f = d.tangential_G_f;
+  l.in_contact = d.lubrication_in_contact;
   l.integration = d.lubrication_integration;
   l.far_interval = d.lubrication_far_interval;
   l.far_geometry_accuracy = d.lubrication_far_geometry_accuracy;

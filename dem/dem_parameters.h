@@ -19,7 +19,10 @@ struct DemParameters
   double gap_max = 1.0;                  // mean diameters
   bool use_G_f = true;
   double theta_c = 0.5;                  // rad
-  bool tangential_lubrication = true;    // Eq. 2.3 on (false: normal lubrication only)
+  bool tangential_lubrication = true;    // Eq. 2.2b on (false: normal lubrication only)
+  TangentialLubricationForm tangential_form = TangentialLubricationForm::sphere_wall;
+  bool tangential_G_f = false;           // Eq. 2.2b times G_f^2 as Eq. 2.2a
+  bool lubrication_in_contact = true;    // lubrication of overlapping pairs at gap_min
   LubricationIntegration lubrication_integration = LubricationIntegration::automatic;  // lubrication.h
   int lubrication_far_interval = 20;     // steps, Lubrication::far_interval
   double lubrication_far_geometry_accuracy = 0.01;  // -, Lubrication::far_geometry_accuracy
@@ -34,7 +37,7 @@ struct DemParameters
   static void declare(Parameters& prm, const std::string& section = "dem");
   static DemParameters parse(const Parameters& prm, const std::string& section = "dem");
   /// The fluid keys (gap_min, gap_max, use_G_f, theta_c, tangential_lubrication,
-  /// lubrication_integration, lubrication_far_interval, lubrication_far_geometry_accuracy, drag) and time_step_safety, for scenes that build their own
+  /// tangential_form, tangential_G_f, lubrication_in_contact, lubrication_integration, lubrication_far_interval, lubrication_far_geometry_accuracy, drag) and time_step_safety, for scenes that build their own
   /// settings (shear cell): declared here once, skipped when the command has declared them
   /// already; declare() includes them.
   static void declare_fluid(Parameters& prm, const std::string& section = "dem");

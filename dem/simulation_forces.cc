@@ -344,10 +344,7 @@ void Simulation::pair_forces()
             double ct = 0, ai = 0, aj = 0;
             if constexpr (Tangential)
             {
-              ct = live * kc.tangential0 *
-                   std::max(lubrication_log_factor * (kc.log_R_eff - log_branch_free(g)) +
-                                lubrication_tangential_constant,
-                            0.0);
+              ct = live * lubrication_tangential_cached(kc, log_branch_free(g), G2);
               rate_row = std::max(rate_row, std::max(cn * kc.inv_m_n, ct * kc.inv_m_t));
               // Lever arms a = R + gap/2 (= R - overlap/2).
               ai = ri + 0.5 * gap;
@@ -436,6 +433,7 @@ void Simulation::lubrication_sweep()
   const std::uint8_t* img = list.image.data();
   const Vec3* shift = list.shift.data();
   const double gap_max = s.lubrication.gap_max, gap_min = s.lubrication.gap_min, dt = s.dt;
+  const bool in_contact = s.lubrication.in_contact;
   const double inv_dt = 1.0 / dt;
   std::uint32_t* SE = sweep_entry.data();  // per packed pair: its list entry
   double* SF = sweep_factor.data();        // per packed pair: A_n, B_n, A_t, B_t
@@ -469,7 +467,9 @@ void Simulation::lubrication_sweep()
         const double dist = std::sqrt(norm2(d));
         const double gap = dist - ri - rj;
         const LubricationCoefficients c =
-            lubrication_coefficients_cached(pl[e], gap_min, gap, Tangential);
+            gap < 0 && !in_contact
+                ? LubricationCoefficients{}
+                : lubrication_coefficients_cached(pl[e], gap_min, gap, Tangential);
         const double ai = ri + 0.5 * gap, aj = rj + 0.5 * gap;
         const double inv_m_n = pl[e].inv_m_n;
         const double inv_m_t = inv_m_n + ai * ai * iii + aj * aj * ii[j];
@@ -724,7 +724,8 @@ void Simulation::update_pair_constants()
       pair_eta_n[e] = pc.eta_n;
       if (!lubricated)
         continue;
-      pair_lub[e] = LubricationPairConstants::from(s.lubrication, lub_volume, R_eff);
+      pair_lub[e] =
+          LubricationPairConstants::from(s.lubrication, lub_volume, p.radius[i], p.radius[j]);
       pair_lub[e].inv_m_n = p.inv_mass[i] + p.inv_mass[j];
       pair_lub[e].inv_m_t = pair_lub[e].inv_m_n + p.radius[i] * p.radius[i] * p.inv_inertia[i] +
                             p.radius[j] * p.radius[j] * p.inv_inertia[j];

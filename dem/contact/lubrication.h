@@ -1,12 +1,21 @@
 #pragma once
-// Lubrication between two grains (paper Eq. 2.2, 2.3 and 2.5; Goldman, Cox & Brenner 1967,
+// Lubrication between two grains (paper Eq. 2.2a,b and 2.3; Goldman, Cox & Brenner 1967,
 // Pitois et al. 2000), acting between surfaces closer than gap_max, with or without contact:
-//   F_n = 6 pi eta_f R_eff^2 G_f^2 v_n / gap
-//   F_t = 6 pi eta_f R_eff v_t [8/15 ln(R_eff/gap) + 0.9588]
-//   G_f = 1 - (1 + V / (pi R_eff gap^2))^{-1/2},   V = [gap_max / (1 + theta_c/2)]^3
-// gap = max(surface gap, gap_min) (also for overlapping grains); zero for gap >= gap_max.
-// The forces oppose the relative motion: on i, F = -c_n (v_ij.n) n - c_t v_t.
-// The bracket of F_t is clamped at 0 (it would turn negative only for gap > 6 R_eff).
+//   F_n = 6 pi eta_f R_eff^2 G_f^2 v_n / gap                                    (Eq. 2.2a)
+//   F_t = 6 pi eta_f R_eff v_t [8/15 ln(R_eff/gap) + 0.9588]                     (Eq. 2.2b)
+//   G_f = 1 - (1 + V / (pi R_eff gap^2))^{-1/2},   V = [gap_max / (1 + theta_c/2)]^3  (Eq. 2.3)
+// gap = max(surface gap, gap_min) (also for overlapping grains, unless in_contact is false);
+// zero for gap >= gap_max. The forces oppose the relative motion: on i,
+// F = -c_n (v_ij.n) n - c_t v_t. The bracket of F_t is clamped at 0 (it would turn negative
+// only for gap > 6 R_eff).
+//
+// Eq. 2.2b as printed is the resistance of a sphere sliding beside a plane (Goldman, Cox &
+// Brenner 1967). Two spheres of radii a, b sliding past each other have the leading term
+// (Jeffrey & Onishi 1984, the X/Y^A_11 functions; the form of LAMMPS lubricate/poly)
+//   F_t = 6 pi eta_f v_t [4 a b (2a^2 + ab + 2b^2) / (15 (a+b)^3)] ln((a+b)/(2 gap)),
+// a/6 ln(a/gap) for equal spheres, 2.7x below Eq. 2.2b at gap = <d>/10 (`tangential_form`).
+// Both forms are written c_t = t0 max(ln R_t - ln gap, 0) with per-pair constants t0, ln R_t
+// (the offset 0.9588 x 15/8 folded into ln R_t), optionally times G_f^2 as in Eq. 2.2a.
 
 #include "dem/vec3.h"
 
@@ -18,9 +27,22 @@
 namespace viscol::dem
 {
 inline constexpr double pi = 3.14159265358979323846;
-/// Tangential lubrication constant of Eq. 2.3 (Goldman, Cox & Brenner 1967).
+/// Tangential lubrication constant of Eq. 2.2b (Goldman, Cox & Brenner 1967).
 inline constexpr double lubrication_tangential_constant = 0.9588;
 inline constexpr double lubrication_log_factor = 8.0 / 15.0;
+
+/// The tangential resistance of Eq. 2.2b: as printed (sphere beside a plane) or two spheres'.
+enum class TangentialLubricationForm
+{
+  sphere_wall,   // paper Eq. 2.2b: 6 pi eta_f R_eff [8/15 ln(R_eff/gap) + 0.9588]
+  sphere_sphere  // Jeffrey & Onishi: 6 pi eta_f 4ab(2a^2+ab+2b^2)/(15(a+b)^3) ln((a+b)/(2 gap))
+};
+
+/// "paper" | "sphere_sphere": the dem/tangential_form spelling.
+inline const char* tangential_form_name(TangentialLubricationForm f)
+{
+  return f == TangentialLubricationForm::sphere_wall ? "paper" : "sphere_sphere";
+}
 
 /// How the pair damping of lubrication enters the step (see exact_lubrication_impulse below).
 enum class LubricationIntegration
@@ -46,7 +68,10 @@ struct Lubrication
   double gap_max = 0;    // m, rupture distance
   double theta_c = 0.5;  // rad, contact angle in V
   bool use_G_f = true;   // false: G_f = 1 (as in Trulsson et al. 2012)
-  bool tangential = true;  // false: normal lubrication only (Eq. 2.3 and its torques off)
+  bool tangential = true;  // false: normal lubrication only (Eq. 2.2b and its torques off)
+  TangentialLubricationForm tangential_form = TangentialLubricationForm::sphere_wall;
+  bool tangential_G_f = false;  // true: F_t times G_f^2 as F_n in Eq. 2.2a
+  bool in_contact = true;       // false: no lubrication between overlapping grains
   LubricationIntegration integration = LubricationIntegration::explicit_forces;
   // Explicit scheme: the lubrication-only (far) pairs are re-evaluated every `far_interval`
   // steps at most and their per-grain forces and torques held in between (multiple time
@@ -78,21 +103,34 @@ inline double lubrication_G_f(double R_eff, double gap, double V)
   return 1.0 - 1.0 / std::sqrt(1.0 + V / (pi * R_eff * gap * gap));
 }
 
-/// Coefficients for surface gap `surface_gap` (negative when overlapping). `V` = volume().
-/// Returns zeros for surface_gap >= gap_max.
+/// Coefficients for surface gap `surface_gap` (negative when overlapping) between grains of
+/// radii R_i, R_j. `V` = volume(). Returns zeros for surface_gap >= gap_max, and for
+/// surface_gap < 0 when l.in_contact is false. The reference the cached form below matches.
 inline LubricationCoefficients lubrication_coefficients(const Lubrication& l, double V,
-                                                        double R_eff, double surface_gap)
+                                                        double R_i, double R_j, double surface_gap)
 {
   LubricationCoefficients c;
-  if (surface_gap >= l.gap_max)
+  if (surface_gap >= l.gap_max || (surface_gap < 0 && !l.in_contact))
     return c;
+  const double R_eff = R_i * R_j / (R_i + R_j);
   const double gap = std::max(surface_gap, l.gap_min);
   const double G = l.use_G_f ? lubrication_G_f(R_eff, gap, V) : 1.0;
   const double base = 6.0 * pi * l.eta_f * R_eff;
   c.normal = base * R_eff * G * G / gap;
-  c.tangential = base * std::max(lubrication_log_factor * std::log(R_eff / gap) +
-                                     lubrication_tangential_constant,
-                                 0.0);
+  if (!l.tangential)
+    return c;
+  if (l.tangential_form == TangentialLubricationForm::sphere_wall)
+    c.tangential = base * std::max(lubrication_log_factor * std::log(R_eff / gap) +
+                                       lubrication_tangential_constant,
+                                   0.0);
+  else
+  {
+    const double a = R_i, b = R_j, s = a + b;
+    c.tangential = 6.0 * pi * l.eta_f * 4.0 * a * b * (2 * a * a + a * b + 2 * b * b) /
+                   (15.0 * s * s * s) * std::max(std::log(0.5 * s / gap), 0.0);
+  }
+  if (l.tangential_G_f)
+    c.tangential *= G * G;
   return c;
 }
 
@@ -123,21 +161,33 @@ inline double log_branch_free(double x)
 struct LubricationPairConstants
 {
   double normal0 = 0;      // N s, 6 pi eta_f R_eff^2 (times G_f^2 / gap)
-  double tangential0 = 0;  // N s/m, 6 pi eta_f R_eff (times the bracket of Eq. 2.3)
+  double tangential0 = 0;  // N s/m, the log's factor of Eq. 2.2b's form (times max(ln R_t/gap, 0))
   double v_over = 0;       // m^2, V / (pi R_eff)      (G_f = 1 - (1 + v_over/gap^2)^-1/2)
-  double log_R_eff = 0;    // ln(R_eff / 1 m)
+  double log_R_t = 0;      // ln(R_t / 1 m): sphere_wall ln R_eff + 0.9588 x 15/8,
+                           // sphere_sphere ln((a+b)/2)
+  double G_t = 0;          // 1: F_t times G_f^2 (tangential_G_f), 0: not
   double inv_m_n = 0;      // 1/kg, 1/m_i + 1/m_j (set by the simulation; stiffness check)
   double inv_m_t = 0;      // 1/kg, + R_i^2/I_i + R_j^2/I_j (tangential, lever arms ~ R)
   // N s/m, the two coefficients at the clamped gap gap_min (every pair in contact, and any
-  // closer than gap_min, has these: lubrication_coefficients_cached at gap = gap_min).
+  // closer than gap_min, has these: lubrication_coefficients_cached at gap = gap_min); zero
+  // when in_contact is false (then they serve the overlapping pairs only).
   double normal_at_min = 0, tangential_at_min = 0;
 
-  static LubricationPairConstants from(const Lubrication& l, double V, double R_eff);
+  static LubricationPairConstants from(const Lubrication& l, double V, double R_i, double R_j);
 };
 
+/// The tangential coefficient from the cached constants at the clamped gap g (ln g = log_g) and
+/// the G_f of that gap: t0 max(ln R_t - ln g, 0), times G_f^2 where the pair asks.
+inline double lubrication_tangential_cached(const LubricationPairConstants& k, double log_g,
+                                            double G2)
+{
+  const double f = 1.0 + k.G_t * (G2 - 1.0);
+  return k.tangential0 * std::max(k.log_R_t - log_g, 0.0) * f;
+}
+
 /// lubrication_coefficients() from the cached constants, for 0 <= ... surface_gap < gap_max
-/// (the caller has checked the cut-off). Equal to it up to round-off (ln R - ln g for
-/// ln(R/g); G_f = 1 exactly when v_over = 0).
+/// (the caller has checked the cut-off and, for overlaps, in_contact). Equal to it up to
+/// round-off (ln R - ln g for ln(R/g); G_f = 1 exactly when v_over = 0).
 inline LubricationCoefficients lubrication_coefficients_cached(const LubricationPairConstants& k,
                                                                double gap_min, double surface_gap,
                                                                bool tangential)
@@ -149,24 +199,38 @@ inline LubricationCoefficients lubrication_coefficients_cached(const Lubrication
   LubricationCoefficients c;
   c.normal = k.normal0 * G2 * inv_gap;
   if (tangential)
-    c.tangential = k.tangential0 * std::max(lubrication_log_factor * (k.log_R_eff - log_branch_free(gap)) +
-                                                lubrication_tangential_constant,
-                                            0.0);
+    c.tangential = lubrication_tangential_cached(k, log_branch_free(gap), G2);
   return c;
 }
 
 inline LubricationPairConstants LubricationPairConstants::from(const Lubrication& l, double V,
-                                                               double R_eff)
+                                                               double R_i, double R_j)
 {
   LubricationPairConstants c;
-  c.tangential0 = 6.0 * pi * l.eta_f * R_eff;
-  c.normal0 = c.tangential0 * R_eff;
+  const double R_eff = R_i * R_j / (R_i + R_j);
+  const double base = 6.0 * pi * l.eta_f * R_eff;
+  c.normal0 = base * R_eff;
   c.v_over = l.use_G_f ? V / (pi * R_eff) : 0.0;
-  c.log_R_eff = std::log(R_eff);
-  const LubricationCoefficients at_min =
-      lubrication_coefficients_cached(c, l.gap_min, l.gap_min, l.tangential);
-  c.normal_at_min = at_min.normal;
-  c.tangential_at_min = at_min.tangential;
+  if (l.tangential_form == TangentialLubricationForm::sphere_wall)
+  {
+    c.tangential0 = base * lubrication_log_factor;
+    c.log_R_t = std::log(R_eff) + lubrication_tangential_constant / lubrication_log_factor;
+  }
+  else
+  {
+    const double a = R_i, b = R_j, s = a + b;
+    c.tangential0 = 6.0 * pi * l.eta_f * 4.0 * a * b * (2 * a * a + a * b + 2 * b * b) /
+                    (15.0 * s * s * s);
+    c.log_R_t = std::log(0.5 * s);
+  }
+  c.G_t = l.tangential_G_f ? 1.0 : 0.0;
+  if (l.in_contact)
+  {
+    const LubricationCoefficients at_min =
+        lubrication_coefficients_cached(c, l.gap_min, l.gap_min, l.tangential);
+    c.normal_at_min = at_min.normal;
+    c.tangential_at_min = at_min.tangential;
+  }
   return c;
 }
 

@@ -5,23 +5,31 @@
 namespace viscol::dem::measure
 {
 Coordination coordination(const ParticleSet& p, const std::vector<int>& contacts, double lo,
-                          double hi)
+                          double hi, double area)
 {
+  constexpr double four_thirds_pi = 4.18879020478639098;
   Coordination c;
-  double sum = 0, non_rattlers = 0;
+  double sum = 0, non_rattlers = 0, volume_NR = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
   {
     if (p.group[i] >= 0 || p.x[i] < lo || p.x[i] >= hi)
       continue;
     sum += contacts[i];
-    non_rattlers += contacts[i] >= 2 ? 1 : 0;
+    if (contacts[i] >= 2)
+    {
+      non_rattlers += 1;
+      volume_NR += four_thirds_pi * p.radius[i] * p.radius[i] * p.radius[i];
+    }
     ++c.n;
   }
   if (c.n)
   {
     c.Z_c = sum / static_cast<double>(c.n);
-    c.phi_NR = non_rattlers / static_cast<double>(c.n);
+    c.x_NR = non_rattlers / static_cast<double>(c.n);
   }
+  const double volume = (hi - lo) * area;
+  if (volume > 0)
+    c.phi_NR = volume_NR / volume;
   return c;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
-// Contact fabric of a sheared cell: coordination number Z_c, non-rattler fraction phi_NR (number
-// fraction of grains with >= 2 contacts), and the strong force network (contacts whose force
+// Contact fabric of a sheared cell: coordination number Z_c, non-rattler solid fraction phi_NR
+// (the summed volume of the grains with >= 2 contacts over the slab's volume, the paper's
+// definition for its Fig. 12c,d), and the strong force network (contacts whose force
 // magnitude is at least the mean contact force, Radjai et al. PRL 80 (1998)) as VTK PolyData.
 
 #include "dem/domain.h"
@@ -15,13 +16,15 @@ namespace viscol::dem::measure
 struct Coordination
 {
   double Z_c = 0;     // -, mean contacts per grain
-  double phi_NR = 0;  // -, fraction of grains with >= 2 contacts
+  double phi_NR = 0;  // -, volume of the grains with >= 2 contacts over the slab volume
+  double x_NR = 0;    // -, number fraction of the grains with >= 2 contacts
   std::size_t n = 0;  // grains counted
 };
 
-/// Over free grains centred in [lo, hi) along x; `contacts[i]` from Simulation::contact_counts().
+/// Over free grains centred in [lo, hi) along x; `contacts[i]` from Simulation::contact_counts();
+/// `area` (m^2) the slab's cross-section, so that its volume is (hi - lo) area.
 Coordination coordination(const ParticleSet& p, const std::vector<int>& contacts, double lo,
-                          double hi);
+                          double hi, double area);
 
 struct ForceChain
 {

@@ -726,7 +726,7 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
     const std::size_t n_bins = std::max<std::size_t>(4, static_cast<std::size_t>(2 * h / d));
     measure::Profile prof = measure::slab_profile(P, 0.0, h, n_bins, cell.area);
     const measure::LineFit fit = measure::velocity_gradient(P, lo, hi, 2);
-    const measure::Coordination co = measure::coordination(P, sim.contact_counts(), lo, hi);
+    const measure::Coordination co = measure::coordination(P, sim.contact_counts(), lo, hi, cell.area);
     S.t.push_back(sim.time());
     S.strain.push_back(strain);
     S.h.push_back(h);

@@ -264,7 +264,7 @@ PackingProbe::Damping PackingProbe::lubrication_damping() const
     ++n;
     const double Ri = p.radius[r.i], Rj = p.radius[r.j];
     const LubricationCoefficients c =
-        lubrication_coefficients(base.lubrication, V, Ri * Rj / (Ri + Rj), gap);
+        lubrication_coefficients(base.lubrication, V, Ri, Rj, gap);
     // Modes of one pair: normal 1/m_n = 1/m_i + 1/m_j, tangential 1/m_t adds R^2/I (lever arms
     // ~R); a glued or wall grain has zero inverse mass and inertia.
     const double im_i = p.inv_mass[r.i], im_j = p.inv_mass[r.j];

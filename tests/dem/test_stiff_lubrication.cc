@@ -49,18 +49,23 @@ Vec3 angular_momentum(const Simulation& sim)
 
 TEST(StiffLubrication, CachedCoefficientsEqualTheKernel)
 {
-  for (const bool G_f : {true, false})
+  for (int variant = 0; variant < 6; ++variant)
   {
+    // G_f on/off; the paper's tangential form and the two spheres' (equal and unequal radii),
+    // with and without G_f^2 on the tangential term.
     Lubrication l;
     l.eta_f = 0.3;
     l.gap_min = d / 10;
     l.gap_max = d;
-    l.use_G_f = G_f;
-    const double R_eff = 0.6e-3, V = l.volume();
-    const auto k = LubricationPairConstants::from(l, V, R_eff);
+    l.use_G_f = variant != 1;
+    l.tangential_form = variant >= 2 ? TangentialLubricationForm::sphere_sphere
+                                     : TangentialLubricationForm::sphere_wall;
+    l.tangential_G_f = variant == 3 || variant == 5;
+    const double Ri = 1.2e-3, Rj = variant >= 4 ? 0.8e-3 : 1.2e-3, V = l.volume();
+    const auto k = LubricationPairConstants::from(l, V, Ri, Rj);
     for (double gap : {-1e-5, 0.0, 0.1e-3, 0.25e-3, 0.7e-3, 2.4e-3})
     {
-      const auto ref = lubrication_coefficients(l, V, R_eff, gap);
+      const auto ref = lubrication_coefficients(l, V, Ri, Rj, gap);
       const auto c = lubrication_coefficients_cached(k, l.gap_min, gap, true);
       EXPECT_NEAR(c.normal, ref.normal, 1e-13 * ref.normal) << gap;
       EXPECT_NEAR(c.tangential, ref.tangential, 1e-13 * ref.tangential) << gap;
@@ -252,7 +257,7 @@ TEST(StiffLubrication, ExplicitGrainSumCheckStopsWhereEveryPairPasses)
   l.gap_min = d / 10;
   l.gap_max = d;
   l.use_G_f = false;
-  const LubricationCoefficients c = lubrication_coefficients(l, l.volume(), 0.5 * R, gap);
+  const LubricationCoefficients c = lubrication_coefficients(l, l.volume(), R, R, gap);
   const double a = R + 0.5 * gap;
   const double pair_rate =
       std::max(c.normal * 2 / m, c.tangential * (2 / m + 2 * a * a / I));  // what the pair check sees

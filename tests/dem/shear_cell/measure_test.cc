@@ -76,13 +76,17 @@ TEST(Fabric, ChainOfFourContacts)
     sim.particles().add({x, 0, 0}, r, 2650);
   sim.particles().add({0.02, 0.005, 0}, r, 2650);
   sim.initialise();
-  const auto c = measure::coordination(sim.particles(), sim.contact_counts(), -1, 1);
+  // phi_NR: the two middle grains' volume over the slab's, (hi - lo) x area.
+  const double area = 1e-4, v_grain = 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
+  const auto c = measure::coordination(sim.particles(), sim.contact_counts(), -1, 1, area);
   EXPECT_EQ(c.n, 5u);
   EXPECT_NEAR(c.Z_c, 6.0 / 5.0, 1e-14);
-  EXPECT_NEAR(c.phi_NR, 2.0 / 5.0, 1e-14);
-  const auto c4 = measure::coordination(sim.particles(), sim.contact_counts(), -1, 0.01);
+  EXPECT_NEAR(c.x_NR, 2.0 / 5.0, 1e-14);
+  EXPECT_NEAR(c.phi_NR, 2 * v_grain / (2 * area), 1e-14 * c.phi_NR);
+  const auto c4 = measure::coordination(sim.particles(), sim.contact_counts(), -1, 0.01, area);
   EXPECT_NEAR(c4.Z_c, 1.5, 1e-14);
-  EXPECT_NEAR(c4.phi_NR, 0.5, 1e-14);
+  EXPECT_NEAR(c4.x_NR, 0.5, 1e-14);
+  EXPECT_NEAR(c4.phi_NR, 2 * v_grain / (1.01 * area), 1e-14 * c4.phi_NR);
   // Strong network: mean force (1 + 1 + 8)/3 f_1: only the third contact is strong.
   double f_mean = 0;
   const auto chains = measure::strong_network(sim.particles(), sim.pairs(), f_mean);
