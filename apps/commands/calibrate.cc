@@ -71,6 +71,10 @@ Command calibrate_command()
                 "that are not run to a steady state");
     prm.declare("calibrate/plots", "true", Pattern::boolean(), "",
                 "Write the paper's figures for the swept material (PNG, needs matplotlib)");
+    prm.declare("calibrate/plot_paper_laws", "false", Pattern::boolean(), "",
+                "With calibrate/plots: also draw the paper's own curves at its published "
+                "coefficients (Table 1, Eqs. 3.1a, 3.1b, 3.2, Fig. 11's f_c, f_v) beside the fitted "
+                "laws, black dashed (docs/calibration.md, Plots)");
     Material::declare(prm);
     declare_calibration_sweep(prm);
     prm.add_check([](const Parameters& p) {
@@ -194,8 +198,9 @@ Command calibrate_command()
     results["laws"] = laws;
     if (ctx.prm.get_bool("calibrate/plots"))
     {
-      const auto plots = make_calibration_plots(ctx.out.path("points.csv"),
-                                                ctx.out.path("fit_report.json"), ctx.out.directory());
+      const auto plots = make_calibration_plots(
+          ctx.out.path("points.csv"), ctx.out.path("fit_report.json"), ctx.out.directory(), {},
+          ctx.prm.get_bool("calibrate/plot_paper_laws"));
       results["plots"] = Json{{"ok", plots.ok}, {"files", plots.files}, {"message", plots.message}};
     }
     const auto& p = rheology["parameters"];

@@ -56,7 +56,7 @@ std::string find_plot_script()
 
 PlotResult make_calibration_plots(const std::string& points_csv, const std::string& report_json,
                                   const std::string& out_dir,
-                                  const std::vector<std::string>& figures)
+                                  const std::vector<std::string>& figures, bool paper_laws)
 {
   namespace fs = std::filesystem;
   PlotResult res;
@@ -88,8 +88,8 @@ PlotResult make_calibration_plots(const std::string& points_csv, const std::stri
   const int rc =
       run(shell_quote(python) + " " + shell_quote(script) + " " + shell_quote(points_csv) + " " +
           shell_quote(report_json) + " " + shell_quote(out_dir) +
-          (selection.empty() ? "" : " " + shell_quote(selection)) + " > " + shell_quote(log_path) +
-          " 2>&1");
+          (selection.empty() ? "" : " " + shell_quote(selection)) +
+          (paper_laws ? " --paper-laws" : "") + " > " + shell_quote(log_path) + " 2>&1");
   std::ifstream f(log_path);
   std::stringstream ss;
   ss << f.rdbuf();

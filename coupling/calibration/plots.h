@@ -20,10 +20,13 @@ struct PlotResult
 std::string find_plot_script();
 
 /// Run the plot script with $VISCOL_PYTHON (default /usr/bin/python3). `figures` selects a
-/// subset ("fig04", "fig05", ..., "fig14"; empty: all). Never throws for a missing interpreter
-/// or package: the result says what is missing.
+/// subset ("fig04", "fig05", ..., "fig14"; empty: all). `paper_laws` passes --paper-laws: the
+/// paper's own curves, at its published coefficients, are drawn beside the fitted laws (the log
+/// then has "calibration_plots: paper laws drawn on fig04, ..."). Never throws for a missing
+/// interpreter or package: the result says what is missing.
 PlotResult make_calibration_plots(const std::string& points_csv, const std::string& report_json,
                                   const std::string& out_dir,
-                                  const std::vector<std::string>& figures = {});
+                                  const std::vector<std::string>& figures = {},
+                                  bool paper_laws = false);
 
 } // namespace viscol::calibration

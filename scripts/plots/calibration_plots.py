@@ -2,16 +2,21 @@
 """Figures of the calibration: the shear-cell points and the fitted laws, after the paper
 (Man, Huppert, Feng & Hill), Figs. 4-9, 11, 12 and 14.
 
-usage: /usr/bin/python3 calibration_plots.py POINTS.csv REPORT.json OUT_DIR [FIGURES]
+usage: /usr/bin/python3 calibration_plots.py [--paper-laws] POINTS.csv REPORT.json OUT_DIR [FIGURES]
 
 FIGURES, optional, is a comma-separated subset of fig04,fig05,fig06,fig07,fig08,fig09,fig11,
-fig12,fig14 (default: all).
+fig12,fig14 (default: all). --paper-laws (anywhere on the line) also draws the paper's own
+curves, with its published coefficients (class Paper below), in thick black dashed styles beside
+the fitted laws (figs. 4-9, 11), and the DEM points of Figs. 5b and 8 once more, as open black
+markers, normalised with the paper's coefficients; the script then prints the figures it drew
+them on ("calibration_plots: paper laws drawn on fig04, ...").
 
 POINTS.csv is the table written by viscol::calibration::write_csv (header "name[unit]",
 "name_se[unit]"); REPORT.json the report of viscol::calibration::fit_all. The fitted curves
-are drawn from the samples in the report ("curves"), so no law is re-implemented here; the
-only formulas below are the paper's normalisations of the data (figure captions) and its
-reference lines (Figs. 12, 14). A figure whose columns are absent is skipped with a message.
+are drawn from the samples in the report ("curves"), so no fitted law is re-implemented here;
+the only formulas below are the paper's normalisations of the data (figure captions), its
+reference lines (Figs. 12, 14) and, for --paper-laws, its laws at its own coefficients. A
+figure whose columns are absent is skipped with a message.
 Exit status: 0 done (figures may be skipped), 2 bad input, 3 matplotlib missing.
 """
 import csv
@@ -32,6 +37,42 @@ except ImportError as e:  # the caller reports this
     sys.exit(3)
 
 PHI_0 = 0.74  # Bagnold's maximum static volume fraction (paper section 3.5)
+BOYER_EINSTEIN = 2.5  # the 5/2 of phi_m I_v^0.5 in Boyer et al. (2011), paper Table 1 row 2, Eq. 3.1b
+
+
+class Paper:
+    """The paper's published coefficients, drawn with --paper-laws."""
+
+    # Table 1 row 1 (Jop et al. 2006), Fig. 4a,b: mu = mu_1c + (mu_2c - mu_1c)/(1 + I_c0/I_c),
+    # phi = phi_m/(1 + beta_c I_c). The same mu_inert is the inertial part of Eqs. 3.1a,b (Fig. 8a
+    # caption), the same phi_m, beta_c enter Eq. 3.2 (Fig. 8b).
+    mu_1c, mu_2c, I_c0 = 0.265, 0.625, 0.35
+    phi_m, beta_c = 0.605, 0.25
+    # Table 1 row 2 (Boyer et al. 2011), Fig. 4c,d: mu = mu_1v + delta_mu_v/(1 + I_v0_boyer/I_v)
+    # + I_v + 5/2 phi_m I_v^0.5, phi = phi_m/(1 + beta_v I_v^0.5); beta_v is also Eq. 3.2's.
+    mu_1v, delta_mu_v, I_v0_boyer = 0.265, 0.36, 0.035
+    beta_v = 0.78
+    # Eq. 3.1a: fluid part mu_3v/(1 + I_v0/I_v) (Eq. 3.1b's fluid part is Boyer's I_v + 5/2 phi_m I_v^0.5).
+    mu_3v, I_v0 = 1.1, 0.05
+    # Table 1 row 3 (Trulsson et al. 2012), Fig. 9: mu = mu_1s + (mu_2s - mu_1s)/(1 + (I_s0/I_s)^0.5),
+    # phi = phi_m/(1 + beta_s1 I_s^0.5), I_s = I_v + alpha_s I_c.
+    mu_1s, mu_2s, I_s0, beta_s1, alpha_s = 0.265, 2.2, 0.25, 0.80, 0.03
+    # Table 1 row 5 (Ge et al. 2023), Fig. 5: mu = mu_c (1 + A G^0.5), A from the table's A column
+    # (Eq. 2.8 with the paper's a_v, delta_a, c); phi = phi_m/(1 + b_phi G^0.5) (Table 1 prints
+    # phi_m (1 + b_phi G^0.5); the sign as in the law registry, docs/calibration.md).
+    mu_c_ge, b_phi = 0.265, 0.188
+    # Caption of Fig. 11 (Eq. 3.5's f_c, f_v): f_c = k_c (phi_m - phi)^-n_c, f_v = k_v (phi_m - phi)^-n_v,
+    # the latter stated for phi_s < f_v_phi_max.
+    k_c, n_c = 1 / 55, 2.6
+    k_v, n_v, f_v_phi_max = 1 / 15, 2.0, 0.5
+
+
+# The paper's curves: black, wider than the fitted lines (lw <= 1.5), dashed (then dash-dot, dotted
+# where a panel has several; dash lengths are in line widths).
+PAPER_STYLES = ({"color": "k", "ls": (0, (3.5, 1.5)), "lw": 2.2},
+                {"color": "k", "ls": (0, (3.5, 1.5, 1, 1.5)), "lw": 2.2},
+                {"color": "k", "ls": (0, (1, 1.5)), "lw": 2.2})
+PAPER_POINTS = {"s": 16, "facecolors": "none", "edgecolors": "k", "linewidths": 0.6}
 
 
 def read_points(path):
@@ -80,6 +121,83 @@ def param(report, law, name, default):
     return lj["parameters"][name]["value"]
 
 
+def saturating(a, I0, I):
+    """a / (1 + I0 / I), written a I / (I + I0): exact at I = 0."""
+    return a * I / (I + I0)
+
+
+def mu_inert(Ic, mu_1c, mu_2c, I_c0):
+    """mu_1c + (mu_2c - mu_1c) / (1 + I_c0 / I_c): Jop's law, the inertial part of Eqs. 3.1a,b."""
+    return mu_1c + saturating(mu_2c - mu_1c, I_c0, Ic)
+
+
+def phi_over(phi_m, beta, J):
+    """phi_m / (1 + beta J): the phi laws of Table 1 (J = I_c, I_v^0.5, I_s^0.5, G^0.5)."""
+    return phi_m / (1 + beta * J)
+
+
+def boyer_fluid(Iv, phi_m):
+    """I_v + 5/2 phi_m I_v^0.5: Boyer's viscous term, the fluid part of Eq. 3.1b."""
+    return Iv + BOYER_EINSTEIN * phi_m * np.sqrt(Iv)
+
+
+def phi_collapse(phi, Ic, Iv, beta_v):
+    """phi_s (1 + beta_v I_v^(0.5 + I_c)): Eq. 3.2 without its I_v factor (paper Fig. 8b)."""
+    return phi * (1 + beta_v * Iv ** (0.5 + Ic))
+
+
+def power_gap(k, n, phi_m, phi):
+    """k (phi_m - phi)^-n: f_c, f_v of the caption of Fig. 11."""
+    return k * (phi_m - phi) ** -n
+
+
+P = Paper
+# The paper's laws, by the registry name of the law fitted in the same place: (label, law of x).
+PAPER_LAWS = {
+    "jop_mu": ("paper Table 1 (Jop)", lambda I: mu_inert(I, P.mu_1c, P.mu_2c, P.I_c0)),
+    "jop_phi": ("paper Table 1 (Jop)", lambda I: phi_over(P.phi_m, P.beta_c, I)),
+    "boyer_mu": ("paper Table 1 (Boyer)",
+                 lambda I: P.mu_1v + saturating(P.delta_mu_v, P.I_v0_boyer, I) + boyer_fluid(I, P.phi_m)),
+    "boyer_phi": ("paper Table 1 (Boyer)", lambda I: phi_over(P.phi_m, P.beta_v, np.sqrt(I))),
+    "trulsson_mu": ("paper Table 1 (Trulsson)",  # of I_s
+                    lambda I: P.mu_1s + (P.mu_2s - P.mu_1s) / (1 + np.sqrt(P.I_s0 / I))),
+    "trulsson_phi": ("paper Table 1 (Trulsson)", lambda I: phi_over(P.phi_m, P.beta_s1, np.sqrt(I))),
+    "ge_phi": ("paper Table 1 (Ge)", lambda G: phi_over(P.phi_m, P.b_phi, np.sqrt(G))),
+    "ge_mu": ("paper Table 1 (Ge): %g (1 + A G^0.5)" % P.mu_c_ge, lambda X: P.mu_c_ge * (1 + X)),  # of A G^0.5
+    # Figs. 8a and 8b: the fluid parts of Eqs. 3.1a, b (of I_v) and Eq. 3.2 at I_v = 0 (of I_c).
+    "eq3_1a_mu": ("paper Eq. 3.1a: %g/(1 + %g/I_v)" % (P.mu_3v, P.I_v0),
+                  lambda Iv: saturating(P.mu_3v, P.I_v0, Iv)),
+    "eq3_1b_mu": ("paper Eq. 3.1b: I_v + %g x %g I_v^0.5" % (BOYER_EINSTEIN, P.phi_m),
+                  lambda Iv: boyer_fluid(Iv, P.phi_m)),
+    "eq3_2_phi": ("paper Eq. 3.2: %g/(1 + %g I_c)" % (P.phi_m, P.beta_c),
+                  lambda Ic: phi_over(P.phi_m, P.beta_c, Ic)),
+    "eq3_5_fc": ("paper Fig. 11: (1/%g)(%g - phi)^-%g" % (1 / P.k_c, P.phi_m, P.n_c),
+                 lambda phi: power_gap(P.k_c, P.n_c, P.phi_m, phi)),
+    "eq3_5_fv": ("paper Fig. 11: (1/%g)(%g - phi)^-%g, for phi_s < %g" % (1 / P.k_v, P.phi_m, P.n_v, P.f_v_phi_max),
+                 lambda phi: power_gap(P.k_v, P.n_v, P.phi_m, phi)),
+}
+
+
+def log_span(x, n=60):
+    """n log-spaced values over the positive finite x (1e-4 .. 1 when there are none)."""
+    x = np.asarray(x, dtype=float)
+    x = x[np.isfinite(x) & (x > 0)]
+    lo, hi = (np.min(x), np.max(x)) if x.size else (1e-4, 1.0)
+    return np.logspace(np.log10(lo), np.log10(hi), n)
+
+
+def paper_line(ax, paper, fig, x, y, label, style=0):
+    """One of the paper's curves, recorded in paper (the figures drawn on)."""
+    ax.plot(x, y, label=label, **PAPER_STYLES[style])
+    if fig not in paper:
+        paper.append(fig)
+
+
+def paper_law(ax, paper, fig, law, x, style=0):
+    label, f = PAPER_LAWS[law]
+    paper_line(ax, paper, fig, x, f(x), label, style)
+
+
 def scatter_by(ax, x, y, c, label, cmap="viridis"):
     """Scatter coloured by c on a log scale (c <= 0 in grey); returns the norm for curves."""
     pos = c > 0
@@ -112,7 +230,7 @@ def save(fig, out, name, written):
     written.append(path)
 
 
-def fig04(p, report, out, written):
+def fig04(p, report, out, written, paper=None):
     if not has(p, "I_c", "I_v", "mu_eff", "phi_s"):
         return skip("fig04", ["I_c", "I_v", "mu_eff", "phi_s"])
     sel = report.get("selection", {})
@@ -129,6 +247,8 @@ def fig04(p, report, out, written):
                    fmt="o", ms=4, mfc="none", label="DEM")
         for _, xs, ys in curves(report, law):
             a.plot(xs, ys, "r--", label=f"{law} fit")
+        if paper is not None:
+            paper_law(a, paper, "fig04", law, log_span(p[xk][m]))
         a.set_xscale("log")
         a.set_xlabel(xk)
         a.set_ylabel(yk)
@@ -137,7 +257,7 @@ def fig04(p, report, out, written):
     save(fig, out, "fig04_dry_and_viscous.png", written)
 
 
-def fig_by(p, report, out, written, yk, law2d, law_c, law_v, name):
+def fig_by(p, report, out, written, yk, law2d, law_c, law_v, name, paper=None):
     if not has(p, "I_c", "I_v", yk):
         return skip(name, ["I_c", "I_v", yk])
     m = np.isfinite(p[yk]) & (p["I_c"] > 0)
@@ -146,6 +266,8 @@ def fig_by(p, report, out, written, yk, law2d, law_c, law_v, name):
     draw_family(ax[0], report, law2d, "I_c", "I_v", norm)
     for _, xs, ys in curves(report, law_c):
         ax[0].plot(xs, ys, "k:", lw=1.5, label=f"{law_c} fit")
+    if paper is not None:
+        paper_law(ax[0], paper, name[:5], law_c, log_span(p["I_c"][m]))
     ax[0].set_xscale("log")
     ax[0].set_xlabel("I_c")
     ax[0].set_ylabel(yk)
@@ -155,6 +277,8 @@ def fig_by(p, report, out, written, yk, law2d, law_c, law_v, name):
     draw_family(ax[1], report, law2d, "I_v", "I_c", norm, cmap="plasma")
     for _, xs, ys in curves(report, law_v):
         ax[1].plot(xs, ys, "k:", lw=1.5, label=f"{law_v} fit")
+    if paper is not None:
+        paper_law(ax[1], paper, name[:5], law_v, log_span(p["I_v"][mv]))
     ax[1].set_xscale("log")
     ax[1].set_xlabel("I_v")
     ax[1].set_ylabel(yk)
@@ -162,7 +286,7 @@ def fig_by(p, report, out, written, yk, law2d, law_c, law_v, name):
     save(fig, out, name, written)
 
 
-def fig05(p, report, out, written):
+def fig05(p, report, out, written, paper=None):
     if not has(p, "G", "phi_s", "mu_eff"):
         return skip("fig05", ["G", "phi_s", "mu_eff"])
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
@@ -170,6 +294,8 @@ def fig05(p, report, out, written):
     ax[0].scatter(p["G"][m], p["phi_s"][m], s=14, c="C0")
     for _, xs, ys in curves(report, "ge_phi", "G"):
         ax[0].plot(xs, ys, "r--", label="ge_phi fit")
+    if paper is not None:
+        paper_law(ax[0], paper, "fig05", "ge_phi", log_span(p["G"][m]))
     ax[0].set_xscale("log")
     ax[0].set_xlabel("G")
     ax[0].set_ylabel("phi_s")
@@ -188,12 +314,20 @@ def fig05(p, report, out, written):
         ax[1].legend(fontsize=8)
     else:
         ax[1].text(0.5, 0.5, "ge_mu not fitted", ha="center", transform=ax[1].transAxes)
+    if paper is not None and has(p, "A"):
+        # the paper's abscissa: the table's A (Eq. 2.8 with the paper's a_v, delta_a, c)
+        X = p["A"] * np.sqrt(p["G"])
+        mp = np.isfinite(p["mu_eff"]) & (X > 0)
+        ax[1].scatter(X[mp], p["mu_eff"][mp], label="DEM at the paper's A", **PAPER_POINTS)
+        paper_law(ax[1], paper, "fig05", "ge_mu", log_span(X[mp]))
+        ax[1].set_xscale("log")
+        ax[1].legend(fontsize=8)
     ax[1].set_xlabel("A G^0.5 (fitted A)")
     ax[1].set_ylabel("mu_eff")
     save(fig, out, "fig05_ge.png", written)
 
 
-def fig08(p, report, out, written):
+def fig08(p, report, out, written, paper=None):
     if not has(p, "I_c", "I_v", "mu_eff", "phi_s"):
         return skip("fig08", ["I_c", "I_v", "mu_eff", "phi_s"])
     ch = report.get("chosen", {}).get("parameters")
@@ -202,24 +336,33 @@ def fig08(p, report, out, written):
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
     # mu_inert = mu_1c + (mu_2c - mu_1c) / (1 + I_c0 / I_c)   (paper Fig. 8 caption)
     Ic, Iv = p["I_c"], p["I_v"]
-    mu_inert = ch["mu_1c"] + (ch["mu_2c"] - ch["mu_1c"]) * Ic / (Ic + ch["I_c0"])
     m = Iv > 0
-    ax[0].scatter(Iv[m], (p["mu_eff"] - mu_inert)[m], s=14, c="C0", label="DEM")
+    ax[0].scatter(Iv[m], (p["mu_eff"] - mu_inert(Ic, ch["mu_1c"], ch["mu_2c"], ch["I_c0"]))[m], s=14, c="C0",
+                  label="DEM")
     for law, style in (("eq3_1a_mu", "k--"), ("eq3_1b_mu", "r-.")):
         if law_ok(report, law):
             mu1 = report["laws"][law]["parameters"]["mu_1c"]["value"]
             for fv, xs, ys in curves(report, law, "I_v", "I_c"):
                 if fv == 0:
                     ax[0].plot(xs, ys - mu1, style, label=f"{law} viscous part")
+    if paper is not None:
+        ax[0].scatter(Iv[m], (p["mu_eff"] - mu_inert(Ic, P.mu_1c, P.mu_2c, P.I_c0))[m], label="DEM - paper's mu_inert",
+                      **PAPER_POINTS)
+        for style, law in enumerate(("eq3_1a_mu", "eq3_1b_mu")):
+            paper_law(ax[0], paper, "fig08", law, log_span(Iv[m]), style)
     ax[0].set_xscale("log")
     ax[0].set_xlabel("I_v")
     ax[0].set_ylabel("mu_F = mu_eff - mu_inert")
     ax[0].legend(fontsize=8)
     # phi_s (1 + beta_v I_v^(0.5 + I_c)) vs I_c   (paper Fig. 8b)
-    ax[1].scatter(Ic, p["phi_s"] * (1 + ch["beta_v"] * Iv ** (0.5 + Ic)), s=14, c="C1")
+    ax[1].scatter(Ic, phi_collapse(p["phi_s"], Ic, Iv, ch["beta_v"]), s=14, c="C1")
     for fv, xs, ys in curves(report, "eq3_2_phi", "I_c", "I_v"):
         if fv == 0:
             ax[1].plot(xs, ys, "b--", label="phi_m / (1 + beta_c I_c)")
+    if paper is not None:
+        ax[1].scatter(Ic, phi_collapse(p["phi_s"], Ic, Iv, P.beta_v), label="DEM at the paper's beta_v",
+                      **PAPER_POINTS)
+        paper_law(ax[1], paper, "fig08", "eq3_2_phi", log_span(Ic))
     ax[1].set_xscale("log")
     ax[1].set_xlabel("I_c")
     ax[1].set_ylabel("phi_s (1 + beta_v I_v^(0.5 + I_c))")
@@ -227,7 +370,7 @@ def fig08(p, report, out, written):
     save(fig, out, "fig08_mu_F_and_phi_collapse.png", written)
 
 
-def fig09(p, report, out, written):
+def fig09(p, report, out, written, paper=None):
     if not has(p, "I_c", "I_v", "mu_eff", "phi_s"):
         return skip("fig09", ["I_c", "I_v", "mu_eff", "phi_s"])
     fig, ax = plt.subplots(1, 3, figsize=(16, 4.5))
@@ -243,6 +386,13 @@ def fig09(p, report, out, written):
             cp = [c for c in cp if c[0] in (None, 0)]
             if cm and cp:
                 a.plot(cp[0][2], cm[0][2], style, lw=1.2, label=f"{mu_law}[{phi_law}]")
+        if paper is not None:
+            # mu[phi] along I_c, I_s = I_v + alpha_s I_c, I_v over the data's ranges
+            for style, (law, I) in enumerate((("jop", p["I_c"]), ("trulsson", p["I_v"] + P.alpha_s * p["I_c"]),
+                                              ("boyer", p["I_v"]))):
+                label, mu = PAPER_LAWS[law + "_mu"]
+                xs = log_span(I)
+                paper_line(a, paper, "fig09", PAPER_LAWS[law + "_phi"][1](xs), mu(xs), label + " mu[phi]", style)
         a.set_xlabel("phi_s")
         a.set_ylabel("mu_eff")
         a.set_ylim(0, max(1.0, 1.1 * np.nanmax(p["mu_eff"])))
@@ -250,7 +400,7 @@ def fig09(p, report, out, written):
     save(fig, out, "fig09_mu_vs_phi.png", written)
 
 
-def fig11(p, report, out, written):
+def fig11(p, report, out, written, paper=None):
     if not has(p, "tau_c", "tau_v", "sigma", "phi_s", "I_c", "I_v"):
         return skip("fig11", ["tau_c", "tau_v", "sigma", "phi_s", "I_c", "I_v"])
     alpha = param(report, "eq3_5_fc", "alpha", 1.0)
@@ -260,6 +410,15 @@ def fig11(p, report, out, written):
     scatter_by(ax[0], p["phi_s"], nc, p["I_v"], "I_v")
     for _, xs, ys in curves(report, "eq3_5_fc", "phi_s"):
         ax[0].plot(xs, ys, "b--", label="f_c fit")
+    # The paper's f_c, f_v: over the data's phi_s, ending 0.005 below the paper's phi_m as the
+    # report's sampled f_c, f_v end below theirs.
+    phis = None
+    if paper is not None:
+        end = P.phi_m - 0.005
+        below = p["phi_s"][np.isfinite(p["phi_s"]) & (p["phi_s"] < end)]
+        phis = np.linspace(np.min(below), end, 80) if below.size else None
+    if phis is not None:
+        paper_law(ax[0], paper, "fig11", "eq3_5_fc", phis)
     ax[0].set_yscale("log")
     ax[0].set_xlabel("phi_s")
     ax[0].set_ylabel("tau_c / (alpha rho_p d^2 gamma_dot^2 + eta_f gamma_dot)")
@@ -270,6 +429,8 @@ def fig11(p, report, out, written):
     scatter_by(ax[1], p["phi_s"][m], nv, p["I_v"][m], "I_v")
     for _, xs, ys in curves(report, "eq3_5_fv", "phi_s"):
         ax[1].plot(xs, ys, "r--", label="f_v fit")
+    if phis is not None:
+        paper_law(ax[1], paper, "fig11", "eq3_5_fv", phis)
     ax[1].set_yscale("log")
     ax[1].set_xlabel("phi_s")
     ax[1].set_ylabel("tau_v / (eta_f gamma_dot)")
@@ -339,17 +500,25 @@ def fig14(p, report, out, written):
 
 
 def main(argv):
-    if len(argv) not in (4, 5):
+    # None: the paper's laws are not drawn; else the figures they were drawn on
+    paper = [] if "--paper-laws" in argv[1:] else None
+    argv = [a for a in argv if a != "--paper-laws"]
+    options = [a for a in argv[1:] if a.startswith("--")]
+    if options or len(argv) not in (4, 5):
+        if options:
+            print(f"calibration_plots: unknown option(s) {', '.join(options)}; known: --paper-laws", file=sys.stderr)
         print(__doc__, file=sys.stderr)
         return 2
     figures = {
-        "fig04": lambda: fig04(p, report, out, written),
-        "fig05": lambda: fig05(p, report, out, written),
-        "fig06": lambda: fig_by(p, report, out, written, "mu_eff", "eq3_1a_mu", "jop_mu", "boyer_mu", "fig06_mu.png"),
-        "fig07": lambda: fig_by(p, report, out, written, "phi_s", "eq3_2_phi", "jop_phi", "boyer_phi", "fig07_phi.png"),
-        "fig08": lambda: fig08(p, report, out, written),
-        "fig09": lambda: fig09(p, report, out, written),
-        "fig11": lambda: fig11(p, report, out, written),
+        "fig04": lambda: fig04(p, report, out, written, paper),
+        "fig05": lambda: fig05(p, report, out, written, paper),
+        "fig06": lambda: fig_by(p, report, out, written, "mu_eff", "eq3_1a_mu", "jop_mu", "boyer_mu", "fig06_mu.png",
+                                paper),
+        "fig07": lambda: fig_by(p, report, out, written, "phi_s", "eq3_2_phi", "jop_phi", "boyer_phi", "fig07_phi.png",
+                                paper),
+        "fig08": lambda: fig08(p, report, out, written, paper),
+        "fig09": lambda: fig09(p, report, out, written, paper),
+        "fig11": lambda: fig11(p, report, out, written, paper),
         "fig12": lambda: fig12(p, report, out, written),
         "fig14": lambda: fig14(p, report, out, written),
     }
@@ -373,6 +542,8 @@ def main(argv):
         figures[w]()
     for w in written:
         print(f"calibration_plots: wrote {w}")
+    if paper is not None:
+        print(f"calibration_plots: paper laws drawn on {', '.join(paper) if paper else 'no figure'}")
     return 0
 
 

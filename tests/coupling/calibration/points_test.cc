@@ -32,6 +32,29 @@ std::filesystem::path scratch(const std::string& name)
   std::filesystem::create_directories(dir);
   return dir;
 }
+
+// The plot script's inputs: points.csv and the fit_all report.json of pts, in dir.
+void write_plot_inputs(const std::filesystem::path& dir, const std::vector<CalibrationPoint>& pts)
+{
+  write_csv((dir / "points.csv").string(), pts);
+  std::ofstream f(dir / "report.json");
+  f << fit_all(pts).json.dump(1);
+}
+
+bool has_matplotlib()
+{
+  return std::system("/usr/bin/python3 -c 'import matplotlib, numpy' > /dev/null 2>&1") == 0;
+}
+
+const std::vector<std::string> all_figures = {"fig04_dry_and_viscous.png",
+                                              "fig05_ge.png",
+                                              "fig06_mu.png",
+                                              "fig07_phi.png",
+                                              "fig08_mu_F_and_phi_collapse.png",
+                                              "fig09_mu_vs_phi.png",
+                                              "fig11_stress_partition.png",
+                                              "fig12_fabric.png",
+                                              "fig14_temperature.png"};
 } // namespace
 
 TEST(CalibrationPoints, CsvRoundTripIsExact)
@@ -154,31 +177,45 @@ TEST(CalibrationPoints, FitAllSaysNotIdentifiableForDryOnlyData)
 
 TEST(CalibrationPlots, ScriptWritesTheFigure4PngFromSyntheticData)
 {
-  if (std::system("/usr/bin/python3 -c 'import matplotlib, numpy' > /dev/null 2>&1") != 0)
+  if (!has_matplotlib())
     GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib";
   const auto dir = scratch("plots");
-  const auto pts = synthetic_points(0.01, 5);
-  write_csv((dir / "points.csv").string(), pts);
-  {
-    std::ofstream f(dir / "report.json");
-    f << fit_all(pts).json.dump(1);
-  }
+  write_plot_inputs(dir, synthetic_points(0.01, 5));
   const PlotResult r = make_calibration_plots(
       (dir / "points.csv").string(), (dir / "report.json").string(), (dir / "png").string());
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_TRUE(std::filesystem::file_size(dir / "png" / "fig04_dry_and_viscous.png") > 10000)
       << r.log;
   // Every figure is drawn when every column is present.
-  for (const char* f : {"fig05_ge.png", "fig06_mu.png", "fig07_phi.png",
-                        "fig08_mu_F_and_phi_collapse.png", "fig09_mu_vs_phi.png",
-                        "fig11_stress_partition.png", "fig12_fabric.png", "fig14_temperature.png"})
+  for (const std::string& f : all_figures)
     EXPECT_TRUE(std::filesystem::exists(dir / "png" / f)) << f << "\n" << r.log;
   EXPECT_EQ(r.files.size(), 9u) << r.log;
+  EXPECT_EQ(r.log.find("paper laws"), std::string::npos) << r.log; // only with paper_laws
+}
+
+TEST(CalibrationPlots, PaperLawsAreDrawnBesideTheFitsOnTheFiguresWithAPaperCurve)
+{
+  if (!has_matplotlib())
+    GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib";
+  const auto dir = scratch("plots_paper_laws");
+  write_plot_inputs(dir, synthetic_points(0.01, 5));
+  const PlotResult r =
+      make_calibration_plots((dir / "points.csv").string(), (dir / "report.json").string(),
+                             (dir / "png").string(), {}, /*paper_laws=*/true);
+  ASSERT_TRUE(r.ok) << r.message;
+  for (const std::string& f : all_figures)
+    EXPECT_GT(std::filesystem::file_size(dir / "png" / f), 10000u) << f << "\n" << r.log;
+  EXPECT_EQ(r.files.size(), 9u) << r.log;
+  // Figs. 12 and 14 carry the paper's lines with or without the option.
+  EXPECT_NE(r.log.find("calibration_plots: paper laws drawn on fig04, fig05, fig06, fig07, fig08, "
+                       "fig09, fig11\n"),
+            std::string::npos)
+      << r.log;
 }
 
 TEST(CalibrationPlots, MissingColumnsAreSkippedAndMissingPythonIsAClearMessage)
 {
-  if (std::system("/usr/bin/python3 -c 'import matplotlib, numpy' > /dev/null 2>&1") != 0)
+  if (!has_matplotlib())
     GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib";
   const auto dir = scratch("plots_partial");
   std::vector<CalibrationPoint> pts = synthetic_points(0.01, 5);
