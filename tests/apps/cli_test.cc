@@ -9,8 +9,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <sys/wait.h>
 
 namespace fs = std::filesystem;
@@ -256,4 +258,27 @@ TEST_F(Cli, ThreadedRunChoosesHowThreadsWaitAndRecordsIt)
   EXPECT_EQ(wb, "OMP_WAIT_POLICY=passive (set by the user)");
   EXPECT_NE(slurp(chosen / "log.txt").find("# OpenMP waiting: "), std::string::npos);
   EXPECT_EQ(a["results"]["metrics"]["runout_m"], b["results"]["metrics"]["runout_m"]);
+}
+
+TEST_F(Cli, EveryExampleFileIsAcceptedByItsCommand)
+{
+  // examples/*.prm: each read by the command its header names, with every key known and in range.
+  const fs::path examples = fs::path(VISCOL_SOURCE_DIR) / "examples";
+  const std::pair<const char*, const char*> files[] = {
+      {"calibrate_paper.prm", "calibrate"},
+      {"calibrate_viscous.prm", "calibrate"},
+      {"collapse_dem_stiff.prm", "collapse"},
+      {"paper_granite_wet_point.prm", "shear-cell"}};
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(examples))
+    n += e.path().extension() == ".prm";
+  EXPECT_EQ(n, std::size(files)) << "an example file without a command in this test";
+  for (const auto& [file, command] : files)
+  {
+    const auto r = run(std::string(command) + " " + (examples / file).string() + " --print-parameters");
+    EXPECT_EQ(r.code, 0) << file << ": " << r.err;
+  }
+  const auto wet = run("shear-cell " + (examples / "paper_granite_wet_point.prm").string() +
+                       " --print-parameters");
+  EXPECT_NE(wet.out.find("set tangential_G_f = true"), std::string::npos);
 }
