@@ -2,11 +2,38 @@
 #include "coupling/collapse/column.h"
 #include "coupling/collapse/metrics.h"
 #include "coupling/common/material.h"
+#include "coupling/common/plots.h"
 #include "coupling/rheology/range_monitor.h"
 #include "coupling/rheology/rheology_json.h"
 
+#include <filesystem>
+
 namespace viscol::app
 {
+void write_flow_histogram_plot(RunContext& ctx)
+{
+  if (!ctx.prm.get_bool("collapse/flow_histogram_plot"))
+    return;
+  // rheology.json holds the box, not the points: viscol calibrate writes points.csv beside it.
+  std::vector<std::string> arguments = {ctx.out.directory()};
+  const std::string rheology = ctx.prm.get("collapse/rheology");
+  if (!rheology.empty())
+  {
+    const auto points = std::filesystem::path(rheology).parent_path() / "points.csv";
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(points, ec))
+      arguments.push_back(points.string());
+  }
+  const auto plots = run_plot_script("flow_histogram_plots.py", arguments);
+  std::string files;
+  for (const auto& f : plots.value("files", nlohmann::ordered_json::array()))
+    files += (files.empty() ? "" : ", ") + f.get<std::string>();
+  if (plots.value("status", "") == "written")
+    ctx.out.log("plots: " + files);
+  else
+    ctx.out.log("plots skipped: " + plots.value("message", std::string("no message")));
+}
+
 Command collapse_command()
 {
   Command c;
@@ -35,6 +62,10 @@ Command collapse_command()
         rheology::read_rheology_file(file, law);
     });
     rheology::RangeSettings::declare(prm);  // collapse/out_of_range, collapse/out_of_range_fraction
+    prm.declare("collapse/flow_histogram_plot", "true", Pattern::boolean(), "",
+                "Continuum models: write flow_histogram.png, where the flow went in (I_c, I_v) with "
+                "the calibrated box and the points of collapse/rheology's folder (needs "
+                "matplotlib; docs/closed_loop.md)");
     Material::declare(prm);
     ColumnGeometry::declare(prm);
     MetricsSettings::declare(prm);

@@ -63,6 +63,7 @@ void run_collapse_depth_averaged(RunContext& ctx)
         settings, column, material, record.law, metrics, ctx.out,
         {25, 50, 100, 200, 400, 800, 1600, 3200});
   write_summary(ctx.out, "collapse", prm, results);
+  write_flow_histogram_plot(ctx);
   std::error_code ec;
   std::filesystem::remove(checkpoint.path, ec);  // the run is complete: nothing to continue
   std::cout << "depth-averaged collapse: runout " << run.metrics.runout << " m ((L-L0)/L0 = "

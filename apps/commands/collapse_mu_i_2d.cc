@@ -137,6 +137,7 @@ void run_collapse_mu_i_2d(RunContext& ctx)
   if (!run.vtu_files.empty())
     results["fields"] = "mu_i_2d.pvd";
   write_summary(ctx.out, "collapse", ctx.prm, results);
+  write_flow_histogram_plot(ctx);  // rank 0 only (the others returned above)
   std::ostringstream m;
   m << "mu-i-2d: runout " << metrics.runout << " m, (L-L0)/L0 " << metrics.relative_runout
     << ", H_inf " << metrics.final_height << " m, repose " << metrics.repose_angle_deg

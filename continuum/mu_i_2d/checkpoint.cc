@@ -3,6 +3,7 @@
 #include "continuum/mu_i_2d/two_phase_solver.h"
 #include "coupling/common/parameters.h"
 
+#include <deal.II/base/array_view.h>
 #include <deal.II/base/mpi.h>
 
 #include <nlohmann/json.hpp>
@@ -38,6 +39,9 @@ rheology::RangeTally reduce_tally(const rheology::RangeTally& local, MPI_Comm co
   r.Iv_max = mpi::max(local.Iv_max, comm);
   mpi::sum(local.Ic_hist, comm, r.Ic_hist);
   mpi::sum(local.Iv_hist, comm, r.Iv_hist);
+  const std::size_t n_joint = local.joint.measure.size();
+  mpi::sum(dealii::ArrayView<const double>(local.joint.measure.data(), n_joint), comm,
+           dealii::ArrayView<double>(r.joint.measure.data(), n_joint));
   return r;
 }
 

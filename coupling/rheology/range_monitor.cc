@@ -109,6 +109,7 @@ nlohmann::json tally_state(const RangeTally& r)
   j["samples"] = r.samples;
   j["Ic_hist"] = std::vector<double>(r.Ic_hist, r.Ic_hist + n_hist_bins);
   j["Iv_hist"] = std::vector<double>(r.Iv_hist, r.Iv_hist + n_hist_bins);
+  j["joint"] = std::vector<double>(r.joint.measure.begin(), r.joint.measure.end());
   return j;
 }
 
@@ -120,9 +121,11 @@ void restore_tally_state(const nlohmann::json& j, RangeTally& r)
   const auto b = j.at("by_bound").get<std::vector<double>>();
   const auto hc = j.at("Ic_hist").get<std::vector<double>>();
   const auto hv = j.at("Iv_hist").get<std::vector<double>>();
+  const auto hj = j.at("joint").get<std::vector<double>>();
   if (b.size() != n_range_bounds || hc.size() != std::size_t(n_hist_bins) ||
-      hv.size() != std::size_t(n_hist_bins))
+      hv.size() != std::size_t(n_hist_bins) || hj.size() != r.joint.measure.size())
     throw std::runtime_error("range tally of another size");
+  std::copy(hj.begin(), hj.end(), r.joint.measure.begin());
   std::copy(b.begin(), b.end(), r.by_bound);
   std::copy(hc.begin(), hc.end(), r.Ic_hist);
   std::copy(hv.begin(), hv.end(), r.Iv_hist);
@@ -147,6 +150,7 @@ void RangeTally::merge(const RangeTally& o)
     Ic_hist[k] += o.Ic_hist[k];
     Iv_hist[k] += o.Iv_hist[k];
   }
+  joint.add(o.joint);
   Ic_min = std::min(Ic_min, o.Ic_min);
   Ic_max = std::max(Ic_max, o.Ic_max);
   Iv_min = std::min(Iv_min, o.Iv_min);
@@ -242,6 +246,8 @@ nlohmann::ordered_json RangeReport::to_json() const
     j["percentiles"] = nullptr;
   const double all = tally.flowing + tally.unconfined;
   j["unconfined_fraction"] = all > 0 ? tally.unconfined / all : 0.0;
+  // Where the flow went (docs/closed_loop.md): the input of calibrate's target rule.
+  j["joint_histogram"] = tally.joint.to_json(measure_unit);
   return j;
 }
 

@@ -14,6 +14,7 @@
 // `collapse` section: warn (default), refuse (the run fails, naming the fraction and the bound)
 // or ignore. See docs/depth_averaged.md ("rheology.json", "Calibrated range") and docs/mu_i_2d.md.
 
+#include "coupling/rheology/flow_histogram.h"
 #include "coupling/rheology/rheology_law.h"
 
 #include <nlohmann/json.hpp>
@@ -69,13 +70,15 @@ std::string policy_name(RangePolicy p);
 constexpr int hist_bins_per_decade = 10;
 constexpr int hist_log10_min = -10, hist_log10_max = 11;
 constexpr int n_hist_bins = (hist_log10_max - hist_log10_min) * hist_bins_per_decade;
-inline int hist_bin(double I)
+/// The bin of I given l = log10(I) (only read when I > 0).
+inline int hist_bin(double I, double l)
 {
   if (!(I > 0))
     return 0;
-  const double b = (std::log10(I) - hist_log10_min) * hist_bins_per_decade;
+  const double b = (l - hist_log10_min) * hist_bins_per_decade;
   return b <= 0 ? 0 : b >= n_hist_bins ? n_hist_bins - 1 : static_cast<int>(b);
 }
+inline int hist_bin(double I) { return hist_bin(I, I > 0 ? std::log10(I) : 0.0); }
 
 /// Running sums over one run (one MPI rank; the 2-D solver sums the ranks at the end).
 struct RangeTally
@@ -89,21 +92,25 @@ struct RangeTally
   double Iv_min = std::numeric_limits<double>::infinity(), Iv_max = -std::numeric_limits<double>::infinity();
   long samples = 0;                       // states added (confined)
   double Ic_hist[n_hist_bins] = {}, Iv_hist[n_hist_bins] = {};  // flowing measure per bin
+  FlowHistogram joint;                    // flowing measure per (I_c, I_v) class
 
   RangeTally() = default;
   explicit RangeTally(const ValidityRange& r) : range(r) {}
 
-  /// A flowing state with measure `w` (> 0). Branch-light, no allocation: called per point.
+  /// A flowing state with measure `w` (> 0). Branch-light, no allocation: called per point;
+  /// one log10 per I serves both histograms.
   void add(double Ic, double Iv, double w)
   {
+    const double lc = Ic > 0 ? std::log10(Ic) : 0.0, lv = Iv > 0 ? std::log10(Iv) : 0.0;
     flowing += w;
     ++samples;
     Ic_min = Ic < Ic_min ? Ic : Ic_min;
     Ic_max = Ic > Ic_max ? Ic : Ic_max;
     Iv_min = Iv < Iv_min ? Iv : Iv_min;
     Iv_max = Iv > Iv_max ? Iv : Iv_max;
-    Ic_hist[hist_bin(Ic)] += w;
-    Iv_hist[hist_bin(Iv)] += w;
+    Ic_hist[hist_bin(Ic, lc)] += w;
+    Iv_hist[hist_bin(Iv, lv)] += w;
+    joint.at(flow_class(Ic, lc), flow_class(Iv, lv)) += w;
     const bool b0 = Ic < range.Ic_min, b1 = Ic > range.Ic_max, b2 = Iv < range.Iv_min,
                b3 = Iv > range.Iv_max;
     if (b0 | b1 | b2 | b3)

@@ -101,6 +101,25 @@ TEST(MuI2dMpi, TwoRanksGiveTheRunoutOfOne)
               0.01 * a["metrics"]["final_height_m"].get<double>());
   EXPECT_NEAR(b["solver"]["phase_volume_error"].get<double>(),
               a["solver"]["phase_volume_error"].get<double>(), 1e-6);
+  // The joint (I_c, I_v) histogram is summed over the ranks: both hold the whole flowing
+  // measure, spread over the same bins (a state near a bin edge may cross it by round-off).
+  const auto& ha = a["rheology_range"]["joint_histogram"]["measure"];
+  const auto& hb = b["rheology_range"]["joint_histogram"]["measure"];
+  const double fa = a["rheology_range"]["flowing_measure"].get<double>();
+  const double fb = b["rheology_range"]["flowing_measure"].get<double>();
+  ASSERT_GT(fa, 0.0);
+  double sum_a = 0, sum_b = 0, l1 = 0;
+  for (std::size_t i = 0; i < ha.size(); ++i)
+    for (std::size_t j = 0; j < ha[i].size(); ++j)
+    {
+      sum_a += ha[i][j].get<double>();
+      sum_b += hb[i][j].get<double>();
+      l1 += std::abs(ha[i][j].get<double>() / fa - hb[i][j].get<double>() / fb);
+    }
+  EXPECT_NEAR(sum_a, fa, 1e-12 * fa);
+  EXPECT_NEAR(sum_b, fb, 1e-12 * fb);
+  EXPECT_NEAR(fb, fa, 1e-6 * fa);
+  EXPECT_LT(l1, 1e-3);
   // Only rank 0 writes: one log line per run, not two.
   std::ifstream log(dir / "np2" / "log.txt");
   std::stringstream text;

@@ -55,6 +55,31 @@ nlohmann::json summary(const fs::path& dir)
   return nlohmann::json::parse(in);
 }
 
+/// The joint histogram of rheology_range holds the whole flowing measure, and the run drew it
+/// (or said in log.txt why not: no matplotlib).
+void expect_flow_histogram(const fs::path& run)
+{
+  const auto r = summary(run)["results"]["rheology_range"];
+  const auto& h = r["joint_histogram"];
+  ASSERT_EQ(h["measure"].size(), 39u);
+  double total = 0;
+  for (const auto& row : h["measure"])
+  {
+    ASSERT_EQ(row.size(), 39u);
+    for (const auto& m : row)
+      total += m.get<double>();
+  }
+  const double flowing = r["flowing_measure"].get<double>();
+  EXPECT_GT(flowing, 0.0);
+  EXPECT_NEAR(total, flowing, 1e-12 * flowing);
+  EXPECT_EQ(h["measure_unit"], "m^2 s");
+  std::ifstream in(run / "log.txt");
+  std::stringstream log;
+  log << in.rdbuf();
+  if (log.str().find("plots skipped") == std::string::npos)
+    EXPECT_TRUE(fs::exists(run / "flow_histogram.png")) << log.str();
+}
+
 fs::path temp(const std::string& tag)
 {
   const fs::path d = fs::temp_directory_path() / ("viscol_range_" + tag + "_" + std::to_string(::getpid()));
@@ -80,11 +105,19 @@ TEST(CollapseRange, DepthAveragedWarnsRefusesAndReportsNoRange)
   EXPECT_NEAR(jn["validity"]["Ic_max"].get<double>(), 0.1, 1e-15);
   EXPECT_EQ(jn["policy"], "warn");
   EXPECT_GT(jn["extremes"]["Ic_max"].get<double>(), jn["extremes"]["Ic_min"].get<double>());
+  expect_flow_histogram(dir / "warn");
 
   r = run(base + "--set collapse/rheology=" + wide.string() + " --output " + (dir / "wide").string(), dir / "wide");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(r.output.find("warning:"), std::string::npos) << r.output;
   EXPECT_EQ(summary(dir / "wide")["results"]["rheology_range"]["fraction_outside"].get<double>(), 0.0);
+  // Without the plot: the histogram is still in summary.json, no PNG.
+  r = run(base + "--set collapse/rheology=" + wide.string() +
+              " --set collapse/flow_histogram_plot=false --output " + (dir / "noplot").string(),
+          dir / "noplot");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "noplot" / "flow_histogram.png"));
+  EXPECT_EQ(summary(dir / "noplot")["results"]["rheology_range"]["joint_histogram"]["measure"].size(), 39u);
 
   r = run(base + "--set collapse/rheology=" + narrow.string() + " --set collapse/out_of_range=refuse --output " +
               (dir / "refuse").string(), dir / "refuse");
@@ -129,5 +162,6 @@ TEST(CollapseRange, MuI2dRefusesANarrowRangeAndReportsAWideOne)
   EXPECT_TRUE(jw["calibrated"].get<bool>());
   EXPECT_EQ(jw["fraction_outside"].get<double>(), 0.0);
   EXPECT_GT(jw["flowing_measure"].get<double>(), 0.0);
+  expect_flow_histogram(dir / "wide");
   fs::remove_all(dir);
 }
