@@ -8,8 +8,10 @@
 #include "coupling/calibration/points.h"
 #include "coupling/calibration/points_hdf5.h"
 #include "coupling/calibration/rheology_record.h"
+#include "coupling/calibration/targets.h"
 #include "coupling/common/material.h"
 #include "coupling/common/summary.h"
+#include "coupling/rheology/range_monitor.h"
 
 #include <algorithm>
 #include <iomanip>
@@ -39,6 +41,74 @@ std::vector<std::string> held_parameters(const Parameters& prm)
     held.push_back(name);
   }
   return held;
+}
+
+std::vector<std::string> comma_list(const std::string& text)
+{
+  std::vector<std::string> v;
+  std::stringstream ss(text);
+  for (std::string cell; std::getline(ss, cell, ',');)
+  {
+    const auto b = cell.find_first_not_of(" \t");
+    if (b != std::string::npos)
+      v.push_back(cell.substr(b, cell.find_last_not_of(" \t") - b + 1));
+  }
+  return v;
+}
+
+/// The targets chosen from the flow of calibrate/target_runs (docs/closed_loop.md), as the
+/// "I_c:I_v, ..." text the sweep appends to sweep/targets. Throws InputError naming
+/// calibrate/target_runs for a run folder that holds no flow histogram.
+struct RunTargets
+{
+  std::vector<std::string> runs;
+  calibration::TargetChoice choice;
+  std::string text;
+};
+RunTargets targets_from_runs(const Parameters& prm)
+{
+  using namespace calibration;
+  RunTargets t;
+  t.runs = comma_list(prm.get("calibrate/target_runs"));
+  std::vector<rheology::FlowHistogram> histograms;
+  rheology::ValidityRange box;
+  bool have_box = false;
+  for (const std::string& dir : t.runs)
+  {
+    FlowRun run;
+    try
+    {
+      run = read_flow_run(dir);
+    }
+    catch (const InputError& e)
+    {
+      throw InputError(std::string("calibrate/target_runs: ") + e.what());
+    }
+    histograms.push_back(run.histogram);
+    if (!have_box && rheology::is_calibrated(run.box))
+    {
+      box = run.box;
+      have_box = true;
+    }
+  }
+  // Covered already: the nominal targets of the sweep and the measured points of the file.
+  std::vector<ShearPoint> points = nominal_sweep_targets(prm);
+  const std::string source = prm.get("calibrate/source"), file = prm.get("calibrate/points_file");
+  if ((source == "file" || source == "both") && !file.empty())
+    for (const CalibrationPoint& p : read_csv(file))
+      if (p.I_c.has() && p.I_v.has())
+        points.push_back({p.I_c.value, p.I_v.value});
+  TargetRule rule;
+  rule.cover_factor = prm.get_double("calibrate/target_cover_factor");
+  rule.Ic_min = prm.get_double("calibrate/target_Ic_min");
+  t.choice = choose_targets(combine_normalised(histograms), points, box,
+                            static_cast<int>(prm.get_integer("calibrate/target_budget")), rule);
+  std::ostringstream text;
+  text << std::setprecision(2);
+  for (const Target& c : t.choice.targets)
+    text << (text.tellp() > 0 ? ", " : "") << c.I_c << ":" << c.I_v;
+  t.text = text.str();
+  return t;
 }
 }  // namespace
 
@@ -75,6 +145,19 @@ Command calibrate_command()
                 "With calibrate/plots: also draw the paper's own curves at its published "
                 "coefficients (Table 1, Eqs. 3.1a, 3.1b, 3.2, Fig. 11's f_c, f_v) beside the fitted "
                 "laws, black dashed (docs/calibration.md, Plots)");
+    prm.declare("calibrate/target_runs", "", Pattern::text(), "",
+                "Comma-separated output folders of continuum collapses: up to target_budget new "
+                "shear-cell targets are chosen where their flow went (results/rheology_range/"
+                "joint_histogram) and run after sweep/targets; run into the folder of the earlier "
+                "calibration to keep its finished points (docs/closed_loop.md)");
+    prm.declare("calibrate/target_budget", "4", Pattern::integer(1, 100), "-",
+                "With target_runs: the most new shear cells chosen");
+    prm.declare("calibrate/target_cover_factor", "2", Pattern::real(1.01, 100), "-",
+                "With target_runs: a shear cell covers the flow within this factor of its I_c and "
+                "I_v");
+    prm.declare("calibrate/target_Ic_min", "1e-3", Pattern::real(1e-5, 0.5), "-",
+                "With target_runs: the smallest I_c of a new target (a cell's steps per strain "
+                "grow as 1/I_c); flow below it is served by a cell at it");
     Material::declare(prm);
     declare_calibration_sweep(prm);
     prm.add_check([](const Parameters& p) {
@@ -85,6 +168,18 @@ Command calibrate_command()
       if (source == "sweep" || source == "both" || p.get("calibrate/points_file").empty())
         check_calibration_sweep(p);
       held_parameters(p);
+      if (!comma_list(p.get("calibrate/target_runs")).empty())
+      {
+        if (p.get("sweep/mode") != "targets")
+          throw InputError("calibrate/target_runs: needs sweep/mode = targets (the chosen cells "
+                           "join sweep/targets)");
+        if (source == "file" || (source == "auto" && !p.get("calibrate/points_file").empty()))
+          throw InputError("calibrate/target_runs: needs a sweep to run the chosen cells; "
+                           "allowed: calibrate/source = sweep or both");
+        // The chosen cells must make valid sweep points (e.g. a wet cell's lubrication range).
+        const RunTargets t = targets_from_runs(p);
+        (void)t;
+      }
     });
   };
   c.run = [](RunContext& ctx) {
@@ -101,9 +196,28 @@ Command calibrate_command()
       points = read_csv(file);
       source = file;
     }
+    Json from_runs;
+    std::string extra_targets;
+    if (!comma_list(ctx.prm.get("calibrate/target_runs")).empty())
+    {
+      const RunTargets t = targets_from_runs(ctx.prm);
+      extra_targets = t.text;
+      from_runs = t.choice.to_json();
+      from_runs["runs"] = t.runs;
+      from_runs["budget"] = ctx.prm.get_integer("calibrate/target_budget");
+      from_runs["chosen"] = t.text;
+      std::ostringstream line;
+      line << std::setprecision(3) << "calibrate: " << t.choice.targets.size()
+           << " target(s) from the flow of " << t.runs.size() << " run(s): "
+           << (t.text.empty() ? "none needed" : t.text) << "; flow not covered by a cell: "
+           << 100 * from_runs["fraction_uncovered_before"].get<double>() << " % before, "
+           << 100 * from_runs["fraction_uncovered_after"].get<double>() << " % after";
+      std::cout << line.str() << "\n";
+      ctx.out.log(line.str());
+    }
     if (source_mode == "sweep" || source_mode == "both")
     {
-      SweepOutcome sweep = run_calibration_sweep(ctx);
+      SweepOutcome sweep = run_calibration_sweep(ctx, extra_targets);
       if (!sweep.root)
         return;  // MPI ranks other than 0: rank 0 fits and writes
       points.insert(points.end(), sweep.points.begin(), sweep.points.end());
@@ -165,6 +279,8 @@ Command calibrate_command()
     results["points_table"] = {{"csv", ctx.out.path("points.csv")}, {"hdf5", ctx.out.path("points.h5")}};
     if (!sweep_summary.is_null())
       results["sweep"] = sweep_summary;
+    if (!from_runs.is_null())
+      results["targets_from_runs"] = from_runs;
     if (!fit)
     {
       say("calibrate: calibrate/fit = false: the table is written, no law fitted");

@@ -115,7 +115,7 @@ struct SweepPoint
 /// The points of the sweep, each with a label (its folder) and a key: every setting that
 /// changes its result and the shear cell's measurement version, so that a resumed sweep never
 /// keeps a point run with other settings or measured by other rules.
-std::vector<SweepPoint> sweep_points(const Parameters& prm)
+std::vector<SweepPoint> sweep_points(const Parameters& prm, const std::string& extra_targets = "")
 {
   const Material material = Material::parse(prm);
   const dem::ShearCellSettings base = dem::ShearCellSettings::parse(prm);
@@ -128,7 +128,7 @@ std::vector<SweepPoint> sweep_points(const Parameters& prm)
   std::vector<SweepPoint> points;
   if (prm.get("sweep/mode") == "targets")
   {
-    std::stringstream ss(prm.get("sweep/targets"));
+    std::stringstream ss(prm.get("sweep/targets") + (extra_targets.empty() ? "" : "," + extra_targets));
     std::string cell;
     while (std::getline(ss, cell, ','))
     {
@@ -297,6 +297,15 @@ calibration::Measured measured(const Json& j, const char* name)
 
 void check_calibration_sweep(const Parameters& prm) { sweep_points(prm); }
 
+std::vector<calibration::ShearPoint> nominal_sweep_targets(const Parameters& prm)
+{
+  std::vector<calibration::ShearPoint> v;
+  if (prm.get("sweep/mode") == "targets")
+    for (const SweepPoint& p : sweep_points(prm))
+      v.push_back({p.cell.inertial_number, p.cell.viscous_number});
+  return v;
+}
+
 calibration::CalibrationPoint point_from_shear_cell_json(const Json& r)
 {
   calibration::CalibrationPoint p;
@@ -335,9 +344,9 @@ Json point_record(const SweepPoint& p, const Json& result)
               {"created", utc_timestamp()}, {"result", result}};
 }
 
-SweepOutcome run_calibration_sweep(RunContext& ctx)
+SweepOutcome run_calibration_sweep(RunContext& ctx, const std::string& extra_targets)
 {
-  const std::vector<SweepPoint> points = sweep_points(ctx.prm);
+  const std::vector<SweepPoint> points = sweep_points(ctx.prm, extra_targets);
   const bool resume = ctx.prm.get_bool("sweep/resume");
   SweepMpi mpi;
   const std::string folder = ctx.out.path("points");

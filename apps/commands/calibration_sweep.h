@@ -9,6 +9,7 @@
 
 #include "apps/command.h"
 #include "coupling/calibration/points.h"
+#include "coupling/calibration/targets.h"
 
 #include <string>
 #include <vector>
@@ -30,8 +31,13 @@ struct SweepOutcome
   nlohmann::ordered_json summary;                       // per point: label, status, wall time
 };
 
-/// Runs (or resumes) the sweep. Throws InputError for a malformed target list or grid.
-SweepOutcome run_calibration_sweep(RunContext& ctx);
+/// The (I_c, I_v) of sweep/targets (empty in grid mode).
+std::vector<calibration::ShearPoint> nominal_sweep_targets(const Parameters& prm);
+
+/// Runs (or resumes) the sweep: sweep/targets, then `extra_targets` (the same "I_c:I_v, ..."
+/// form; calibrate's targets chosen from flow histograms). Throws InputError for a malformed
+/// target list or grid.
+SweepOutcome run_calibration_sweep(RunContext& ctx, const std::string& extra_targets = "");
 
 /// The CalibrationPoint of one shear-cell result (the JSON of ShearCellResult::to_json()).
 calibration::CalibrationPoint point_from_shear_cell_json(const nlohmann::ordered_json& result);

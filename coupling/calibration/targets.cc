@@ -1,9 +1,12 @@
 #include "coupling/calibration/targets.h"
 
+#include "coupling/common/parameters.h"
 #include "coupling/rheology/range_monitor.h"
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 namespace viscol::calibration
@@ -186,6 +189,41 @@ TargetChoice choose_targets(const FlowHistogram& h, const std::vector<ShearPoint
           c.outside_box_after += m;
       }
   return c;
+}
+
+FlowRun read_flow_run(const std::string& run_dir)
+{
+  FlowRun run;
+  run.summary_file = (std::filesystem::path(run_dir) / "summary.json").string();
+  std::ifstream in(run.summary_file);
+  if (!in)
+    throw InputError(run.summary_file + ": cannot be read (a continuum collapse's output folder?)");
+  nlohmann::json j;
+  try
+  {
+    j = nlohmann::json::parse(in);
+  }
+  catch (const std::exception&)
+  {
+    throw InputError(run.summary_file + ": not valid JSON");
+  }
+  const nlohmann::json* r = nullptr;
+  if (j.is_object() && j.contains("results") && j["results"].is_object() &&
+      j["results"].contains("rheology_range"))
+    r = &j["results"]["rheology_range"];
+  if (!r || !r->is_object() || !r->contains("joint_histogram"))
+    throw InputError(run.summary_file + ": results/rheology_range/joint_histogram: missing (not a "
+                     "continuum collapse, or written by an older build)");
+  run.histogram = FlowHistogram::from_json(r->at("joint_histogram"), run.summary_file);
+  if (r->value("calibrated", false) && r->contains("validity"))
+  {
+    const auto& v = r->at("validity");
+    const auto bound = [&](const char* key, double unbounded_value) {
+      return v.contains(key) && v[key].is_number() ? v[key].get<double>() : unbounded_value;
+    };
+    run.box = {bound("Ic_min", 0), bound("Ic_max", 1e30), bound("Iv_min", 0), bound("Iv_max", 1e30)};
+  }
+  return run;
 }
 
 FlowHistogram combine_normalised(const std::vector<FlowHistogram>& runs)

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <string>
 #include <vector>
 
 namespace viscol::calibration
@@ -59,6 +60,18 @@ struct TargetChoice
 TargetChoice choose_targets(const rheology::FlowHistogram& h, const std::vector<ShearPoint>& points,
                             const rheology::ValidityRange& box, int budget,
                             const TargetRule& rule = {});
+
+/// What a continuum collapse's summary.json says about its flow: the joint histogram and the box
+/// of the law it ran on (unbounded when it had none).
+struct FlowRun
+{
+  std::string summary_file;
+  rheology::FlowHistogram histogram;
+  rheology::ValidityRange box{0, 1e30, 0, 1e30};
+};
+/// Reads RUN_DIR/summary.json (results/rheology_range); throws InputError("<file>: why") when it
+/// is missing, unreadable, or holds no joint histogram of this layout.
+FlowRun read_flow_run(const std::string& run_dir);
 
 /// The sum of the histograms, each divided by its own total (empty ones are skipped): every run
 /// counts equally, whatever its duration or its measure's definition.
