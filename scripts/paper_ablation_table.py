@@ -5,7 +5,8 @@ Usage: paper_ablation_table.py RUNS_DIR PREFIX [VARIANT ...]
 Reads RUNS_DIR/PREFIX_VARIANT_kSEED/summary.json (viscol shear-cell output), groups the packings
 of each variant and prints a Markdown table: measured I_c, I_v (bulk fit), mu_eff, phi_s, Z_c,
 tau_v/tau, tau_v/(eta_f gamma_dot), mu_eff - mu_inert, and the paper's Eq. 3.1a, 3.1b, 3.2 at
-the measured I_c, I_v (Man et al., Table 1 / Eqs. 3.1-3.2 with its fitted coefficients).
+the measured I_c, I_v, and Table 1's viscous (Boyer) mu at the measured I_v (Man et al., its
+fitted coefficients).
 Each cell is the mean over packings +- its standard error (sd / sqrt(n)); with one packing the
 run's own standard error.
 """
@@ -35,6 +36,11 @@ def eq31a(ic, iv):
 
 def eq31b(ic, iv):
     return mu_inert(ic) + iv + 2.5 * PHI_M * math.sqrt(iv)
+
+
+def boyer_mu(iv):
+    # Table 1's viscous row (paper Fig. 4c): mu_1v + dmu_c / (1 + I_v0 / I_v) + I_v + 5/2 phi_m sqrt(I_v)
+    return 0.265 + 0.36 / (1 + 0.035 / iv) + iv + 2.5 * PHI_M * math.sqrt(iv) if iv > 0 else 0.265
 
 
 def eq32(ic, iv):
@@ -75,9 +81,9 @@ def main():
             continue
         groups.setdefault(mt.group(1), []).append(load(os.path.join(runs, name, "summary.json")))
     order = sys.argv[3:] or sorted(groups)
-    print("| variant | n | I_c | I_v | mu_eff | Eq. 3.1a | Eq. 3.1b | mu - mu_inert | Eq. 3.1a fluid part "
+    print("| variant | n | I_c | I_v | mu_eff | Eq. 3.1a | Eq. 3.1b | Boyer (Fig. 4c) | mu - mu_inert | Eq. 3.1a fluid part "
           "| phi_s | Eq. 3.2 | Z_c | phi_NR | tau_v/tau | tau_v/(eta_f gdot) | U_w/h / gdot | wall s |")
-    print("|" + "---|" * 17)
+    print("|" + "---|" * 18)
     for k in order:
         if k not in groups:
             continue
@@ -98,7 +104,7 @@ def main():
         wall = sum(col("wall_time")) / len(g)
         unsteady = sum(1 for v, _ in g if not v["steady"])
         print(f"| {k}{' (' + str(unsteady) + ' unsteady)' if unsteady else ''} | {len(g)} | {ic:.4f} | {iv:.4f} "
-              f"| {mu:.3f} +- {mu_e:.3f} | {eq31a(ic, iv):.3f} | {eq31b(ic, iv):.3f} "
+              f"| {mu:.3f} +- {mu_e:.3f} | {eq31a(ic, iv):.3f} | {eq31b(ic, iv):.3f} | {boyer_mu(iv):.3f} "
               f"| {fl:.3f} +- {fl_e:.3f} | {fluid31a(iv):.3f} "
               f"| {phi:.4f} +- {phi_e:.4f} | {eq32(ic, iv):.4f} | {z:.2f} | {nr:.3f} | {tvt:.3f} | {tvn:.1f} "
               f"| {nom:.3f} | {wall:.0f} |")
