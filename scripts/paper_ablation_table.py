@@ -59,6 +59,7 @@ def load(path):
     v["steady"] = r["run"]["steady"]
     v["wall_time"] = r["run"]["wall_time"]
     v["nominal_rate"] = m.get("nominal_shear_rate", float("nan"))
+    v["revision"] = d.get("viscol", {}).get("revision", "unknown")
     return v, e
 
 
@@ -81,6 +82,8 @@ def main():
             continue
         groups.setdefault(mt.group(1), []).append(load(os.path.join(runs, name, "summary.json")))
     order = sys.argv[3:] or sorted(groups)
+    revisions = sorted({v["revision"] for g in groups.values() for v, _ in g})
+    print(f"Binary revision(s): {', '.join(revisions)}.\n")
     print("| variant | n | I_c | I_v | mu_eff | Eq. 3.1a | Eq. 3.1b | Boyer (Fig. 4c) | mu - mu_inert | Eq. 3.1a fluid part "
           "| phi_s | Eq. 3.2 | Z_c | phi_NR | tau_v/tau | tau_v/(eta_f gdot) | U_w/h / gdot | wall s |")
     print("|" + "---|" * 18)
