@@ -429,6 +429,23 @@ nlohmann::ordered_json to_json(const FitResult& r, bool with_residuals)
     prm[info.parameters[i].name] = e;
   }
   j["parameters"] = prm;
+  if (r.ok() && r.covariance.size() == r.n_free * r.n_free && r.n_free > 0)
+  {
+    // The free parameters' covariance s^2 (J^T W J)^-1, in registry order (the se are the roots
+    // of its diagonal).
+    nlohmann::ordered_json names = nlohmann::ordered_json::array(), rows = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < info.n_parameters; ++i)
+      if (!r.fixed[i])
+        names.push_back(info.parameters[i].name);
+    for (std::size_t a = 0; a < r.n_free; ++a)
+    {
+      nlohmann::ordered_json row = nlohmann::ordered_json::array();
+      for (std::size_t b = 0; b < r.n_free; ++b)
+        row.push_back(r.cov(a, b));
+      rows.push_back(row);
+    }
+    j["covariance"] = {{"parameters", names}, {"matrix", rows}};
+  }
   j["n_points"] = r.n_points;
   j["n_free"] = r.n_free;
   j["weighted"] = r.weighted;

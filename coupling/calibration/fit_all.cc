@@ -1,4 +1,5 @@
 // fit_all(): every law of the registry fitted to a point table, with the JSON report.
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -293,6 +294,65 @@ void inertial_part_from_dry_fit(LawId id, const FitData& data, const FitOptions&
   r = std::move(held);
 }
 
+// The chosen law's parameter covariance, block-diagonal over the fits it comes from, under the
+// names rheology.json uses: the inertial part (mu_1c, mu_2c, I_c0) from the dry cells' jop_mu
+// fit when `jop` is given (mu_2c = mu_1c + delta_mu_c: C' = A C A^T), the friction fit's free
+// parameters, Eq. 3.2's free parameters. Held parameters are exact and not listed.
+nlohmann::ordered_json chosen_covariance(const FitResult& rm, const FitResult& rp, const FitResult* jop)
+{
+  std::vector<std::string> names;
+  std::vector<Eigen::MatrixXd> blocks;
+  if (jop)
+  {
+    Eigen::Matrix3d C, A;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        C(a, b) = jop->cov(a, b);
+    A << 1, 0, 0, 1, 1, 0, 0, 0, 1;
+    names.insert(names.end(), {"mu_1c", "mu_2c", "I_c0"});
+    blocks.push_back(A * C * A.transpose());
+  }
+  for (const FitResult* r : {&rm, &rp})
+  {
+    const LawInfo& info = law_info(r->law);
+    Eigen::MatrixXd C(r->n_free, r->n_free);
+    std::size_t a = 0;
+    for (std::size_t i = 0; i < info.n_parameters; ++i)
+      if (!r->fixed[i])
+      {
+        names.push_back(info.parameters[i].name);
+        for (std::size_t b = 0; b < r->n_free; ++b)
+          C(a, b) = r->cov(a, b);
+        ++a;
+      }
+    blocks.push_back(C);
+  }
+  const std::size_t n = names.size();
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
+  std::size_t at = 0;
+  for (const Eigen::MatrixXd& B : blocks)
+  {
+    M.block(at, at, B.rows(), B.cols()) = B;
+    at += B.rows();
+  }
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (std::size_t a = 0; a < n; ++a)
+  {
+    nlohmann::ordered_json row = nlohmann::ordered_json::array();
+    for (std::size_t b = 0; b < n; ++b)
+      row.push_back(M(a, b));
+    rows.push_back(row);
+  }
+  return {{"parameters", names},
+          {"matrix", rows},
+          {"note", std::string("s^2 (J^T W J)^-1 of each fit, block-diagonal: ") +
+                       (jop ? "the inertial part (mu_1c, mu_2c, I_c0) from the dry cells' jop_mu fit "
+                              "(mu_2c = mu_1c + delta_mu_c), the fluid part's conditional on it, "
+                            : "the friction law's fit, ") +
+                       "Eq. 3.2's fit; no covariance between the separate fits; held parameters "
+                       "are exact and not listed"}};
+}
+
 } // namespace
 
 FitReport fit_all(const std::vector<CalibrationPoint>& points, const FitAllOptions& o)
@@ -413,6 +473,10 @@ FitReport fit_all(const std::vector<CalibrationPoint>& points, const FitAllOptio
     }
     chosen["parameters"] = prm;
     chosen["standard_errors"] = se;
+    const bool inertial_from_jop = chosen.contains("inertial_part") &&
+                                   chosen["inertial_part"].value("from", "joint fit") != "joint fit";
+    chosen["covariance"] = chosen_covariance(
+        rm, rp, inertial_from_jop ? &report.results[static_cast<std::size_t>(LawId::jop_mu)] : nullptr);
     chosen["validity"] = {{"I_c_min", std::max(rm.range.Ic_min, rp.range.Ic_min)},
                           {"I_c_max", std::min(rm.range.Ic_max, rp.range.Ic_max)},
                           {"I_v_min", std::max(rm.range.Iv_min, rp.range.Iv_min)},

@@ -36,13 +36,23 @@ nlohmann::ordered_json rheology_json_from_report(const FitReport& report, const 
     for (const auto& [k, e] : chosen["standard_errors"].items())
       if (e.is_number() && prm.contains(k))
         record.errors[k] = e.get<double>();
+  if (chosen.contains("covariance"))
+  {
+    const auto& c = chosen["covariance"];
+    for (const auto& n : c["parameters"])
+      record.covariance.names.push_back(n.get<std::string>());
+    for (const auto& row : c["matrix"])
+      for (const auto& v : row)
+        record.covariance.matrix.push_back(v.get<double>());
+    record.covariance.note = c.value("note", std::string());
+  }
   record.source = source;
   auto j = rheology::to_json(record);
   nlohmann::ordered_json others = nlohmann::ordered_json::object();
   for (const auto& [name, law_json] : report.json["laws"].items())
   {
     nlohmann::ordered_json s;
-    for (const char* k : {"status", "parameters", "standard_errors", "rmse", "r2", "n_points"})
+    for (const char* k : {"status", "parameters", "standard_errors", "covariance", "rmse", "r2", "n_points"})
       if (law_json.contains(k))
         s[k] = law_json[k];
     others[name] = s;

@@ -140,6 +140,21 @@ nlohmann::ordered_json to_json(const RheologyRecord& r)
   for (const auto& [k, v] : r.errors)
     e[k] = v;
   j["errors"] = e;
+  if (!r.covariance.empty())
+  {
+    nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+    const std::size_t n = r.covariance.names.size();
+    for (std::size_t a = 0; a < n; ++a)
+    {
+      nlohmann::ordered_json row = nlohmann::ordered_json::array();
+      for (std::size_t b = 0; b < n; ++b)
+        row.push_back(r.covariance(a, b));
+      rows.push_back(row);
+    }
+    j["covariance"] = {{"parameters", r.covariance.names}, {"matrix", rows}};
+    if (!r.covariance.note.empty())
+      j["covariance"]["note"] = r.covariance.note;
+  }
   const ValidityRange& v = r.law.validity();
   j["validity"] = {{"Ic_min", v.Ic_min}, {"Ic_max", v.Ic_max}, {"Iv_min", v.Iv_min}, {"Iv_max", v.Iv_max}};
   j["source"] = r.source;
@@ -148,6 +163,70 @@ nlohmann::ordered_json to_json(const RheologyRecord& r)
 
 namespace
 {
+/// "covariance": {"parameters": [names], "matrix": [[...]], "note"}: known, distinct names; an
+/// n x n matrix of finite numbers, symmetric (to 1e-9 of its diagonal's scale), with a
+/// non-negative diagonal and correlations within [-1, 1] (to 1e-6).
+ParameterCovariance covariance_from_json(const nlohmann::json& jc, const std::set<std::string>& known,
+                                         const std::string& origin)
+{
+  const std::string key = "covariance";
+  if (!jc.is_object())
+    throw InputError(origin + ": " + key + ": must be an object {parameters, matrix, note}");
+  for (auto it = jc.begin(); it != jc.end(); ++it)
+    if (it.key() != "parameters" && it.key() != "matrix" && it.key() != "note")
+      throw InputError(origin + ": " + key + "/" + it.key() + ": unknown key (parameters, matrix, note)");
+  if (!jc.contains("parameters") || !jc["parameters"].is_array())
+    throw InputError(origin + ": " + key + "/parameters: missing (an array of parameter names)");
+  ParameterCovariance c;
+  std::set<std::string> seen;
+  for (const auto& name : jc["parameters"])
+  {
+    if (!name.is_string())
+      throw InputError(origin + ": " + key + "/parameters: must hold names (strings)");
+    const std::string n = name.get<std::string>();
+    if (!known.count(n))
+      throw InputError(origin + ": " + key + "/parameters: " + n + ": not a parameter of the law");
+    if (!seen.insert(n).second)
+      throw InputError(origin + ": " + key + "/parameters: " + n + ": listed twice");
+    c.names.push_back(n);
+  }
+  const std::size_t n = c.names.size();
+  if (!jc.contains("matrix") || !jc["matrix"].is_array() || jc["matrix"].size() != n)
+    throw InputError(origin + ": " + key + "/matrix: must be " + std::to_string(n) + " rows of " +
+                     std::to_string(n) + " numbers");
+  c.matrix.resize(n * n);
+  for (std::size_t a = 0; a < n; ++a)
+  {
+    const nlohmann::json& row = jc["matrix"][a];
+    if (!row.is_array() || row.size() != n)
+      throw InputError(origin + ": " + key + "/matrix: must be " + std::to_string(n) + " rows of " +
+                       std::to_string(n) + " numbers");
+    for (std::size_t b = 0; b < n; ++b)
+      c.matrix[a * n + b] = number(row[b], key + "/matrix", origin);
+  }
+  for (std::size_t a = 0; a < n; ++a)
+  {
+    if (c(a, a) < 0)
+      throw InputError(origin + ": " + key + "/matrix: the variance of " + c.names[a] + " is negative");
+    for (std::size_t b = 0; b < a; ++b)
+    {
+      const double scale = std::sqrt(c(a, a) * c(b, b));
+      if (std::abs(c(a, b) - c(b, a)) > 1e-9 * scale + 1e-300)
+        throw InputError(origin + ": " + key + "/matrix: not symmetric (" + c.names[a] + ", " + c.names[b] + ")");
+      if (std::abs(c(a, b)) > (1 + 1e-6) * scale)
+        throw InputError(origin + ": " + key + "/matrix: the correlation of " + c.names[a] + " and " +
+                         c.names[b] + " exceeds 1 in magnitude");
+    }
+  }
+  if (jc.contains("note"))
+  {
+    if (!jc["note"].is_string())
+      throw InputError(origin + ": " + key + "/note: must be a string");
+    c.note = jc["note"].get<std::string>();
+  }
+  return c;
+}
+
 void errors_and_source(const nlohmann::json& j, const std::set<std::string>& known, const std::string& origin,
                        RheologyRecord& r)
 {
@@ -166,6 +245,8 @@ void errors_and_source(const nlohmann::json& j, const std::set<std::string>& kno
       r.errors[it.key()] = e;
     }
   }
+  if (j.contains("covariance"))
+    r.covariance = covariance_from_json(j["covariance"], known, origin);
   if (j.contains("source"))
   {
     if (!j["source"].is_string())
@@ -213,7 +294,7 @@ RheologyRecord rheology_from_json(const nlohmann::json& j, const std::string& or
     throw InputError(origin + ": must be a JSON object");
   for (auto it = j.begin(); it != j.end(); ++it)
     if (!std::set<std::string>{"schema", "law", "parameters", "phi_law", "phi_parameters", "errors",
-                               "validity", "source", "other_laws", "inertial_part"}.count(it.key()))
+                               "covariance", "validity", "source", "other_laws", "inertial_part"}.count(it.key()))
       throw InputError(origin + ": " + it.key() + ": unknown key");
   if (!j.contains("schema") || j["schema"] != schema_name)
     throw InputError(origin + ": schema: must be \"" + std::string(schema_name) + "\"");
@@ -330,11 +411,78 @@ nlohmann::json picked_law_json(const nlohmann::json& j, const std::string& pick,
   values(fitted(mu_id), "parameters", "");
   values(fitted(phi_id), "phi_parameters", "phi/");
   out["errors"] = errors;
+  // The two fits' covariances (fit_report's "covariance" of each law), block-diagonal, when both
+  // have one; without them the record carries its errors alone.
+  const auto has_cov = [](const nlohmann::json& law) {
+    return law.contains("covariance") && law["covariance"].is_object() &&
+           law["covariance"].contains("parameters") && law["covariance"]["parameters"].is_array() &&
+           law["covariance"].contains("matrix") && law["covariance"]["matrix"].is_array();
+  };
+  if (has_cov(fitted(mu_id)) && has_cov(fitted(phi_id)))
+  {
+    const nlohmann::json& cm = fitted(mu_id)["covariance"];
+    const nlohmann::json& cp = fitted(phi_id)["covariance"];
+    nlohmann::json names = nlohmann::json::array();
+    for (const auto& n : cm["parameters"])
+      names.push_back(n);
+    for (const auto& n : cp["parameters"])
+      names.push_back("phi/" + (n.is_string() ? n.get<std::string>() : std::string("?")));
+    const std::size_t nm = cm["parameters"].size(), np = cp["parameters"].size();
+    nlohmann::json rows = nlohmann::json::array();
+    for (std::size_t a = 0; a < nm + np; ++a)
+    {
+      nlohmann::json row = nlohmann::json::array();
+      for (std::size_t b = 0; b < nm + np; ++b)
+      {
+        const nlohmann::json* m = a < nm && b < nm ? &cm["matrix"] : a >= nm && b >= nm ? &cp["matrix"] : nullptr;
+        const std::size_t i = a < nm ? a : a - nm, k = b < nm ? b : b - nm;
+        row.push_back(m && i < m->size() && (*m)[i].is_array() && k < (*m)[i].size() ? (*m)[i][k] : nlohmann::json(0.0));
+      }
+      rows.push_back(row);
+    }
+    out["covariance"] = {{"parameters", names},
+                         {"matrix", rows},
+                         {"note", "the friction and solid-fraction fits' covariances (fit_report), "
+                                  "block-diagonal"}};
+  }
   if (j.contains("validity"))
     out["validity"] = j["validity"];
   out["source"] = (j.contains("source") && j["source"].is_string() ? j["source"].get<std::string>() + "; " : "") +
                   "law picked from other_laws: " + pick + " with " + calibration::law_info(phi_id).name;
   return out;
+}
+
+namespace
+{
+/// Where a named parameter lives in the record's JSON: "parameters", or "phi_parameters" for a
+/// registry phi law's "phi/<name>".
+nlohmann::json& parameter_slot(nlohmann::json& j, const std::string& name)
+{
+  const bool phi = name.rfind("phi/", 0) == 0 && j.contains("phi_parameters");
+  nlohmann::json& group = j[phi ? "phi_parameters" : "parameters"];
+  const std::string key = phi ? name.substr(4) : name;
+  if (!group.is_object() || !group.contains(key))
+    throw InputError("rheology parameter " + name + ": the law " + j["law"].get<std::string>() +
+                     " has no such parameter");
+  return group[key];
+}
+}  // namespace
+
+RheologyRecord with_parameters(const RheologyRecord& record, const std::vector<std::string>& names,
+                               const std::vector<double>& values)
+{
+  if (names.size() != values.size())
+    throw std::invalid_argument("with_parameters: names and values differ in length");
+  nlohmann::json j = nlohmann::json::parse(to_json(record).dump());
+  for (std::size_t i = 0; i < names.size(); ++i)
+    parameter_slot(j, names[i]) = values[i];
+  return rheology_from_json(j, "drawn law");
+}
+
+double parameter_value(const RheologyRecord& record, const std::string& name)
+{
+  nlohmann::json j = nlohmann::json::parse(to_json(record).dump());
+  return parameter_slot(j, name).get<double>();
 }
 
 void write_rheology_file(const std::string& path, const RheologyRecord& record)

@@ -9,6 +9,8 @@
 //    "parameters": {that law's parameters by registry name},
 //    "phi_law": "jop_phi" | ... | "eq3_2_phi", "phi_parameters": {its parameters},
 //    "errors": {same keys, one standard deviation; optional; a registry phi law's as "phi/<name>"},
+//    "covariance": {"parameters": [keys of errors], "matrix": [[...]], "note": text} (optional:
+//                   the fit's parameter covariance, symmetric, its diagonal the errors squared),
 //    "validity": {"Ic_min", "Ic_max", "Iv_min", "Iv_max"} (optional; default: unbounded),
 //    "source": "free text (optional)",
 //    "other_laws": {name: fit summary} (optional, informational: every other fitted law)}
@@ -22,15 +24,36 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 namespace viscol::rheology
 {
+/// The covariance of a record's fitted parameters (those not listed are exact).
+struct ParameterCovariance
+{
+  std::vector<std::string> names;  // the keys of RheologyRecord::errors
+  std::vector<double> matrix;      // row-major, names.size()^2, symmetric
+  std::string note;                // how it was obtained
+  bool empty() const { return names.empty(); }
+  double operator()(std::size_t i, std::size_t j) const { return matrix[i * names.size() + j]; }
+};
+
 struct RheologyRecord
 {
   RheologyLaw law = RheologyLaw::paper_default();
   std::map<std::string, double> errors;  // one standard deviation per parameter
+  ParameterCovariance covariance;        // optional; empty when the record has none
   std::string source;
 };
+
+/// The record with the named parameters set to `values` (names as in `errors`; a registry phi
+/// law's as "phi/<name>"), checked as rheology_from_json checks a file: throws InputError when
+/// the values make no law (e.g. a negative I_c0). Errors and covariance are kept.
+RheologyRecord with_parameters(const RheologyRecord& record, const std::vector<std::string>& names,
+                               const std::vector<double>& values);
+/// The value of a named parameter of the record's law (names as in `errors`); throws InputError
+/// for a name the law does not have.
+double parameter_value(const RheologyRecord& record, const std::string& name);
 
 /// The law named by RheologyLaw::name(); throws InputError for another name.
 MuLaw mu_law_from_name(const std::string& name);
