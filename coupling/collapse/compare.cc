@@ -39,6 +39,8 @@ std::vector<double> doubles(const Json& j)
 
 const Json& metrics_of(const CollapseRun& r) { return r.summary["results"]["metrics"]; }
 
+Json not_estimated_json(const std::string& reason) { return {{"method", "not estimated"}, {"reason", reason}}; }
+
 double number(const Json& j, const char* key)
 {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
@@ -64,7 +66,120 @@ double profile_at(const std::vector<double>& x, const std::vector<double>& h, do
     return 0;
   return interpolate(x, h, xi);
 }
+const Json& uncertainty_of(const CollapseRun& r)
+{
+  static const Json none;
+  const Json& res = r.summary.contains("results") ? r.summary["results"] : none;
+  return res.is_object() && res.contains("uncertainty") ? res["uncertainty"] : none;
+}
+
+bool has_ensemble(const CollapseRun& r)
+{
+  const Json& u = uncertainty_of(r);
+  return u.is_object() && u.value("method", "") == "calibration ensemble" && u.contains("runout_m");
+}
+
+// The setting of a run that decides its law or its column: equal runs share the same text.
+std::string setting(const CollapseRun& r, const char* section, const char* key)
+{
+  if (!r.summary.contains("parameters") || !r.summary["parameters"].contains(section))
+    return "";
+  const Json& s = r.summary["parameters"][section];
+  return s.contains(key) ? s[key].dump() : "";
+}
+
+constexpr const char* band_metrics[] = {"runout_m", "repose_angle_deg", "final_height_m"};
 }  // namespace
+
+Json run_uncertainty(const CollapseRun& run, const std::vector<CollapseRun>& runs, bool linearised)
+{
+  if (has_ensemble(run))
+  {
+    const Json& u = uncertainty_of(run);
+    Json out;
+    out["method"] = "calibration ensemble";
+    out["description"] = "the run's own ensemble of " + std::to_string(u.value("n", 0)) +
+                         " laws drawn from the fitted parameters' distribution (" +
+                         u["draw"].value("distribution", std::string("?")) +
+                         "); band: 16th-84th percentile of the members";
+    out["n"] = u.value("n", 0);
+    for (const char* k : band_metrics)
+      out[k] = {{"value", u[k]["value"]}, {"mean", u[k]["mean"]}, {"low", u[k]["low"]}, {"high", u[k]["high"]}};
+    return out;
+  }
+  if (run.model == "dem")
+    return not_estimated_json("the DEM collapse's packing scatter is not sampled here (one packing): its value "
+                              "alone");
+  if (run.model == "mu-i-2d")
+  {
+    if (!linearised)
+      return not_estimated_json("the 2-D model runs no calibration ensemble (compare/uncertainty_2d = none)");
+    for (const CollapseRun& da : runs)
+      if (da.model == "depth-averaged" && has_ensemble(da) &&
+          setting(da, "collapse", "rheology") == setting(run, "collapse", "rheology") &&
+          setting(da, "collapse", "rheology_law") == setting(run, "collapse", "rheology_law") &&
+          setting(da, "column", "length") == setting(run, "column", "length") &&
+          setting(da, "column", "height") == setting(run, "column", "height"))
+      {
+        const Json& u = uncertainty_of(da);
+        const Json& m = metrics_of(run);
+        Json out;
+        out["method"] = "linearised from the depth-averaged ensemble";
+        out["description"] =
+            "no 2-D member is run: the depth-averaged ensemble of the same law and column (" + da.label +
+            ", " + std::to_string(u.value("n", 0)) +
+            " laws) carried over to the 2-D value, runout and H_inf by its relative offsets "
+            "(low/value, high/value), the repose angle by its offsets in degrees; assumes the 2-D "
+            "model responds to the law's parameters as the depth-averaged one does";
+        out["n"] = u.value("n", 0);
+        out["from"] = da.label;
+        for (const char* k : band_metrics)
+        {
+          const double v = number(m, k), dv = u[k]["value"].get<double>();
+          const double lo = u[k]["low"].get<double>(), hi = u[k]["high"].get<double>();
+          const bool angle = std::string(k) == "repose_angle_deg";
+          out[k] = {{"value", v},
+                    {"low", angle ? v + lo - dv : v * lo / dv},
+                    {"high", angle ? v + hi - dv : v * hi / dv}};
+        }
+        return out;
+      }
+    return not_estimated_json("the 2-D model runs no calibration ensemble, and no depth-averaged ensemble of "
+                              "the same law and column is in this comparison");
+  }
+  const Json& u = uncertainty_of(run);
+  return not_estimated_json(u.is_object() && u.contains("reason") ? u["reason"].get<std::string>()
+                                                                  : std::string("the run has no calibration ensemble"));
+}
+
+Verdict judge_target(double value, double limit, double low, double high)
+{
+  if (!std::isfinite(value))
+    return Verdict::missed;
+  if (!std::isfinite(low) || !std::isfinite(high))
+    return std::abs(value) <= limit ? Verdict::met : Verdict::missed;
+  if (low > high)
+    std::swap(low, high);
+  if (low >= -limit && high <= limit)
+    return Verdict::met;
+  if (high < -limit || low > limit)
+    return Verdict::missed;
+  return Verdict::not_resolved;
+}
+
+const char* verdict_name(Verdict v)
+{
+  switch (v)
+  {
+    case Verdict::met:
+      return "met";
+    case Verdict::missed:
+      return "missed";
+    case Verdict::not_resolved:
+      return "not resolved";
+  }
+  return "?";
+}
 
 CollapseRun read_collapse_run(const std::string& directory)
 {
@@ -168,6 +283,23 @@ Json compare_runs(const std::vector<CollapseRun>& runs, const ComparisonSettings
     if (settings.compare_with_experiment)
       row["repose_angle_vs_experiment_deg"] =
           row["repose_angle_deg"].get<double>() - settings.experiment_repose_angle_deg;
+
+    // The calibration band, and the differences' bands against the reference's value.
+    Json u = run_uncertainty(run, runs, settings.linearised_2d_uncertainty);
+    if (u.contains("runout_m"))
+    {
+      const auto band = [&](const char* k, double ref_value, bool relative) {
+        const double lo = u[k]["low"].get<double>(), hi = u[k]["high"].get<double>();
+        return relative ? Json{{"low", (lo - ref_value) / ref_value}, {"high", (hi - ref_value) / ref_value}}
+                        : Json{{"low", lo - ref_value}, {"high", hi - ref_value}};
+      };
+      u["runout_difference"] = band("runout_m", ref_runout, true);
+      u["final_height_difference"] = band("final_height_m", number(rm, "final_height_m"), true);
+      u["repose_angle_difference_deg"] = band("repose_angle_deg", number(rm, "repose_angle_deg"), false);
+      if (settings.compare_with_experiment)
+        u["repose_angle_vs_experiment_deg"] = band("repose_angle_deg", settings.experiment_repose_angle_deg, false);
+    }
+    row["uncertainty"] = u;
     table.push_back(row);
   }
   out["runs"] = table;
@@ -178,7 +310,10 @@ Json compare_runs(const std::vector<CollapseRun>& runs, const ComparisonSettings
       {"runout_difference", "(L_inf - L_inf,ref)/L_inf,ref"},
       {"profile_l1", "(1/X) int |h - h_ref| dx / H0 over [0, X], X = 1.1 max runout"},
       {"profile_max", "max |h - h_ref| / H0"},
-      {"front_rms", "RMS of x_f(t) - x_f,ref(t) at the reference's output times, / L0"}};
+      {"front_rms", "RMS of x_f(t) - x_f,ref(t) at the reference's output times, / L0"},
+      {"uncertainty", "the run's 68 % calibration band (16th-84th percentile) of runout_m, "
+                      "repose_angle_deg, final_height_m, and of the differences against the "
+                      "reference's value (the reference's own band is not folded in)"}};
   return out;
 }
 
@@ -207,6 +342,28 @@ std::string comparison_markdown(const Json& c)
       << cell(r["repose_angle_difference_deg"]) << " | " << cell(r["profile_l1"]) << " | "
       << cell(r["front_rms"]) << " | " << cell(r["max_volume_error"]) << " | "
       << cell(r["wall_time"]) << " |\n";
+  }
+  bool any_band = false;
+  for (const auto& r : c["runs"])
+    any_band = any_band || (r.contains("uncertainty") && r["uncertainty"].contains("runout_m"));
+  if (any_band)
+  {
+    s << "\nCalibration uncertainty (68 % band, 16th-84th percentile):\n\n"
+         "| run | runout [m] | H_inf [m] | repose [deg] | how |\n|---|---|---|---|---|\n";
+    for (const auto& r : c["runs"])
+    {
+      const Json& u = r.contains("uncertainty") ? r["uncertainty"] : Json();
+      s << "| " << r["label"].get<std::string>() << " | ";
+      if (u.is_object() && u.contains("runout_m"))
+      {
+        for (const char* k : {"runout_m", "final_height_m", "repose_angle_deg"})
+          s << cell(u[k]["low"]) << " - " << cell(u[k]["high"]) << " | ";
+        s << u["method"].get<std::string>() << " (" << u.value("n", 0) << " laws) |\n";
+      }
+      else
+        s << "- | - | - | not estimated" << (u.is_object() && u.contains("reason") ? ": " + u["reason"].get<std::string>() : "")
+          << " |\n";
+    }
   }
   if (c.contains("experiment"))
     s << "\nExperiment (paper section 4.3): repose angle "

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -29,7 +30,33 @@ struct ComparisonSettings
   std::string reference = "dem";  // a label, or a model name (first run of that model)
   double experiment_repose_angle_deg = 24.1;  // the paper's FAM experiment (section 4.3)
   bool compare_with_experiment = true;
+  /// The 2-D model's calibration band: linearised from a depth-averaged ensemble on the same law
+  /// in the comparison (see run_uncertainty), or not estimated.
+  bool linearised_2d_uncertainty = true;
 };
+
+/// compare.json's `uncertainty` of `run`: its own calibration ensemble (results/uncertainty of a
+/// depth-averaged run: runout_m, repose_angle_deg, final_height_m as {value, mean, low, high},
+/// method, n); for a 2-D run (with `linearised`) the depth-averaged ensemble of the same law
+/// (collapse/rheology and collapse/rheology_law) among `runs` carried over linearly: runout and
+/// H_inf by its relative offsets low/value, high/value, the angle by its offsets in degrees (the
+/// 2-D model's sensitivity to the law's parameters taken as the depth-averaged model's; no 2-D
+/// member is run); otherwise {"method": "not estimated", "reason"}.
+nlohmann::ordered_json run_uncertainty(const CollapseRun& run, const std::vector<CollapseRun>& runs,
+                                       bool linearised);
+
+/// A target |d| <= limit judged with the 68 % band [low, high] of d: met when the whole band
+/// meets it, missed when none of it does, not resolved when the band reaches across a limit (a
+/// band wider than the target, 2 limit, always does). Without a band (low, high NaN): met or
+/// missed on the value d. A NaN value is missed.
+enum class Verdict
+{
+  met,
+  missed,
+  not_resolved
+};
+Verdict judge_target(double value, double limit, double low = std::nan(""), double high = std::nan(""));
+const char* verdict_name(Verdict v);
 
 /// compare.json content: per run the metrics, relative differences to the reference, profile
 /// and front differences; `reference` names the run used.
