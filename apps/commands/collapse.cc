@@ -1,6 +1,7 @@
 #include "apps/commands/collapse_models.h"
 #include "coupling/collapse/column.h"
 #include "coupling/collapse/metrics.h"
+#include "coupling/collapse/uncertainty.h"
 #include "coupling/common/material.h"
 #include "coupling/common/plots.h"
 #include "coupling/rheology/range_monitor.h"
@@ -62,6 +63,7 @@ Command collapse_command()
         rheology::read_rheology_file(file, law);
     });
     rheology::RangeSettings::declare(prm);  // collapse/out_of_range, collapse/out_of_range_fraction
+    EnsembleSettings::declare(prm);         // collapse/ensemble_size, collapse/ensemble_seed
     prm.declare("collapse/flow_histogram_plot", "true", Pattern::boolean(), "",
                 "Continuum models: write flow_histogram.png, where the flow went in (I_c, I_v) with "
                 "the calibrated box and the points of collapse/rheology's folder (needs "

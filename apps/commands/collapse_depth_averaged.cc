@@ -2,6 +2,7 @@
 #include "apps/commands/collapse_models.h"
 #include "continuum/depth_averaged/checkpoint.h"
 #include "continuum/depth_averaged/collapse.h"
+#include "coupling/collapse/uncertainty.h"
 #include "coupling/common/summary.h"
 #include "coupling/common/parameters.h"
 #include "coupling/rheology/rheology_json.h"
@@ -58,6 +59,20 @@ void run_collapse_depth_averaged(RunContext& ctx)
   }
   Json results = run.to_json(settings, record.law);
   results["rheology_range"] = range.to_json();
+  // Calibration uncertainty: the same collapse with laws drawn from the fit's covariance.
+  auto member_settings = settings;
+  member_settings.vtu = false;
+  member_settings.benchmark = false;
+  std::string ensemble_line;
+  results["uncertainty"] = calibration_ensemble(
+      record, run.metrics, EnsembleSettings::parse(prm),
+      [&](const rheology::RheologyLaw& law) {
+        const auto member = depth_averaged::run_collapse(member_settings, column, material, law, metrics, nullptr);
+        return MemberResult{member.metrics, member.stopped};
+      },
+      &ensemble_line);
+  ctx.out.log(ensemble_line);
+  std::cout << ensemble_line << "\n";
   if (settings.benchmark)
     results["benchmark"] = depth_averaged::benchmark_collapse(
         settings, column, material, record.law, metrics, ctx.out,

@@ -12,9 +12,10 @@ namespace viscol::app
 {
 /// Left out of every collapse checkpoint's parameter fingerprint: the checkpoint section itself
 /// and output-only keys (dem_collapse/plots, collapse/flow_histogram_plot, declared for every
-/// model), which a restart may change and which older checkpoints lack.
+/// model; collapse/ensemble_*, whose ensemble runs after the checkpointed run), which a restart
+/// may change and which older checkpoints lack.
 inline const std::vector<std::string> collapse_fingerprint_excluded = {
-    "checkpoint/", "dem_collapse/plots", "collapse/flow_histogram_plot"};
+    "checkpoint/", "dem_collapse/plots", "collapse/flow_histogram_plot", "collapse/ensemble_"};
 void declare_collapse_depth_averaged(Parameters& prm);
 void run_collapse_depth_averaged(RunContext& ctx);
 void declare_collapse_mu_i_2d(Parameters& prm);

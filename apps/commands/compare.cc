@@ -23,6 +23,10 @@ Command compare_command()
                 "that model); falls back to the first run");
     prm.declare("compare/experiment", "true", Pattern::boolean(), "",
                 "Also compare the repose angle with the paper's FAM experiment (24.1 deg)");
+    prm.declare("compare/uncertainty_2d", "linearised", Pattern::choice({"linearised", "none"}), "",
+                "The 2-D runs' calibration band: linearised = the depth-averaged ensemble of the same "
+                "law and column among the runs carried over (runout, H_inf by relative offsets, the "
+                "angle in degrees; no 2-D member is run); none = not estimated (docs/closed_loop.md)");
     prm.declare("compare/plots", "true", Pattern::boolean(), "",
                 "Write PNG plots (needs /usr/bin/python3 with matplotlib)");
     prm.add_check([](const Parameters& p) {
@@ -41,12 +45,16 @@ Command compare_command()
     ComparisonSettings settings;
     settings.reference = ctx.prm.get("compare/reference");
     settings.compare_with_experiment = ctx.prm.get_bool("compare/experiment");
+    settings.linearised_2d_uncertainty = ctx.prm.get("compare/uncertainty_2d") == "linearised";
     auto comparison = compare_runs(runs, settings);
     const std::string table = comparison_markdown(comparison);
     std::cout << table;
     Json inputs = Json::object();
     for (const auto& r : runs)
       inputs[r.label] = r.summary;
+    for (const auto& row : comparison["runs"])  // the bands, for the deposit plot
+      if (inputs.contains(row["label"].get<std::string>()))
+        inputs[row["label"].get<std::string>()]["compare_uncertainty"] = row["uncertainty"];
     ctx.out.write("compare_inputs.json", inputs.dump(1) + "\n");
     if (ctx.prm.get_bool("compare/plots"))
       comparison["plots"] = run_plot_script("compare_plots.py", {ctx.out.path("compare_inputs.json"),

@@ -3,6 +3,7 @@
 // then report.md. A stage that is not built yet, or fails, is reported and the chain goes on.
 
 #include "apps/command.h"
+#include "coupling/collapse/compare.h"
 #include "coupling/common/summary.h"
 
 #include <algorithm>
@@ -333,38 +334,47 @@ std::string range_section(const std::string& root)
   return any ? md.str() : "";
 }
 
-/// The agreement targets on the demo column, each met or missed, plainly.
+/// The agreement targets on the demo column, each judged with the calibration band of the
+/// difference where compare.json has one: met, missed, or not resolved (judge_target).
 std::string agreement_section(const std::string& compare_json)
 {
   const Json c = read_json_file(compare_json);
   if (c.is_null() || !c.contains("runs"))
     return "";
   std::ostringstream md;
-  md << "\n## Agreement targets\n\n| check | value | target | result |\n|---|---|---|---|\n";
-  const auto row = [&](const std::string& what, double value, double limit, const std::string& unit,
-                       bool relative) {
-    std::ostringstream v, t;
-    v << std::setprecision(3) << (relative ? 100 * value : value) << (relative ? " %" : unit);
-    t << "within " << (relative ? 100 * limit : limit) << (relative ? " %" : unit);
-    const bool ok = std::isfinite(value) && std::abs(value) <= limit;
-    md << "| " << what << " | " << v.str() << " | " << t.str() << " | "
-       << (ok ? "met" : "**missed**") << " |\n";
-  };
+  md << "\n## Agreement targets\n\n| check | value | 68 % band | target | result |\n|---|---|---|---|---|\n";
   const auto num = [](const Json& j, const char* k) {
-    return j.contains(k) && j[k].is_number() ? j[k].get<double>() : std::nan("");
+    return j.is_object() && j.contains(k) && j[k].is_number() ? j[k].get<double>() : std::nan("");
+  };
+  // key: the difference in the compare.json row; its band: the same key in the row's uncertainty.
+  const auto row = [&](const std::string& what, const Json& run, const char* key, double limit,
+                       const std::string& unit, bool relative) {
+    const double value = num(run, key);
+    const Json& u = run.contains("uncertainty") ? run["uncertainty"] : Json();
+    const Json& b = u.is_object() && u.contains(key) ? u[key] : Json();
+    const double low = num(b, "low"), high = num(b, "high");
+    const double scale = relative ? 100 : 1;
+    const std::string suffix = relative ? " %" : unit;
+    std::ostringstream v, band, t;
+    v << std::setprecision(3) << scale * value << suffix;
+    if (std::isfinite(low) && std::isfinite(high))
+      band << std::setprecision(3) << scale * low << " to " << scale * high << suffix << " ("
+           << u.value("method", std::string()) << ")";
+    else
+      band << "not estimated";
+    t << "within " << scale * limit << suffix;
+    const Verdict verdict = judge_target(value, limit, low, high);
+    md << "| " << what << " | " << v.str() << " | " << band.str() << " | " << t.str() << " | "
+       << (verdict == Verdict::met ? "met" : "**" + std::string(verdict_name(verdict)) + "**") << " |\n";
   };
   bool have_dem = false;
   for (const auto& run : c["runs"])
-  {
-    const std::string model = run.value("model", "");
-    if (model == "dem")
+    if (run.value("model", "") == "dem")
     {
       have_dem = true;
       if (run.contains("repose_angle_vs_experiment_deg"))
-        row("DEM repose angle - experiment (24.1 deg)", num(run, "repose_angle_vs_experiment_deg"), 2,
-            " deg", false);
+        row("DEM repose angle - experiment (24.1 deg)", run, "repose_angle_vs_experiment_deg", 2, " deg", false);
     }
-  }
   if (!have_dem)
     return md.str() + "\nNo DEM run: the continuum-vs-DEM targets cannot be checked.\n";
   for (const auto& run : c["runs"])
@@ -372,14 +382,19 @@ std::string agreement_section(const std::string& compare_json)
     const std::string model = run.value("model", "");
     if (model == "mu-i-2d")
     {
-      row("2-D mu(I) runout vs DEM", num(run, "runout_difference"), 0.10, "", true);
-      row("2-D mu(I) repose angle vs DEM", num(run, "repose_angle_difference_deg"), 2, " deg", false);
+      row("2-D mu(I) runout vs DEM", run, "runout_difference", 0.10, "", true);
+      row("2-D mu(I) repose angle vs DEM", run, "repose_angle_difference_deg", 2, " deg", false);
     }
     if (model == "depth-averaged")
-      row("depth-averaged runout vs DEM", num(run, "runout_difference"), 0.20, "", true);
+      row("depth-averaged runout vs DEM", run, "runout_difference", 0.20, "", true);
   }
-  md << "\nA missed target is a finding, not a failure of the run: the model, the calibration range "
-        "and the resolution that explain it are discussed in docs/ (collapse pages).\n";
+  md << "\nThe band is the calibration uncertainty of the continuum run (the fitted law's parameters "
+        "drawn from their covariance; docs/closed_loop.md, \"Calibration uncertainty\"), against the "
+        "DEM's value: the DEM's own packing scatter is not in it. met: the whole band meets the "
+        "target; missed: none of it does; not resolved: the band reaches across a limit. Without a "
+        "band the value decides. A missed target is a finding, not a failure of the run: the model, "
+        "the calibration range and the resolution that explain it are discussed in docs/ (collapse "
+        "pages).\n";
   return md.str();
 }
 }  // namespace
@@ -468,7 +483,8 @@ Command demo_command()
       {
         auto sets = size_sets(size, "collapse-depth-averaged");
         sets.insert(sets.end(), {"collapse/model=depth-averaged", "collapse/rheology=" + rheology,
-                                 "collapse/rheology_law=" + law, "depth_averaged/vtu=false"});
+                                 "collapse/rheology_law=" + law, "depth_averaged/vtu=false",
+                                 "collapse/ensemble_size=0"});  // the chosen law's run has the band
         const std::string dir = root + "/laws/" + law;
         std::filesystem::create_directories(root + "/laws");
         const StageResult r = run_stage("collapse", sets, dir, ctx.out.command_line());

@@ -128,20 +128,22 @@ Json run_uncertainty(const CollapseRun& run, const std::vector<CollapseRun>& run
         out["description"] =
             "no 2-D member is run: the depth-averaged ensemble of the same law and column (" + da.label +
             ", " + std::to_string(u.value("n", 0)) +
-            " laws) carried over to the 2-D value, runout and H_inf by its relative offsets "
-            "(low/value, high/value), the repose angle by its offsets in degrees; assumes the 2-D "
-            "model responds to the law's parameters as the depth-averaged one does";
+            " laws) carried over to the 2-D value by its relative offsets (low/value, high/value), "
+            "for runout and H_inf; assumes the 2-D model responds to the law's parameters as the "
+            "depth-averaged one does (two members checked: docs/closed_loop.md)";
         out["n"] = u.value("n", 0);
         out["from"] = da.label;
-        for (const char* k : band_metrics)
+        for (const char* k : {"runout_m", "final_height_m"})
         {
           const double v = number(m, k), dv = u[k]["value"].get<double>();
-          const double lo = u[k]["low"].get<double>(), hi = u[k]["high"].get<double>();
-          const bool angle = std::string(k) == "repose_angle_deg";
           out[k] = {{"value", v},
-                    {"low", angle ? v + lo - dv : v * lo / dv},
-                    {"high", angle ? v + hi - dv : v * hi / dv}};
+                    {"low", v * u[k]["low"].get<double>() / dv},
+                    {"high", v * u[k]["high"].get<double>() / dv}};
         }
+        out["not_estimated"] = {
+            {"repose_angle_deg",
+             "the 2-D angle does not follow the depth-averaged one across the ensemble's laws (it "
+             "moved 1 deg where the depth-averaged moved 0.1: docs/closed_loop.md); its value alone"}};
         return out;
       }
     return not_estimated_json("the 2-D model runs no calibration ensemble, and no depth-averaged ensemble of "
@@ -286,19 +288,18 @@ Json compare_runs(const std::vector<CollapseRun>& runs, const ComparisonSettings
 
     // The calibration band, and the differences' bands against the reference's value.
     Json u = run_uncertainty(run, runs, settings.linearised_2d_uncertainty);
-    if (u.contains("runout_m"))
-    {
-      const auto band = [&](const char* k, double ref_value, bool relative) {
-        const double lo = u[k]["low"].get<double>(), hi = u[k]["high"].get<double>();
-        return relative ? Json{{"low", (lo - ref_value) / ref_value}, {"high", (hi - ref_value) / ref_value}}
-                        : Json{{"low", lo - ref_value}, {"high", hi - ref_value}};
-      };
-      u["runout_difference"] = band("runout_m", ref_runout, true);
-      u["final_height_difference"] = band("final_height_m", number(rm, "final_height_m"), true);
-      u["repose_angle_difference_deg"] = band("repose_angle_deg", number(rm, "repose_angle_deg"), false);
-      if (settings.compare_with_experiment)
-        u["repose_angle_vs_experiment_deg"] = band("repose_angle_deg", settings.experiment_repose_angle_deg, false);
-    }
+    const auto band = [&](const char* into, const char* k, double ref_value, bool relative) {
+      if (!u.contains(k))
+        return;
+      const double lo = u[k]["low"].get<double>(), hi = u[k]["high"].get<double>();
+      u[into] = relative ? Json{{"low", (lo - ref_value) / ref_value}, {"high", (hi - ref_value) / ref_value}}
+                         : Json{{"low", lo - ref_value}, {"high", hi - ref_value}};
+    };
+    band("runout_difference", "runout_m", ref_runout, true);
+    band("final_height_difference", "final_height_m", number(rm, "final_height_m"), true);
+    band("repose_angle_difference_deg", "repose_angle_deg", number(rm, "repose_angle_deg"), false);
+    if (settings.compare_with_experiment)
+      band("repose_angle_vs_experiment_deg", "repose_angle_deg", settings.experiment_repose_angle_deg, false);
     row["uncertainty"] = u;
     table.push_back(row);
   }
@@ -357,7 +358,8 @@ std::string comparison_markdown(const Json& c)
       if (u.is_object() && u.contains("runout_m"))
       {
         for (const char* k : {"runout_m", "final_height_m", "repose_angle_deg"})
-          s << cell(u[k]["low"]) << " - " << cell(u[k]["high"]) << " | ";
+          s << (u.contains(k) ? cell(u[k]["low"]) + " - " + cell(u[k]["high"]) : std::string("not estimated"))
+            << " | ";
         s << u["method"].get<std::string>() << " (" << u.value("n", 0) << " laws) |\n";
       }
       else

@@ -38,10 +38,11 @@ struct ComparisonSettings
 /// compare.json's `uncertainty` of `run`: its own calibration ensemble (results/uncertainty of a
 /// depth-averaged run: runout_m, repose_angle_deg, final_height_m as {value, mean, low, high},
 /// method, n); for a 2-D run (with `linearised`) the depth-averaged ensemble of the same law
-/// (collapse/rheology and collapse/rheology_law) among `runs` carried over linearly: runout and
-/// H_inf by its relative offsets low/value, high/value, the angle by its offsets in degrees (the
-/// 2-D model's sensitivity to the law's parameters taken as the depth-averaged model's; no 2-D
-/// member is run); otherwise {"method": "not estimated", "reason"}.
+/// (collapse/rheology and collapse/rheology_law) and column among `runs` carried over linearly:
+/// runout_m and final_height_m by its relative offsets low/value, high/value (the 2-D model's
+/// sensitivity to the law's parameters taken as the depth-averaged model's; no 2-D member is
+/// run), the angle not estimated (`not_estimated`: {"repose_angle_deg": why}); otherwise
+/// {"method": "not estimated", "reason"}. A metric without a band is absent.
 nlohmann::ordered_json run_uncertainty(const CollapseRun& run, const std::vector<CollapseRun>& runs,
                                        bool linearised);
 

@@ -21,17 +21,30 @@ def main():
     written = []
 
     fig, ax = plt.subplots(figsize=(7, 3.5))
+    banded = False
     for label, s in runs.items():
         m = s["results"]["metrics"]
         p = m["final_profile"]
-        ax.plot([1e3 * x for x in p["x_m"]], [1e3 * h for h in p["h_m"]],
-                label=f'{label} ({s["parameters"]["collapse"]["model"]})')
+        line, = ax.plot([1e3 * x for x in p["x_m"]], [1e3 * h for h in p["h_m"]],
+                        label=f'{label} ({s["parameters"]["collapse"]["model"]})')
+        # The calibration band of compare.json (viscol compare adds it as compare_uncertainty):
+        # the runout's as a shaded strip, H_inf's as a bar at the top of the deposit.
+        u = s.get("compare_uncertainty", {})
+        if "runout_m" in u:
+            ax.axvspan(1e3 * u["runout_m"]["low"], 1e3 * u["runout_m"]["high"], color=line.get_color(),
+                       alpha=0.25, lw=0)
+            banded = True
+        if "final_height_m" in u and p["h_m"]:
+            top = max(range(len(p["h_m"])), key=lambda i: p["h_m"][i])
+            lo, hi = u["final_height_m"]["low"], u["final_height_m"]["high"]
+            ax.errorbar([1e3 * p["x_m"][top]], [1e3 * 0.5 * (lo + hi)], yerr=[[1e3 * 0.5 * (hi - lo)]],
+                        color=line.get_color(), capsize=3, lw=1)
         col = s["parameters"]["column"]
     L0, H0 = 1e3 * col["length"], 1e3 * col["height"]
     ax.plot([0, L0, L0], [H0, H0, 0], "k:", lw=1, label="initial column")
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("h [mm]")
-    ax.set_title("Deposit profiles")
+    ax.set_title("Deposit profiles" + (" (shaded: 68 % calibration band of the runout)" if banded else ""))
     ax.set_aspect("equal", adjustable="datalim")
     ax.legend(fontsize=8)
     fig.tight_layout()

@@ -212,17 +212,18 @@ TEST(CompareUncertainty, EntriesPerRunAndTheTwoDimensionalLinearisation)
   EXPECT_NEAR(ud["repose_angle_difference_deg"]["low"].get<double>(), -4.5, 1e-12);
   EXPECT_NEAR(ud["repose_angle_vs_experiment_deg"]["high"].get<double>(), 20.6 - 24.1, 1e-12);
 
-  // The 2-D run on the same law and column: lengths scaled by the relative offsets, the angle
-  // shifted by the offsets in degrees.
+  // The 2-D run on the same law and column: lengths scaled by the relative offsets; the angle
+  // not estimated (it does not follow the depth-averaged one).
   const Json& u2 = c["runs"][2]["uncertainty"];
   EXPECT_EQ(u2["method"], "linearised from the depth-averaged ensemble");
   EXPECT_EQ(u2["from"], "da");
   EXPECT_NEAR(u2["runout_m"]["low"].get<double>(), 0.060 * 0.049 / 0.050, 1e-15);
   EXPECT_NEAR(u2["runout_m"]["high"].get<double>(), 0.060 * 0.051 / 0.050, 1e-15);
   EXPECT_NEAR(u2["final_height_m"]["low"].get<double>(), 0.0070 * 0.0078 / 0.0080, 1e-15);
-  EXPECT_NEAR(u2["repose_angle_deg"]["low"].get<double>(), 24.5, 1e-12);
-  EXPECT_NEAR(u2["repose_angle_deg"]["high"].get<double>(), 25.6, 1e-12);
-  EXPECT_NEAR(u2["repose_angle_difference_deg"]["low"].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(u2["runout_difference"]["high"].get<double>(), (0.060 * 0.051 / 0.050 - 0.055) / 0.055, 1e-15);
+  EXPECT_FALSE(u2.contains("repose_angle_deg"));
+  EXPECT_FALSE(u2.contains("repose_angle_difference_deg"));
+  EXPECT_TRUE(u2["not_estimated"].contains("repose_angle_deg"));
 
   // Another law: no ensemble to carry over; the DEM: its scatter is not sampled.
   EXPECT_EQ(c["runs"][3]["uncertainty"]["method"], "not estimated");
@@ -236,5 +237,7 @@ TEST(CompareUncertainty, EntriesPerRunAndTheTwoDimensionalLinearisation)
   const std::string md = comparison_markdown(c);
   EXPECT_NE(md.find("| da | 0.049 - 0.051 | 0.0078 - 0.0082 | 19.5 - 20.6 | calibration ensemble (32 laws) |"),
             std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| 2d | 0.0588 - 0.0612 | 0.006825 - 0.007175 | not estimated | linearised"), std::string::npos)
       << md;
 }
