@@ -180,12 +180,12 @@ TEST(LawSampler, EnsembleRepeatsWithItsSeedAndRejectsDrawsThatMakeNoLaw)
   EXPECT_EQ(counted, a.n_rejected);
 
   // Mean and covariance of the accepted members: truncation shifts I_c0's mean up a little
-  // (E[x | x > 0] - 1.5 = 0.11 for a normal), mu_1c's hardly.
+  // (E[x | x > 0] - 1.5 = phi(1.5) / Phi(1.5) = 0.14 for a normal), mu_1c's hardly.
   double m0 = 0, m2 = 0;
   for (const auto& x : a.draws)
     m0 += x[0] / 400, m2 += x[2] / 400;
   EXPECT_NEAR(m0, 0.35, 0.0015);
-  EXPECT_NEAR(m2, 1.5 + 0.11, 0.15);
+  EXPECT_NEAR(m2, 1.5 + 0.14, 0.15);  // 3 standard errors of the mean of 400
 }
 
 TEST(LawSampler, AllRejectedEndsAtTheDrawLimit)
