@@ -25,14 +25,7 @@ void write_flow_histogram_plot(RunContext& ctx)
     if (std::filesystem::is_regular_file(points, ec))
       arguments.push_back(points.string());
   }
-  const auto plots = run_plot_script("flow_histogram_plots.py", arguments);
-  std::string files;
-  for (const auto& f : plots.value("files", nlohmann::ordered_json::array()))
-    files += (files.empty() ? "" : ", ") + f.get<std::string>();
-  if (plots.value("status", "") == "written")
-    ctx.out.log("plots: " + files);
-  else
-    ctx.out.log("plots skipped: " + plots.value("message", std::string("no message")));
+  ctx.out.log(plot_log_line(run_plot_script("flow_histogram_plots.py", arguments)));
 }
 
 Command collapse_command()

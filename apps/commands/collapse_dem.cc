@@ -173,14 +173,7 @@ void run_collapse_dem(RunContext& ctx)
 
   if (ctx.prm.get_bool("dem_collapse/plots"))
   {
-    const auto plots = run_plot_script("settling_plots.py", {ctx.out.directory()});
-    std::string files;
-    for (const auto& f : plots.value("files", nlohmann::ordered_json::array()))
-      files += (files.empty() ? "" : ", ") + f.get<std::string>();
-    if (plots.value("status", "") == "written")
-      ctx.out.log("plots: " + files);
-    else
-      ctx.out.log("plots skipped: " + plots.value("message", std::string("no message")));
+    ctx.out.log(plot_log_line(run_plot_script("settling_plots.py", {ctx.out.directory()})));
   }
 
   std::ostringstream line;

@@ -76,4 +76,14 @@ nlohmann::ordered_json run_plot_script(const std::string& script,
     result["message"] = message.substr(0, 500);
   return result;
 }
+std::string plot_log_line(const nlohmann::ordered_json& result)
+{
+  std::string files;
+  for (const auto& f : result.value("files", nlohmann::ordered_json::array()))
+    files += (files.empty() ? "" : ", ") + f.get<std::string>();
+  if (result.value("status", "") == "written")
+    return "plots: " + files;
+  return "plots skipped: " + result.value("message", std::string("no message"));
+}
+
 }  // namespace viscol

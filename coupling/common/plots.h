@@ -17,4 +17,7 @@ std::string plot_script_directory();
 /// "message": ...}. The script prints one written file per line.
 nlohmann::ordered_json run_plot_script(const std::string& script,
                                        const std::vector<std::string>& arguments);
+
+/// The log line of a run_plot_script result: "plots: a.png, b.png" or "plots skipped: why".
+std::string plot_log_line(const nlohmann::ordered_json& result);
 }  // namespace viscol
