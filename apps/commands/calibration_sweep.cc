@@ -120,10 +120,16 @@ std::vector<SweepPoint> sweep_points(const Parameters& prm, const std::string& e
   const Material material = Material::parse(prm);
   const dem::ShearCellSettings base = dem::ShearCellSettings::parse(prm);
   std::string common = std::string("measurement=") + dem::shear_cell_measurement_version + ";";
+  // Keys added later, at the value that runs the cell as before they existed: left out of the
+  // key there, so that the points a sweep finished before keep their keys.
+  const auto as_before = [&](const std::string& path) {
+    return path == "shear_cell/ramp_strain" && prm.get_double(path) == 0;
+  };
   for (const auto& path : prm.paths())
-    if (path.rfind("material/", 0) == 0 || path.rfind("dem/", 0) == 0 ||
-        (path.rfind("shear_cell/", 0) == 0 && path != "shear_cell/max_wall_time" &&
-         path != "shear_cell/vtk_every_strain"))
+    if ((path.rfind("material/", 0) == 0 || path.rfind("dem/", 0) == 0 ||
+         (path.rfind("shear_cell/", 0) == 0 && path != "shear_cell/max_wall_time" &&
+          path != "shear_cell/vtk_every_strain")) &&
+        !as_before(path))
       common += path + "=" + prm.get(path) + ";";
   std::vector<SweepPoint> points;
   if (prm.get("sweep/mode") == "targets")

@@ -511,6 +511,52 @@ Series load_series(const SceneData& d)
   return S;
 }
 
+/// One step of the start-up ramp: the moving wall (group `wall`) goes to speed `u` and every free
+/// grain's u_z gains the same rise of the linear profile, (u - U) (1 - x/h) (U: the wall's speed
+/// before, h: the current gap). The bed's mean profile is raised with the wall: it cannot take
+/// the momentum of a profile rho h U_w / 2 per area from the wall's shear stress alone (that
+/// would take ~rho U_w^2 / (2 mu sigma) strain, ~10^3 at I_c 1), and a bed left behind shears in
+/// a thin layer at the moving wall.
+void raise_linear_profile(Simulation& sim, std::size_t wall, double u, double h)
+{
+  RigidGroup& g = sim.rigid_group(wall);
+  const double du = u - g.velocity.z;
+  g.velocity = {0, 0, u};
+  if (du == 0)
+    return;
+  ParticleSet& P = sim.particles();
+  const double inv_h = 1.0 / h;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.group[i] == free_particle)
+      P.vz[i] += du * std::max(0.0, 1.0 - P.x[i] * inv_h);
+}
+
+/// The first sample after the start-up ramp: a sample holds the steps since the previous one,
+/// so the first one counted is the first whose interval starts at or after the ramp's end.
+std::size_t first_after_ramp(const Series& S, const WallRamp& ramp)
+{
+  std::size_t first = 0;
+  while (first < S.t.size() && (first == 0 ? 0.0 : S.t[first - 1]) < ramp.duration)
+    ++first;
+  return first;
+}
+
+/// The steady window over the samples taken after the start-up ramp.
+measure::SteadyWindow steady_after_ramp(const Series& S, const WallRamp& ramp,
+                                        std::size_t min_samples)
+{
+  if (ramp.duration <= 0)
+    return measure::detect_steady({&S.mu, &S.phi}, min_samples);
+  const std::size_t first = first_after_ramp(S, ramp);
+  const auto tail = [&](const std::vector<double>& v) {
+    return std::vector<double>(v.begin() + static_cast<long>(first), v.end());
+  };
+  const std::vector<double> mu = tail(S.mu), phi = tail(S.phi);
+  measure::SteadyWindow w = measure::detect_steady({&mu, &phi}, min_samples);
+  w.start = std::min(w.start + first, S.t.empty() ? 0 : S.t.size() - 1);
+  return w;
+}
+
 Measured measured(const std::vector<double>& x, std::size_t begin)
 {
   const measure::MeanError e = measure::block_average(x, begin, x.size());
@@ -567,7 +613,10 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
 
   ParticleSet p;
   std::vector<std::size_t> bottom_ids, top_ids;
-  Cell cell = build_cell(cs, m, U_w, p, bottom_ids, top_ids);
+  // The wall's speed when the shear starts: U_w over a linear profile, or 0 (grains at rest)
+  // with a start-up ramp (shear_cell/ramp_strain).
+  const double U_start = cs.ramp_strain > 0 ? 0.0 : U_w;
+  Cell cell = build_cell(cs, m, U_start, p, bottom_ids, top_ids);
   const double x_top_built = cell.x_top0;
   Compaction compaction;
   if (restart)
@@ -603,9 +652,10 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
         volume += 4.0 / 3.0 * pi * p.radius[i] * p.radius[i] * p.radius[i];
         if (!compaction.sheared)
         {
-          // Linear profile with the wall already moving, over the compacted gap (BRIEF 3).
+          // Linear profile with the wall already moving, over the compacted gap (BRIEF 3); at
+          // rest with a ramp.
           p.vx[i] = p.vy[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0;
-          p.vz[i] = U_w * std::max(0.0, 1.0 - p.x[i] / cell.x_top0);
+          p.vz[i] = U_start * std::max(0.0, 1.0 - p.x[i] / cell.x_top0);
         }
       }
     cell.phi_initial = volume / (cell.area * cell.x_top0);
@@ -620,7 +670,10 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   Simulation sim(make_cell_settings(cs, m, E, eta_f, U_w, h_expected, cell.L, x_top_built));
   sim.particles() = std::move(p);
   sim.sort_spatially();
-  const auto [ib, it] = add_walls(sim, cs, cell, bottom_ids.size(), U_w, t_inertial);
+  const auto [ib, it] = add_walls(sim, cs, cell, bottom_ids.size(), U_start, t_inertial);
+  // The start-up ramp runs on the shear's own clock (sim.time(), restored by a restart) over the
+  // gap it started from (x_top0, in the checkpoint): a restart needs no state of its own.
+  const WallRamp ramp(U_w, cs.ramp_strain, cell.x_top0);
 
   const double gamma_nominal = U_w / h_expected;
   sim.mutable_settings().impact_speed =
@@ -644,6 +697,9 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
                                               : std::string())
       << ", deposit phi " << cell.phi_deposit << ", start phi "
       << cell.phi_initial;
+    if (ramp.duration > 0)
+      o << ", wall speed ramped from rest over " << ramp.duration << " s (travel "
+        << cs.ramp_strain << " h0)";
     if (cs.precompact)
       o << " after a dry pre-compaction of " << compaction.inertial_times << " inertial times"
         << (compaction.sheared ? " and a dry shear of " + std::to_string(cs.precompact_shear_strain) +
@@ -707,8 +763,17 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   for (;;)
   {
     RigidGroup acc_b, acc_t;  // sums of the wall forces over the sample interval
+    // (also after the ramp's clock ran out, until the wall is at U_w: no-op without a ramp)
+    const bool ramping = ramp.active(sim.time()) || bot.velocity.z != U_w;
+    double travel = 0;        // m, the wall's travel over the sample interval (ramping)
     for (long k = 0; k < per_sample; ++k)
     {
+      if (ramping)
+      {
+        const double u = ramp.speed(sim.time());
+        raise_linear_profile(sim, ib, u, cell.x_top0 + tp.displacement.x);
+        travel += u * est.stable;
+      }
       sim.step();
       acc_b.contact_force += bot.contact_force;
       acc_b.lubrication_force += bot.lubrication_force;
@@ -720,7 +785,7 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
     acc_t.contact_force *= inv; acc_t.lubrication_force *= inv;
     const measure::WallStress w = measure::wall_stress(acc_b, acc_t, cell.area);
     const double h = cell.x_top0 + tp.displacement.x;
-    strain += U_w * per_sample * est.stable / h;
+    strain += (ramping ? travel : U_w * per_sample * est.stable) / h;
     const ParticleSet& P = sim.particles();
     const double lo = excl, hi = h - excl;
     const std::size_t n_bins = std::max<std::size_t>(4, static_cast<std::size_t>(2 * h / d));
@@ -768,7 +833,7 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
     const bool out_of_time = cs.max_wall_time > 0 && elapsed() > cs.max_wall_time;
     if (static_cast<long>(S.t.size()) % samples_per_check == 0 || budget_spent || out_of_time)
     {
-      window = measure::detect_steady({&S.mu, &S.phi}, min_steady_samples);
+      window = steady_after_ramp(S, ramp, min_steady_samples);
       const Measured mu = measured(S.mu, window.start), phi = measured(S.phi, window.start);
       std::ostringstream o;
       o << std::setprecision(4) << "strain " << strain << ": mu " << mu.value << " +- "
@@ -809,6 +874,11 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   res.steady = window.steady;
   res.total_strain = strain;
   res.steady_start_strain = S.strain[b];
+  if (ramp.duration > 0)
+  {
+    const std::size_t first = first_after_ramp(S, ramp);
+    res.ramp_end_strain = first > 0 ? S.strain[first - 1] : 0.0;
+  }
   res.steps = sim.step_count();
   res.far_lubrication_interval = sim.far_interval_in_use();
   res.far_geometry_interval = sim.far_geometry_interval_in_use();

@@ -2,7 +2,8 @@
 // The plane shear cell of the paper (Man et al., section 2.3, Table 3): polydisperse spheres
 // between two rough walls of glued grains normal to x, periodic in y and z. The bottom wall moves
 // in +z at U_w; the top wall is free in x only and carries a constant normal stress sigma (servo).
-// The run starts from a linear velocity profile with the wall already moving, samples the wall
+// The run starts from a linear velocity profile with the wall already moving (or, with a start-up
+// ramp, from rest with the wall speed raised smoothly to U_w), samples the wall
 // stresses, profiles and fabric, detects the steady state from the series (MSER truncation and a
 // two-halves check, dem/measure/steady_state.h) and stops when the block-averaged standard errors
 // of mu_eff and phi_s are below their tolerances or the strain budget is spent.
@@ -51,6 +52,7 @@ struct ShearCellSettings
   double initial_solid_fraction = 0.35;  // -, target of the deposit (stretched along x if denser)
   bool precompact = true;          // dry pre-compaction under sigma before the shear starts
   double precompact_shear_strain = 0;  // -, then a dry shear at U_w (lubricated cells only)
+  double ramp_strain = 0;          // -, start-up ramp: wall travel ramp_strain h0 from rest to U_w
   double stiffness_number = 1e4;   // -, kappa = (E/sigma)^(2/3); E = min(material E, sigma kappa^1.5)
   double min_stiffness_number = 1e4;  // -, lower bound accepted for kappa
   bool drag = false;               // Stokes drag against the linear fluid profile (paper 4.2)
@@ -110,6 +112,7 @@ struct ShearCellResult
   bool continuable = false;  // stopped by a limit with a checkpoint kept to go on from
   std::string stop_reason;
   double total_strain = 0, steady_start_strain = 0;
+  double ramp_end_strain = 0;  // -, strain when the start-up ramp ended (0: no ramp)
   long steps = 0;
   std::size_t n_samples = 0, n_steady_samples = 0;
   double wall_time = 0;                             // s
@@ -129,6 +132,21 @@ struct ShearCellHooks
   /// A run stopped by its strain budget or wall-time limit writes a last checkpoint to go on
   /// from (result.continuable); the caller keeps it (`viscol shear-cell`; a sweep does not).
   bool checkpoint_on_limit = false;
+};
+
+/// The start-up ramp of the moving wall (shear_cell/ramp_strain): U(t) = U_w sin^2(pi t / (2 T))
+/// for t < T, U_w after, with T = 2 ramp_strain h0 / U_w, so that the wall travels ramp_strain h0
+/// during the ramp (h0: the gap when the shear starts). It starts and ends with zero acceleration
+/// (largest, pi U_w / (2 T), at mid-ramp); the bed dilates with the rising shear rate (the grains'
+/// linear profile is raised with the wall, run_shear_cell).
+struct WallRamp
+{
+  double wall_velocity = 0;  // m/s, U_w
+  double duration = 0;       // s, T (0: no ramp)
+  WallRamp() = default;
+  WallRamp(double U_w, double ramp_strain, double h0);
+  bool active(double t) const { return t < duration; }
+  double speed(double t) const;  // m/s
 };
 
 /// Dimensionless groups of Ge et al. (2023), paper Eq. 2.6-2.7:

@@ -1,4 +1,5 @@
-// Parameters (section `shear_cell`), the result's JSON form and Ge's dimensionless groups.
+// Parameters (section `shear_cell`), the result's JSON form, the start-up ramp of the wall and
+// Ge's dimensionless groups.
 
 #include "dem/scenes/shear_cell.h"
 
@@ -20,6 +21,13 @@ void ShearCellSettings::validate() const
     throw InputError("dem/gap_max: must be larger than dem/gap_min");
   if (min_steady_strain >= strain_budget)
     throw InputError("shear_cell/min_steady_strain: must be below shear_cell/strain_budget");
+  if (ramp_strain + min_steady_strain >= strain_budget)
+    throw InputError("shear_cell/ramp_strain: ramp_strain + min_steady_strain must be below "
+                     "shear_cell/strain_budget (the steady window starts after the ramp)");
+  if (ramp_strain > 0 && precompact_shear_strain > 0)
+    throw InputError("shear_cell/ramp_strain: cannot be combined with "
+                     "shear_cell/precompact_shear_strain (the dry pre-shear starts at full speed); "
+                     "allowed: one of them 0");
   if (sample_strain * 20 > min_steady_strain)
     throw InputError("shear_cell/sample_strain: the steady window needs >= 20 samples "
                      "(sample_strain <= min_steady_strain / 20)");
@@ -72,6 +80,13 @@ void ShearCellSettings::declare(Parameters& prm, const std::string& s)
   prm.declare(s + "/precompact_shear_strain", "0", Pattern::real(0, 100), "-",
               "Lubricated cells: after the pre-compaction, a dry shear at U_w over this strain "
               "(the packing dilates to near its dry steady state before the fluid is switched on)");
+  prm.declare(s + "/ramp_strain", "0", Pattern::real(0, 1000), "-",
+              "Start-up ramp: the shear starts from rest, and the wall speed (U_w sin^2) and the "
+              "grains' linear profile rise together from 0 to U_w while the wall travels "
+              "ramp_strain times the starting gap; the steady window starts after it. 0: the "
+              "wall starts at U_w over the linear profile. Needed where a dense start dilates "
+              "faster than sigma can hold the bed (from dry I_c ~0.5); advised >~ "
+              "0.6 I_c^1.5 h/d, about 15 at I_c 1 in a 24 d gap (docs/shear_cell.md)");
   prm.declare(s + "/stiffness_number", "1e4", Pattern::real(10, 1e9), "-",
               "kappa = (E/sigma)^(2/3): E = min(material E, sigma kappa^1.5)");
   prm.declare(s + "/min_stiffness_number", "1e4", Pattern::real(10, 1e9), "-",
@@ -119,6 +134,7 @@ ShearCellSettings ShearCellSettings::parse(const Parameters& prm, const std::str
   c.drag = prm.get_bool("dem/drag");
   c.precompact = prm.get_bool(s + "/precompact");
   c.precompact_shear_strain = prm.get_double(s + "/precompact_shear_strain");
+  c.ramp_strain = prm.get_double(s + "/ramp_strain");
   DemParameters::apply_fluid(prm, c.lubrication_scheme, 1.0);  // gaps in mean diameters here
   c.use_G_f = c.lubrication_scheme.use_G_f;
   c.gap_min = c.lubrication_scheme.gap_min;
@@ -137,6 +153,19 @@ ShearCellSettings ShearCellSettings::parse(const Parameters& prm, const std::str
   c.seed = static_cast<unsigned>(prm.get_integer(s + "/seed"));
   c.vtk_every_strain = prm.get_double(s + "/vtk_every_strain");
   return c;
+}
+
+WallRamp::WallRamp(double U_w, double ramp_strain, double h0)
+    : wall_velocity(U_w), duration(ramp_strain > 0 ? 2 * ramp_strain * h0 / U_w : 0.0)
+{
+}
+
+double WallRamp::speed(double t) const
+{
+  if (!(t < duration))
+    return wall_velocity;
+  const double s = std::sin(0.5 * pi * std::max(0.0, t) / duration);
+  return wall_velocity * s * s;
 }
 
 double ge_lambda(double St)
@@ -195,6 +224,7 @@ nlohmann::ordered_json ShearCellResult::to_json() const
                    {"wall_disagreement", wall_disagreement}};
   j["run"] = {{"steady", steady}, {"converged", converged}, {"stop_reason", stop_reason},
               {"total_strain", total_strain}, {"steady_start_strain", steady_start_strain},
+              {"ramp_end_strain", ramp_end_strain},
               {"steps", steps}, {"n_samples", n_samples}, {"n_steady_samples", n_steady_samples},
               {"wall_time", wall_time}, {"continuable", continuable}};
   j["profiles"] = {{"x", profile_x}, {"phi", profile_phi}, {"u_z", profile_uz}};

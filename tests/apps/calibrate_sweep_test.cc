@@ -104,6 +104,10 @@ TEST(CalibrateSweep, TwoPointSweepKilledAfterFirstPointResumesWithTheSecondOnly)
   EXPECT_NE(read_json(first)["key"].get<std::string>().find(
                 std::string("measurement=") + viscol::dem::shear_cell_measurement_version + ";"),
             std::string::npos);
+  // A key added later is left out at the value that runs the cell as before (the points of
+  // sweeps finished before it existed keep their keys).
+  EXPECT_EQ(read_json(first)["key"].get<std::string>().find("shear_cell/ramp_strain"),
+            std::string::npos);
 
   // Second run into the same folder: keeps the first point, runs the second, fits, writes.
   ASSERT_EQ(std::system((cmd + " > " + (dir / "log2").string() + " 2>&1").c_str()), 0)

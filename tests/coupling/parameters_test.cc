@@ -162,4 +162,7 @@ TEST(Parameters, FingerprintDifferenceComparesKeysNotLines)
   EXPECT_EQ(fingerprint_difference(there, there + "dem/lubrication_far_geometry_accuracy=0\n"), "");
   EXPECT_EQ(fingerprint_difference(there, there + "dem/lubrication_far_geometry_accuracy=0.01\n"),
             "parameter dem/lubrication_far_geometry_accuracy differs (absent there, '0.01' here)");
+  EXPECT_EQ(fingerprint_difference(there, there + "shear_cell/ramp_strain=0\n"), "");
+  EXPECT_EQ(fingerprint_difference(there, there + "shear_cell/ramp_strain=5\n"),
+            "parameter shear_cell/ramp_strain differs (absent there, '5' here)");
 }

@@ -215,6 +215,36 @@ TEST(CheckpointRestart, ShearCellStoppedByALimitGoesOnWithALargerOne)
   expect_same_files(timed, ref, "time_series.csv");
 }
 
+// A ramped start (shear_cell/ramp_strain): the ramp runs on the shear's clock and raises the
+// grains' profile with the wall; stopped inside the ramp and after it, each restart ends as the
+// uninterrupted run, bit for bit.
+TEST(CheckpointRestart, RampedShearCellStoppedInAndAfterTheRampRestartsBitForBit)
+{
+  const std::string ramped = shear_args + " --set shear_cell/ramp_strain=0.2"
+                                          " --set shear_cell/strain_budget=0.5";
+  const std::string ref = scratch("ramp_reference");
+  ASSERT_EQ(run(ramped, ref), 0) << slurp(ref + ".err");
+  const nlohmann::json r = results(ref);
+  const long pre = r["model"].value("precompaction_steps", 0L);
+  const long steps = r["run"].value("steps", 0L);
+  ASSERT_GT(pre, 0);
+  ASSERT_GT(r["run"].value("ramp_end_strain", 0.0), 0.15);
+  ASSERT_GE(r["run"].value("steady_start_strain", 0.0), r["run"].value("ramp_end_strain", 1.0));
+  // The ramp takes 0.2 of the 0.5 strain's wall travel in twice its time at full speed (about
+  // 0.57 of the shear's steps): stop at 0.25 (inside it) and 0.8 (after it) of the steps.
+  for (const double f : {0.25, 0.8})
+  {
+    const std::string dir = scratch("ramp_stop_" + std::to_string(static_cast<int>(100 * f)));
+    const long at = pre + static_cast<long>(f * static_cast<double>(steps));
+    ASSERT_EQ(run(ramped, dir, " --set checkpoint/stop_at_step=" + std::to_string(at)), 143)
+        << slurp(dir + ".err");
+    ASSERT_EQ(run(ramped, dir, " --set checkpoint/restart=true"), 0) << slurp(dir + ".err");
+    EXPECT_EQ(results(dir), results(ref)) << f;
+    expect_same_files(dir, ref, "time_series.csv");
+    expect_same_files(dir, ref, "profiles.csv");
+  }
+}
+
 // A lubricated 200-grain cell with a dry shear after the pressing (precompact_shear_strain):
 // stopped inside the pressing and inside the dry shear, each restart continues the
 // pre-compaction from its checkpoint (stage "precompacting") and ends as the uninterrupted run.

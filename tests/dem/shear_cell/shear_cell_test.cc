@@ -1,5 +1,6 @@
 // A tiny shear cell (a couple of hundred grains) run end to end: finite steady mu_eff in a
-// plausible band, the servo holds sigma, tau = tau_c + tau_v, lubrication adds a viscous part.
+// plausible band, the servo holds sigma, tau = tau_c + tau_v, lubrication adds a viscous part;
+// the start-up ramp of the wall (WallRamp, shear_cell/ramp_strain).
 
 #include "dem/scenes/shear_cell.h"
 
@@ -113,4 +114,83 @@ TEST(ShearCell, RejectsTooSoftGrains)
   ShearCellSettings s = tiny(0.1, 0);
   s.stiffness_number = 1e3;
   EXPECT_THROW(run_shear_cell(s, paper_material()), InputError);
+}
+
+TEST(WallRamp, RisesSmoothlyFromRestAndTravelsRampStrainTimesTheGap)
+{
+  const double U_w = 3, h0 = 0.04, ramp_strain = 4;
+  const WallRamp ramp(U_w, ramp_strain, h0);
+  EXPECT_DOUBLE_EQ(ramp.duration, 2 * ramp_strain * h0 / U_w);
+  EXPECT_EQ(ramp.speed(0), 0.0);
+  EXPECT_NEAR(ramp.speed(0.5 * ramp.duration), 0.5 * U_w, 1e-12);
+  EXPECT_EQ(ramp.speed(ramp.duration), U_w);
+  EXPECT_EQ(ramp.speed(2 * ramp.duration), U_w);
+  EXPECT_TRUE(ramp.active(0.99 * ramp.duration));
+  EXPECT_FALSE(ramp.active(ramp.duration));
+  // The wall's travel over the ramp (midpoint rule) is ramp_strain h0; the speed never falls.
+  const int n = 100000;
+  const double dt = ramp.duration / n;
+  double travel = 0, previous = 0;
+  for (int k = 0; k < n; ++k)
+  {
+    const double u = ramp.speed((k + 0.5) * dt);
+    EXPECT_GE(u, previous);
+    previous = u;
+    travel += u * dt;
+  }
+  EXPECT_NEAR(travel, ramp_strain * h0, 1e-9 * ramp_strain * h0);
+  // No ramp: full speed from the start.
+  const WallRamp none(U_w, 0, h0);
+  EXPECT_EQ(none.duration, 0.0);
+  EXPECT_FALSE(none.active(0));
+  EXPECT_EQ(none.speed(0), U_w);
+}
+
+TEST(WallRamp, SettingsRefuseARampWithoutRoomForTheSteadyWindowOrWithADryPreShear)
+{
+  ShearCellSettings s = tiny(0.1, 0);  // strain budget 3, min_steady_strain 1
+  s.ramp_strain = 1.5;
+  EXPECT_NO_THROW(s.validate());
+  s.ramp_strain = 2.5;
+  EXPECT_THROW(s.validate(), InputError);
+  s.ramp_strain = 1;
+  s.precompact_shear_strain = 0.5;
+  EXPECT_THROW(s.validate(), InputError);
+}
+
+// At I_c 1 a dense start at full speed dilates so fast that the bed's centre of mass is thrown
+// off the moving wall (docs/shear_cell.md "Start-up ramp"): a 400-grain cell 16 d tall lifts off
+// it (its normal stress ~0) and stays a loose gas for the whole run. Ramped over 4 strains, the
+// bed dilates with the rising shear rate, keeps both walls loaded and stays dense; the steady
+// window starts after the ramp.
+TEST(ShearCell, RampedStartKeepsAnIc1BedDenseAndOnTheMovingWall)
+{
+  ShearCellSettings s;
+  s.n_particles = 400;
+  s.lateral_size = 5;
+  s.stiffness_number = s.min_stiffness_number = 1e3;
+  s.inertial_number = 1;
+  s.bulk_exclusion = 2;
+  s.strain_budget = 7;
+  s.min_steady_strain = 1;
+  s.check_strain = 0.5;
+  const auto bottom_wall_stress = [](const ShearCellResult& r) {
+    return 2 * r.sigma_wall.value - r.sigma_servo.value;  // sigma_wall: mean of both walls
+  };
+  const ShearCellResult full = run_shear_cell(s, paper_material());
+  EXPECT_EQ(full.ramp_end_strain, 0.0);
+  EXPECT_LT(bottom_wall_stress(full), 15);  // Pa of 100: lifted off the moving wall
+  EXPECT_LT(full.phi_s.value, 0.46);
+
+  s.ramp_strain = 4;
+  const ShearCellResult ramped = run_shear_cell(s, paper_material());
+  EXPECT_GT(bottom_wall_stress(ramped), 30);
+  EXPECT_LT(std::abs(ramped.wall_disagreement), 0.6);
+  EXPECT_GT(ramped.phi_s.value, 0.47);
+  EXPECT_GT(ramped.I_c.value, 0.7);
+  // The wall travels 4 h0; the strain counted over the growing gap is a little less.
+  EXPECT_GT(ramped.ramp_end_strain, 3.0);
+  EXPECT_LE(ramped.ramp_end_strain, 4.0);
+  EXPECT_GE(ramped.steady_start_strain, ramped.ramp_end_strain);
+  EXPECT_EQ(ramped.to_json()["run"]["ramp_end_strain"], ramped.ramp_end_strain);
 }
