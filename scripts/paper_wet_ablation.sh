@@ -4,8 +4,9 @@
 # and 3.2 at the measured I_c, I_v (scripts/paper_ablation_table.py).
 # Usage: [JOBS=2] scripts/paper_wet_ablation.sh [BUILD_DIR] [OUT_DIR] [screen|viscous|large|all|table]
 #   screen : I_c 0.1, I_v 0.01, 1000 grains, kappa 1e3, 3 packings x 11 variants (~25-45 s each)
-#   viscous: I_c 0.01 with I_v 1e-3, 1e-2, 5e-2, 1000 grains, kappa 1e3, 5 variants (~2-20 min each)
+#   viscous: I_c 0.01 with I_v 1e-3, 1e-2, 5e-2, 1000 grains, kappa 1e3, 5 variants (~4-25 min each)
 #   large  : I_c 0.1, I_v 0.01, 3000 grains, lateral 12 d, kappa 1e4, 3 variants (~10 min each)
+#   fig13  : I_c 0.025, I_v 0.01 (paper Fig. 13), G_f against G_f = 1 in three readings (~3-6 min each)
 #   table  : runs nothing, tabulates the cells already in OUT_DIR
 # Runs JOBS cells at a time, one thread each; a finished cell (summary.json) is kept on a rerun.
 # Writes OUT_DIR/ablation.md (the tables, with the revision and the host).
@@ -36,6 +37,7 @@ variants=(
   "gmin02|--set dem/gap_min=0.2"
   "gmax05|--set dem/gap_max=0.5"
   "noGf|--set dem/use_G_f=false"
+  "gmax05noGf|--set dem/gap_max=0.5 --set dem/use_G_f=false"
 )
 extra_of() { for v in "${variants[@]}"; do [ "${v%%|*}" = "$1" ] && echo "${v#*|}"; done; }
 
@@ -61,6 +63,11 @@ fi
 if [ "$which" = large ] || [ "$which" = all ]; then
   for v in base tGf gmax05; do
     echo "L_${v}_k1 3000 12 1e4 0.1 0.01 $(extra_of "$v")" >>"$list"
+  done
+fi
+if [ "$which" = fig13 ] || [ "$which" = all ]; then
+  for v in base noGf tGf gmax05 gmax05noGf; do
+    echo "f13_${v}_k1 1000 8 1e3 0.025 0.01 $(extra_of "$v")" >>"$list"
   done
 fi
 sed -i 's/ *$//' "$list"  # xargs -L joins a line that ends in a blank to the next
@@ -96,14 +103,15 @@ table="$root/scripts/paper_ablation_table.py"
                  "v0|I_c 0.01, dry (1000 grains, kappa 1e3)" \
                  "v0.001|I_c 0.01, I_v 1e-3 (1000 grains, kappa 1e3)" \
                  "v0.01|I_c 0.01, I_v 1e-2 (1000 grains, kappa 1e3)" \
-                 "v0.05|I_c 0.01, I_v 5e-2 (1000 grains, kappa 1e3)"; do
+                 "v0.05|I_c 0.01, I_v 5e-2 (1000 grains, kappa 1e3)" \
+                 "f13|I_c 0.025, I_v 0.01: G_f against G_f = 1 (paper Fig. 13; 1000 grains, kappa 1e3)"; do
     prefix=${section%%|*}
     ls "$out" | grep -q "^${prefix}_" || continue
     echo
     echo "## ${section#*|}"
     echo
     python3 "$table" "$out" "$prefix" dry base notan ss tGf nocontact ss_nocontact ss_tGf gmin005 \
-      gmin02 gmax05 noGf
+      gmin02 gmax05 noGf gmax05noGf
   done
 } >"$out/ablation.md"
 cat "$out/ablation.md"
