@@ -79,7 +79,8 @@ template <bool Lubricated, bool Tangential = true>
     if (overlap > 0)
       c = {in.lub->normal_at_min, in.lub->tangential_at_min};
     else
-      c = lubrication_coefficients_cached(*in.lub, lub.gap_min, -overlap, Tangential);
+      c = lubrication_coefficients_cached(*in.lub, lub.gap_min, -overlap, Tangential,
+                                          lub.tangential_G_f);
     if constexpr (!Tangential)
       c.tangential = 0;
     out.lub = c;
@@ -167,6 +168,7 @@ void Simulation::pair_forces()
   const Lubrication lub = s.lubrication;
   const HertzMindlinCoefficients hmc = hm;
   const double dt = s.dt, gap_max = lub.gap_max, gap_min = lub.gap_min;
+  const bool tangential_G_f = lub.tangential_G_f;
   const double frac = s.max_overlap_fraction;
   const bool far = far_now;  // evaluate the far pairs in this call (else their held forces count)
   // With far_now: refresh (and, when held, store) the far pairs' geometry, or use the stored one.
@@ -344,7 +346,7 @@ void Simulation::pair_forces()
             double ct = 0, ai = 0, aj = 0;
             if constexpr (Tangential)
             {
-              ct = live * lubrication_tangential_cached(kc, log_branch_free(g), G2);
+              ct = live * lubrication_tangential_cached(kc, log_branch_free(g), G2, tangential_G_f);
               rate_row = std::max(rate_row, std::max(cn * kc.inv_m_n, ct * kc.inv_m_t));
               // Lever arms a = R + gap/2 (= R - overlap/2).
               ai = ri + 0.5 * gap;
@@ -469,7 +471,8 @@ void Simulation::lubrication_sweep()
         const LubricationCoefficients c =
             gap < 0 && !in_contact
                 ? LubricationCoefficients{}
-                : lubrication_coefficients_cached(pl[e], gap_min, gap, Tangential);
+                : lubrication_coefficients_cached(pl[e], gap_min, gap, Tangential,
+                                                  s.lubrication.tangential_G_f);
         const double ai = ri + 0.5 * gap, aj = rj + 0.5 * gap;
         const double inv_m_n = pl[e].inv_m_n;
         const double inv_m_t = inv_m_n + ai * ai * iii + aj * aj * ii[j];

@@ -165,7 +165,6 @@ struct LubricationPairConstants
   double v_over = 0;       // m^2, V / (pi R_eff)      (G_f = 1 - (1 + v_over/gap^2)^-1/2)
   double log_R_t = 0;      // ln(R_t / 1 m): sphere_wall ln R_eff + 0.9588 x 15/8,
                            // sphere_sphere ln((a+b)/2)
-  double G_t = 0;          // 1: F_t times G_f^2 (tangential_G_f), 0: not
   double inv_m_n = 0;      // 1/kg, 1/m_i + 1/m_j (set by the simulation; stiffness check)
   double inv_m_t = 0;      // 1/kg, + R_i^2/I_i + R_j^2/I_j (tangential, lever arms ~ R)
   // N s/m, the two coefficients at the clamped gap gap_min (every pair in contact, and any
@@ -177,12 +176,12 @@ struct LubricationPairConstants
 };
 
 /// The tangential coefficient from the cached constants at the clamped gap g (ln g = log_g) and
-/// the G_f of that gap: t0 max(ln R_t - ln g, 0), times G_f^2 where the pair asks.
+/// G2 = G_f^2 of that gap: t0 max(ln R_t - ln g, 0), times G2 when `with_G_f` (tangential_G_f;
+/// a flag of the settings, not of the pair, so that the per-pair constants stay small).
 inline double lubrication_tangential_cached(const LubricationPairConstants& k, double log_g,
-                                            double G2)
+                                            double G2, bool with_G_f)
 {
-  const double f = 1.0 + k.G_t * (G2 - 1.0);
-  return k.tangential0 * std::max(k.log_R_t - log_g, 0.0) * f;
+  return k.tangential0 * std::max(k.log_R_t - log_g, 0.0) * (with_G_f ? G2 : 1.0);
 }
 
 /// lubrication_coefficients() from the cached constants, for 0 <= ... surface_gap < gap_max
@@ -190,7 +189,7 @@ inline double lubrication_tangential_cached(const LubricationPairConstants& k, d
 /// round-off (ln R - ln g for ln(R/g); G_f = 1 exactly when v_over = 0).
 inline LubricationCoefficients lubrication_coefficients_cached(const LubricationPairConstants& k,
                                                                double gap_min, double surface_gap,
-                                                               bool tangential)
+                                                               bool tangential, bool tangential_G_f)
 {
   const double gap = std::max(surface_gap, gap_min);
   const double inv_gap = 1.0 / gap;
@@ -199,7 +198,7 @@ inline LubricationCoefficients lubrication_coefficients_cached(const Lubrication
   LubricationCoefficients c;
   c.normal = k.normal0 * G2 * inv_gap;
   if (tangential)
-    c.tangential = lubrication_tangential_cached(k, log_branch_free(gap), G2);
+    c.tangential = lubrication_tangential_cached(k, log_branch_free(gap), G2, tangential_G_f);
   return c;
 }
 
@@ -223,11 +222,10 @@ inline LubricationPairConstants LubricationPairConstants::from(const Lubrication
                     (15.0 * s * s * s);
     c.log_R_t = std::log(0.5 * s);
   }
-  c.G_t = l.tangential_G_f ? 1.0 : 0.0;
   if (l.in_contact)
   {
     const LubricationCoefficients at_min =
-        lubrication_coefficients_cached(c, l.gap_min, l.gap_min, l.tangential);
+        lubrication_coefficients_cached(c, l.gap_min, l.gap_min, l.tangential, l.tangential_G_f);
     c.normal_at_min = at_min.normal;
     c.tangential_at_min = at_min.tangential;
   }

@@ -66,10 +66,10 @@ TEST(StiffLubrication, CachedCoefficientsEqualTheKernel)
     for (double gap : {-1e-5, 0.0, 0.1e-3, 0.25e-3, 0.7e-3, 2.4e-3})
     {
       const auto ref = lubrication_coefficients(l, V, Ri, Rj, gap);
-      const auto c = lubrication_coefficients_cached(k, l.gap_min, gap, true);
+      const auto c = lubrication_coefficients_cached(k, l.gap_min, gap, true, l.tangential_G_f);
       EXPECT_NEAR(c.normal, ref.normal, 1e-13 * ref.normal) << gap;
       EXPECT_NEAR(c.tangential, ref.tangential, 1e-13 * ref.tangential) << gap;
-      EXPECT_EQ(lubrication_coefficients_cached(k, l.gap_min, gap, false).tangential, 0.0);
+      EXPECT_EQ(lubrication_coefficients_cached(k, l.gap_min, gap, false, l.tangential_G_f).tangential, 0.0);
     }
   }
 }
