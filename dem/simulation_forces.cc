@@ -435,7 +435,6 @@ void Simulation::lubrication_sweep()
   const std::uint8_t* img = list.image.data();
   const Vec3* shift = list.shift.data();
   const double gap_max = s.lubrication.gap_max, gap_min = s.lubrication.gap_min, dt = s.dt;
-  const bool in_contact = s.lubrication.in_contact;
   const double inv_dt = 1.0 / dt;
   std::uint32_t* SE = sweep_entry.data();  // per packed pair: its list entry
   double* SF = sweep_factor.data();        // per packed pair: A_n, B_n, A_t, B_t
@@ -469,10 +468,9 @@ void Simulation::lubrication_sweep()
         const double dist = std::sqrt(norm2(d));
         const double gap = dist - ri - rj;
         const LubricationCoefficients c =
-            gap < 0 && !in_contact
-                ? LubricationCoefficients{}
-                : lubrication_coefficients_cached(pl[e], gap_min, gap, Tangential,
-                                                  s.lubrication.tangential_G_f);
+            gap < 0 ? LubricationCoefficients{pl[e].normal_at_min, pl[e].tangential_at_min}
+                    : lubrication_coefficients_cached(pl[e], gap_min, gap, Tangential,
+                                                      s.lubrication.tangential_G_f);
         const double ai = ri + 0.5 * gap, aj = rj + 0.5 * gap;
         const double inv_m_n = pl[e].inv_m_n;
         const double inv_m_t = inv_m_n + ai * ai * iii + aj * aj * ii[j];
