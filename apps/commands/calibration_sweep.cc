@@ -123,7 +123,8 @@ std::vector<SweepPoint> sweep_points(const Parameters& prm, const std::string& e
   // Keys added later, at the value that runs the cell as before they existed: left out of the
   // key there, so that the points a sweep finished before keep their keys.
   const auto as_before = [&](const std::string& path) {
-    return path == "shear_cell/ramp_strain" && prm.get_double(path) == 0;
+    return (path == "shear_cell/ramp_strain" || path == "shear_cell/ramp_coefficient") &&
+           prm.get_double(path) == 0;
   };
   for (const auto& path : prm.paths())
     if ((path.rfind("material/", 0) == 0 || path.rfind("dem/", 0) == 0 ||

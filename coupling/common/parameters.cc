@@ -564,6 +564,7 @@ std::string fingerprint_difference(const std::string& there, const std::string& 
   static const std::map<std::string, std::string> added_later = {
       {"dem/lubrication_far_geometry_accuracy", "0"},
       {"shear_cell/ramp_strain", "0"},
+      {"shear_cell/ramp_coefficient", "0"},
   };
   const auto skipped = [&](const std::string& key) {
     for (const auto& m : may_differ)

@@ -564,6 +564,25 @@ Measured measured(const std::vector<double>& x, std::size_t begin)
 }
 }  // namespace
 
+/// Expected gap of the cell: the grains' volume at phi 0.6 over the periodic area, plus one d.
+static double expected_gap(const ShearCellSettings& cs, const Material& m)
+{
+  const double L = cs.lateral_size * m.d_mean();
+  return cs.n_particles * mean_sphere_volume(m.d_min, m.d_max) / (expected_phi * L * L) +
+         m.d_mean();
+}
+
+double ShearCellSettings::ramp_strain_for(const Material& m) const
+{
+  if (!(ramp_coefficient > 0))
+    return ramp_strain;
+  const double d = m.d_mean(), h = expected_gap(*this, m);
+  const double I_c = control == Control::dimensionless
+                         ? inertial_number
+                         : wall_velocity / h * d / std::sqrt(sigma / m.rho_p);
+  return std::max(ramp_strain, ramp_coefficient * std::pow(I_c, 1.5) * h / d);
+}
+
 ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
                                const ShearCellHooks& hooks)
 {
@@ -590,10 +609,13 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   const double v_inertial = std::sqrt(sigma / rho);  // m/s
   const double t_inertial = d / v_inertial;          // s
   // Controls.
-  const double L_guess = cs.lateral_size * d;
-  const double h_expected =
-      cs.n_particles * mean_sphere_volume(m.d_min, m.d_max) / (expected_phi * L_guess * L_guess) +
-      d;
+  const double h_expected = expected_gap(cs, m);
+  // The start-up ramp (shear_cell/ramp_strain, or the rule of shear_cell/ramp_coefficient).
+  const double ramp_strain = cs.ramp_strain_for(m);
+  if (ramp_strain + cs.min_steady_strain >= cs.strain_budget)
+    throw InputError("shear_cell/ramp_coefficient: the ramp of " + std::to_string(ramp_strain) +
+                     " strain plus min_steady_strain is not below shear_cell/strain_budget");
+  res.ramp_strain = ramp_strain;
   double U_w = cs.wall_velocity, eta_f = m.eta_f;
   if (cs.control == ShearCellSettings::Control::dimensionless)
   {
@@ -615,7 +637,7 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   std::vector<std::size_t> bottom_ids, top_ids;
   // The wall's speed when the shear starts: U_w over a linear profile, or 0 (grains at rest)
   // with a start-up ramp (shear_cell/ramp_strain).
-  const double U_start = cs.ramp_strain > 0 ? 0.0 : U_w;
+  const double U_start = ramp_strain > 0 ? 0.0 : U_w;
   Cell cell = build_cell(cs, m, U_start, p, bottom_ids, top_ids);
   const double x_top_built = cell.x_top0;
   Compaction compaction;
@@ -673,7 +695,7 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   const auto [ib, it] = add_walls(sim, cs, cell, bottom_ids.size(), U_start, t_inertial);
   // The start-up ramp runs on the shear's own clock (sim.time(), restored by a restart) over the
   // gap it started from (x_top0, in the checkpoint): a restart needs no state of its own.
-  const WallRamp ramp(U_w, cs.ramp_strain, cell.x_top0);
+  const WallRamp ramp(U_w, ramp_strain, cell.x_top0);
 
   const double gamma_nominal = U_w / h_expected;
   sim.mutable_settings().impact_speed =
@@ -699,7 +721,7 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
       << cell.phi_initial;
     if (ramp.duration > 0)
       o << ", wall speed ramped from rest over " << ramp.duration << " s (travel "
-        << cs.ramp_strain << " h0)";
+        << ramp_strain << " h0)";
     if (cs.precompact)
       o << " after a dry pre-compaction of " << compaction.inertial_times << " inertial times"
         << (compaction.sheared ? " and a dry shear of " + std::to_string(cs.precompact_shear_strain) +

@@ -53,6 +53,7 @@ struct ShearCellSettings
   bool precompact = true;          // dry pre-compaction under sigma before the shear starts
   double precompact_shear_strain = 0;  // -, then a dry shear at U_w (lubricated cells only)
   double ramp_strain = 0;          // -, start-up ramp: wall travel ramp_strain h0 from rest to U_w
+  double ramp_coefficient = 0;     // -, ramp at least ramp_coefficient I_c^1.5 h/d (0: ramp_strain only)
   double stiffness_number = 1e4;   // -, kappa = (E/sigma)^(2/3); E = min(material E, sigma kappa^1.5)
   double min_stiffness_number = 1e4;  // -, lower bound accepted for kappa
   bool drag = false;               // Stokes drag against the linear fluid profile (paper 4.2)
@@ -78,6 +79,9 @@ struct ShearCellSettings
   /// lateral_size is rounded to the wall lattice (1.01 d_max): throws InputError naming
   /// shear_cell/lateral_size and the smallest value that works.
   void validate_box(const Material& material, bool lubricated) const;
+  /// The start-up ramp that runs: max(ramp_strain, ramp_coefficient I_c^1.5 h/d), with I_c the
+  /// target (dimensionless control) or U_w d / (h sqrt(sigma/rho_p)) and h the expected gap.
+  double ramp_strain_for(const Material& material) const;
   static void declare(Parameters& prm, const std::string& section = "shear_cell");
   static ShearCellSettings parse(const Parameters& prm, const std::string& section = "shear_cell");
 };
@@ -113,6 +117,7 @@ struct ShearCellResult
   std::string stop_reason;
   double total_strain = 0, steady_start_strain = 0;
   double ramp_end_strain = 0;  // -, strain when the start-up ramp ended (0: no ramp)
+  double ramp_strain = 0;      // -, the ramp's wall travel over h0 that ran (ramp_strain or the rule)
   long steps = 0;
   std::size_t n_samples = 0, n_steady_samples = 0;
   double wall_time = 0;                             // s

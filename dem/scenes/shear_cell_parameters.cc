@@ -24,7 +24,7 @@ void ShearCellSettings::validate() const
   if (ramp_strain + min_steady_strain >= strain_budget)
     throw InputError("shear_cell/ramp_strain: ramp_strain + min_steady_strain must be below "
                      "shear_cell/strain_budget (the steady window starts after the ramp)");
-  if (ramp_strain > 0 && precompact_shear_strain > 0)
+  if ((ramp_strain > 0 || ramp_coefficient > 0) && precompact_shear_strain > 0)
     throw InputError("shear_cell/ramp_strain: cannot be combined with "
                      "shear_cell/precompact_shear_strain (the dry pre-shear starts at full speed); "
                      "allowed: one of them 0");
@@ -44,6 +44,11 @@ void ShearCellSettings::validate_box(const Material& m, bool lubricated) const
     return std::max(3.0, std::round(lateral * m.d_mean() / spacing)) * spacing;
   };
   const double cutoff = m.d_max + (lubricated ? gap_max * m.d_mean() : 0.0) + 0.1 * m.d_min;
+  const double ramp = ramp_strain_for(m);
+  if (ramp + min_steady_strain >= strain_budget)
+    throw InputError("shear_cell/ramp_coefficient: the ramp of " + std::to_string(ramp) +
+                     " strain plus min_steady_strain is not below shear_cell/strain_budget (" +
+                     std::to_string(strain_budget) + "); allowed: a smaller coefficient or a larger budget");
   if (box(lateral_size) >= 3 * cutoff * 1.001)
     return;
   double need = lateral_size;
@@ -87,6 +92,11 @@ void ShearCellSettings::declare(Parameters& prm, const std::string& s)
               "wall starts at U_w over the linear profile. Needed where a dense start dilates "
               "faster than sigma can hold the bed (from dry I_c ~0.5); advised >~ "
               "0.6 I_c^1.5 h/d, about 15 at I_c 1 in a 24 d gap (docs/shear_cell.md)");
+  prm.declare(s + "/ramp_coefficient", "0", Pattern::real(0, 100), "-",
+              "Start-up ramp by rule: the ramp's wall travel (in starting gaps) is at least "
+              "ramp_coefficient I_c^1.5 h/d, with I_c the target inertial number and h the "
+              "expected gap (0.6: the advised ramp, so that one setting serves a whole sweep); "
+              "the larger of this and ramp_strain runs. 0: ramp_strain alone");
   prm.declare(s + "/stiffness_number", "1e4", Pattern::real(10, 1e9), "-",
               "kappa = (E/sigma)^(2/3): E = min(material E, sigma kappa^1.5)");
   prm.declare(s + "/min_stiffness_number", "1e4", Pattern::real(10, 1e9), "-",
@@ -135,6 +145,7 @@ ShearCellSettings ShearCellSettings::parse(const Parameters& prm, const std::str
   c.precompact = prm.get_bool(s + "/precompact");
   c.precompact_shear_strain = prm.get_double(s + "/precompact_shear_strain");
   c.ramp_strain = prm.get_double(s + "/ramp_strain");
+  c.ramp_coefficient = prm.get_double(s + "/ramp_coefficient");
   DemParameters::apply_fluid(prm, c.lubrication_scheme, 1.0);  // gaps in mean diameters here
   c.use_G_f = c.lubrication_scheme.use_G_f;
   c.gap_min = c.lubrication_scheme.gap_min;
@@ -224,7 +235,7 @@ nlohmann::ordered_json ShearCellResult::to_json() const
                    {"wall_disagreement", wall_disagreement}};
   j["run"] = {{"steady", steady}, {"converged", converged}, {"stop_reason", stop_reason},
               {"total_strain", total_strain}, {"steady_start_strain", steady_start_strain},
-              {"ramp_end_strain", ramp_end_strain},
+              {"ramp_strain", ramp_strain}, {"ramp_end_strain", ramp_end_strain},
               {"steps", steps}, {"n_samples", n_samples}, {"n_steady_samples", n_steady_samples},
               {"wall_time", wall_time}, {"continuable", continuable}};
   j["profiles"] = {{"x", profile_x}, {"phi", profile_phi}, {"u_z", profile_uz}};

@@ -158,6 +158,41 @@ TEST(WallRamp, SettingsRefuseARampWithoutRoomForTheSteadyWindowOrWithADryPreShea
   EXPECT_THROW(s.validate(), InputError);
 }
 
+// shear_cell/ramp_coefficient: the ramp by rule, max(ramp_strain, c I_c^1.5 h/d), with h the
+// expected gap N <V>/(0.6 L^2) + d (one setting for a sweep over I_c); refused with no room left
+// for the steady window.
+TEST(WallRamp, RampCoefficientSetsTheRampByTheRule)
+{
+  const Material m = paper_material();
+  ShearCellSettings s;
+  s.n_particles = 2500;
+  s.lateral_size = 12;
+  s.inertial_number = 1;
+  s.strain_budget = 30;
+  s.min_steady_strain = 2;
+  EXPECT_EQ(s.ramp_strain_for(m), 0.0);
+  s.ramp_coefficient = 0.6;
+  // <d^3> = (3^4 - 2^4)/4 mm^3 = 16.25 mm^3; h/d = 2500 pi/6 16.25 / (0.6 144 2.5^3) + 1.
+  const double h_over_d = 2500 * M_PI / 6 * 16.25 / (0.6 * 144 * 15.625) + 1;
+  EXPECT_NEAR(s.ramp_strain_for(m), 0.6 * h_over_d, 1e-12);
+  s.inertial_number = 0.25;
+  EXPECT_NEAR(s.ramp_strain_for(m), 0.6 * 0.125 * h_over_d, 1e-12);
+  s.ramp_strain = 5;  // the larger of the two runs
+  EXPECT_EQ(s.ramp_strain_for(m), 5.0);
+  // Dimensional control: I_c from U_w over the expected gap.
+  s.ramp_strain = 0;
+  s.control = ShearCellSettings::Control::dimensional;
+  const double v = std::sqrt(s.sigma / m.rho_p);
+  s.wall_velocity = 0.25 * h_over_d * v;  // I_c 0.25
+  EXPECT_NEAR(s.ramp_strain_for(m), 0.6 * 0.125 * h_over_d, 1e-12);
+  EXPECT_NO_THROW(s.validate_box(m, false));
+  s.strain_budget = 2.5;  // ramp 1.3 + 2 > 2.5
+  EXPECT_THROW(s.validate_box(m, false), InputError);
+  s.strain_budget = 30;
+  s.precompact_shear_strain = 0.5;
+  EXPECT_THROW(s.validate(), InputError);
+}
+
 // At I_c 1 a dense start at full speed dilates so fast that the bed's centre of mass is thrown
 // off the moving wall (docs/shear_cell.md "Start-up ramp"): a 400-grain cell 16 d tall lifts off
 // it (its normal stress ~0) and stays a loose gas for the whole run. Ramped over 4 strains, the
