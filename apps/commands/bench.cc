@@ -1,4 +1,4 @@
-// viscol bench: the DEM reference scene (issue #3), particle-steps per second per configuration.
+// viscol bench: the DEM reference scene (docs/dem.md), particle-steps per second per configuration.
 #include "apps/command.h"
 #include "apps/commands/bench_stability.h"
 #include "coupling/common/material.h"
@@ -209,7 +209,7 @@ Command bench_command()
     prm.declare("bench/lateral_size", "0", Pattern::real(0, 100), "m",
                 "Periodic box size in x and y for a CSV bed (0: from the particle extents)");
     Material::declare(prm);
-    // The reference scene's grains (issue #3): d in [2, 3] mm, mu_p 0.1, e 0.2, dry.
+    // The reference scene's grains: d in [2, 3] mm, mu_p 0.1, e 0.2, dry.
     prm.set("material/d_min", "2e-3", "bench default");
     prm.set("material/d_max", "3e-3", "bench default");
     prm.set("material/mu_p", "0.1", "bench default");

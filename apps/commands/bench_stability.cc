@@ -1,4 +1,4 @@
-// viscol bench --target stability (issue #10): wires the DEM probes (dem/scenes/stability.h), the
+// viscol bench --target stability: wires the DEM probes (dem/scenes/stability.h), the
 // two continuum collapses and the step search (coupling/common/step_search.h) into the
 // stability map; writes stability_map.{json,md} and summary.json. See docs/stability.md.
 #include "apps/commands/bench_stability.h"

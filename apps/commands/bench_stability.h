@@ -1,5 +1,5 @@
 #pragma once
-// viscol bench --target stability: the stability map of issue #10 (docs/stability.md). The
+// viscol bench --target stability: the stability map (docs/stability.md). The
 // largest stable step of the DEM (head-on collision, agitated packing) over a grid of material
 // and lubrication settings, of the depth-averaged solver (CFL number, default collapse and a dam
 // break) and of the 2-D mu(I) solver (factor on its step rule, small short collapse).

@@ -1,5 +1,5 @@
 #pragma once
-// Checkpoints of the depth-averaged collapse (issue #10; docs/checkpoints.md,
+// Checkpoints of the depth-averaged collapse (docs/checkpoints.md,
 // docs/depth_averaged.md). One file, OUTPUT/checkpoint.json:
 //   {"checksum":"<FNV-1a 64 of the state text, 16 hex digits>","state":{...}}
 // where the state holds a format tag, the parameter fingerprint checked on restart, the solver's

@@ -160,7 +160,7 @@ void read_checkpoint_state(const std::string& folder, const CheckpointControl& c
     loop.flow_solves = fl[0];
     loop.flow_iterations = fl[1];
     loop.flow_max_iterations = fl[2];
-    if (j.contains("nonlinear_stats"))  // absent in checkpoints of 2026-12-21 and before
+    if (j.contains("nonlinear_stats"))  // absent in older checkpoints
     {
       const auto nl = j.at("nonlinear_stats").get<std::vector<unsigned long>>();
       if (nl.size() != 2)

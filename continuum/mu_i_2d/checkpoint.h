@@ -1,5 +1,5 @@
 #pragma once
-// Checkpoints of the 2-D collapse (issue #10; docs/checkpoints.md, docs/mu_i_2d.md). A checkpoint
+// Checkpoints of the 2-D collapse (docs/checkpoints.md, docs/mu_i_2d.md). A checkpoint
 // is a folder OUTPUT/checkpoint holding
 //   mesh, mesh.info, mesh_fixed.data: the forest and the fields u, p, c (deal.II's own
 //                                      serialization, TwoPhaseSolver::save/load),

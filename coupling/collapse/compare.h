@@ -1,6 +1,6 @@
 #pragma once
 // Comparison of collapse runs (DEM, depth-averaged, 2-D) from their summary.json files: the
-// same metrics side by side, and differences against a reference run (issue #9).
+// same metrics side by side, and differences against a reference run.
 //
 // Profile difference: both final profiles h(x) are sampled on a common grid over [0, X], X the
 // larger runout plus 10 %; L1 = (1/X) int |h - h_ref| dx / H0 and max = max |h - h_ref| / H0.

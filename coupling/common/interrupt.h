@@ -1,5 +1,5 @@
 #pragma once
-// SIGINT / SIGTERM during a long run (issue #10). The handler only stores the signal number in a
+// SIGINT / SIGTERM during a long run. The handler only stores the signal number in a
 // `volatile std::sig_atomic_t` (async-signal-safe); run loops poll `interrupt_signal()` at points
 // where their state is consistent, write a checkpoint and throw `Interrupted`, which `main` turns
 // into a one-line message and exit status 128 + signal (130 for SIGINT, 143 for SIGTERM).

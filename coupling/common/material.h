@@ -1,6 +1,6 @@
 #pragma once
 // The granular-fluid material, shared by the DEM and the continuum solvers (section `material`).
-// Defaults: the fine aggregate mastic of the paper's section 4.3 (BRIEF section 5).
+// Defaults: the fine aggregate mastic (FAM) of the paper's section 4.3.
 
 #include "coupling/common/parameters.h"
 

@@ -1,5 +1,5 @@
 #pragma once
-// The largest stable time step of a solver (issue #10, `viscol bench --target stability`): a probe
+// The largest stable time step of a solver (`viscol bench --target stability`): a probe
 // runs the solver at a step ratio r (the step over the solver's estimate or default rule) for a
 // fixed physical duration and returns whether it finished without the solver's blow-up detection
 // firing, with the quantities it measured. A ratio is stable when the run finished AND every

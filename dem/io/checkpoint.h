@@ -1,5 +1,5 @@
 #pragma once
-// Wall-clock and on-signal checkpoints of a long DEM run, and restart (issue #10; design in
+// Wall-clock and on-signal checkpoints of a long DEM run, and restart (design in
 // docs/checkpoints.md). A scene owns one Checkpointer and calls poll() at the points of its run
 // loop where its state is consistent (between samples). poll() writes OUTPUT/checkpoint.h5 (the
 // simulation plus the scene's SceneData, atomically, dem/io/hdf5.h) when the wall-clock interval

@@ -1,5 +1,5 @@
 #pragma once
-// The benchmark bed (issue #3): polydisperse grains in a box periodic in x and y between two flat
+// The benchmark bed of `viscol bench`: polydisperse grains in a box periodic in x and y between two flat
 // walls normal to z, compacted under an enhanced gravity. Built by settling an FCC lattice of
 // random sizes with softened grains, ramping the modulus up to its target, and relaxing.
 

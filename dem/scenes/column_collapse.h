@@ -1,5 +1,5 @@
 #pragma once
-// The DEM column collapse (issue #8; paper section 4.3, the FAM column): a column of polydisperse
+// The DEM column collapse (paper section 4.3, the FAM column): a column of polydisperse
 // grains of length L0 and height H0 against the back wall x = 0 of a horizontal channel, in a
 // quasi-2-D slice (periodic across the channel, or between flat side walls), on a rough base of
 // glued grains (or a flat frictional floor). Packed by deposition under gravity behind a gate at

@@ -1,5 +1,5 @@
 #pragma once
-// Small DEM scenes of the stability map (issue #10, `viscol bench --target stability`,
+// Small DEM scenes of the stability map (`viscol bench --target stability`,
 // docs/stability.md): each runs a fixed physical duration at dt = ratio x the unit-safety step
 // estimate min(t_R, t_H/10[, t_L]) of timestep.h (so the largest stable ratio is the largest
 // stable `dem/time_step_safety`) and returns what the core's blow-up detection said and the
