@@ -1,5 +1,5 @@
 #pragma once
-// Byte-level mutations for the reader fuzz tests (issue #10): flips, deletions, insertions,
+// Byte-level mutations for the reader fuzz tests: flips, deletions, insertions,
 // duplications, truncations and odd numbers, 1-4 per input, from a seeded generator.
 
 #include <random>

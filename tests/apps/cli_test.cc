@@ -1,4 +1,4 @@
-// The command-line contract (issue #2): --print-parameters round-trips, bad input gives exit
+// The command-line contract: --print-parameters round-trips, bad input gives exit
 // code 2 and one line naming the key or file, failed runs leave no summary.json.
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // viscol collapse --model mu-i-2d as a user runs it: the same tiny collapse on one process and
-// under `mpirun -np 2` gives the same runout (issue #7).
+// under `mpirun -np 2` gives the same runout.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 

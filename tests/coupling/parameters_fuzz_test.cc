@@ -1,4 +1,4 @@
-// Fuzz test of the parameter readers (issue #10): hundreds of mutated .prm and JSON inputs, each
+// Fuzz test of the parameter readers: hundreds of mutated .prm and JSON inputs, each
 // either accepted or rejected with a one-line InputError; nothing else may escape, and a rejected
 // input leaves the values as they were before the failing line.
 

@@ -1,4 +1,4 @@
-// Fuzz test of the file readers of coupling/ (issue #10): rheology.json (read_rheology_file) and
+// Fuzz test of the file readers of coupling/: rheology.json (read_rheology_file) and
 // the calibration points CSV (calibrate/points_file, read_csv). Hundreds of mutated files each:
 // every one is accepted (and then usable) or rejected with a one-line InputError; nothing else
 // escapes. Also run under ASan + UBSan by scripts/test.sh.

@@ -1,4 +1,4 @@
-// The stability map's DEM probes (issue #10, dem/scenes/stability.h, docs/stability.md): the step
+// The stability map's DEM probes (dem/scenes/stability.h, docs/stability.md): the step
 // search finds a sane largest stable ratio for a head-on collision, and at the contact-limited
 // step with eta_f = 10 Pa s the explicit lubrication is flagged unstable while the exact
 // integration is stable and accurate; plus the step search itself on a synthetic probe and a

@@ -1,4 +1,4 @@
-// Stiff lubrication (issue #10): the exactly integrated pair damping (dem/lubrication_integration =
+// Stiff lubrication: the exactly integrated pair damping (dem/lubrication_integration =
 // exact) against the analytic decay, the viscous-approach ODE, energy and momenta; the explicit
 // scheme blowing up at the same step; the stable-step estimate of each scheme (tests/dem).
 

@@ -1,4 +1,4 @@
-// Fuzz test of the depth-averaged checkpoint reader (issue #10, docs/checkpoints.md): a real
+// Fuzz test of the depth-averaged checkpoint reader (docs/checkpoints.md): a real
 // checkpoint of the default collapse, mutated hundreds of times, as it is (the checksum refuses
 // every change) and with the mutated state re-signed (parsed and checked entry by entry). Every
 // mutation must be accepted or refused with a one-line InputError, and an accepted one must

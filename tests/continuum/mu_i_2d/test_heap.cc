@@ -1,5 +1,5 @@
-// A heap above its repose angle relaxes to within 2 degrees of atan(mu_s) and comes to rest
-// (issue #7): a wedge of dry grains with the paper's mu(I_c) against the back wall, 25 degrees,
+// A heap above its repose angle relaxes to within 2 degrees of atan(mu_s) and comes to rest:
+// a wedge of dry grains with the paper's mu(I_c) against the back wall, 25 degrees,
 // 2 cm high, on a coarse mesh (2.5 mm at the interface).
 #include "continuum/mu_i_2d/two_phase_solver.h"
 

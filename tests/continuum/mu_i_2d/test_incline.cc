@@ -1,4 +1,4 @@
-// Steady flows of a periodic layer on an incline (BRIEF section 6), no free-surface tracking:
+// Steady flows of a periodic layer on an incline, no free-surface tracking:
 // the Bagnold profile with its convergence rate, a layer below mu_s at rest, the cap's effect.
 #include "continuum/mu_i_2d/two_phase_solver.h"
 
@@ -12,7 +12,7 @@ using namespace viscol::mu_i_2d;
 
 namespace
 {
-// BRIEF section 6: alpha = 0.43 rad, mu_s = 0.38, dmu = 0.26, I0 = 0.3, d = 0.04, g = h = 1.
+// The test case (dimensionless): alpha = 0.43 rad, mu_s = 0.38, dmu = 0.26, I0 = 0.3, d = 0.04, g = h = 1.
 constexpr double mu_s = 0.38, dmu = 0.26, I0 = 0.3, d = 0.04;
 
 FlowConfig incline(double alpha, unsigned int nz, double eta_max)

@@ -28,7 +28,7 @@ Settings coarse(double end_time)
 }
 
 // The meshes of meshes/ are drawn for the 40 mm column's 0.2 m channel (the default column is
-// 25 mm in a 0.125 m channel since 2026-12-17).
+// 25 mm in a 0.125 m channel).
 ColumnGeometry column40()
 {
   ColumnGeometry c;

@@ -202,10 +202,9 @@ TEST(CalibrationFit, EffectiveVarianceAccountsForNoisyInputs)
 }
 
 // A positive parameter the data drive to 0 ends the effective-variance passes with a warning
-// instead of failing the next pass on its starting value. The measured case: the default sweep
-// of 2026-12-21 (its points.csv, 11 cells), whose f_v of Eq. 3.5 falls towards phi_m, so the fit
-// takes n_v to exactly 0; before the fix the second pass stopped with "initial value of positive
-// parameter n_v must be > 0" and the law was reported failed.
+// instead of failing the next pass on its starting value ("initial value of positive parameter
+// n_v must be > 0"). The case: a default sweep's points.csv (11 cells, data/), whose f_v of
+// Eq. 3.5 falls towards phi_m, so the fit takes n_v to exactly 0.
 TEST(CalibrationFit, PositiveParameterDrivenToZeroIsAWarningNotAFailure)
 {
   const std::vector<CalibrationPoint> points = read_csv(

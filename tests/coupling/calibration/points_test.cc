@@ -312,7 +312,7 @@ TEST(CalibrationPoints, Hdf5TableHoldsTheCsvNumbersWithUnits)
   std::filesystem::remove_all(dir);
 }
 
-// The eleven cells of the demo's default sweep (FAM material, revision 755ec88, 2026-12-22):
+// The eleven cells of a demo's default sweep (FAM material):
 // the dry mu_eff rises almost linearly to I_c 0.5, and fitted jointly with the lubricated
 // cells Eq. 3.1a's saturation runs away (I_c0 ~ 4e6, mu_2c ~ 2e6).
 const char* const demo_points_csv =

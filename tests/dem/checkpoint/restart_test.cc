@@ -1,4 +1,4 @@
-// Checkpoint and restart end to end (issue #10, docs/checkpoints.md): a small shear cell and a
+// Checkpoint and restart end to end (docs/checkpoints.md): a small shear cell and a
 // small DEM collapse, each interrupted (forced at a step by checkpoint/stop_at_step, and by
 // SIGTERM from this test) and restarted, give the same results as the uninterrupted run, bit
 // for bit at one thread; a restart with other parameters is refused with exit status 2.

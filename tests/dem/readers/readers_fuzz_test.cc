@@ -1,4 +1,4 @@
-// Fuzz test of the file readers of dem/ (issue #10): the particle CSV of `viscol bench`
+// Fuzz test of the file readers of dem/: the particle CSV of `viscol bench`
 // (bench/initial_csv, read_bed_csv) and HDF5 checkpoints (read_scene_data, read_checkpoint),
 // hundreds of mutated files each: every one is accepted or rejected with a one-line InputError,
 // nothing else escapes, and a rejected checkpoint leaves the scene untouched. HDF5 files are
