@@ -219,8 +219,8 @@ struct CollapseDefaults
     mu_i_2d::Settings::declare(p);
     material = Material::parse(p);
     column = ColumnGeometry::parse(p);
-    // The map was measured on the 40 mm FAM column (docs/stability.md), the `column` default
-    // before it became 25 mm; keep its scenes.
+    // The map's continuum scenes are the 40 mm FAM column it was measured on (docs/stability.md),
+    // not the `column` default.
     column.length = column.height = 0.04;
     column.channel_length = 0.2;
     metrics = MetricsSettings::parse(p, material.d_mean());

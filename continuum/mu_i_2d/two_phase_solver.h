@@ -86,10 +86,10 @@ struct FlowConfig
   // change of the velocity falls below nonlinear_tolerance. Picard (lagged eta) unless newton:
   // the stress 2 eta(|gamma_dot|, p) D linearised in u and p (consistent tangent) with a
   // backtracking line search on the momentum residual. Newton is for steady flows
-  // (solve_steady: the Bagnold layer in 7 iterates against Picard's 245); on a collapse, where
-  // the iterates cross the cap's kink at many points, it matched Picard iterated to 1e-3 at more
-  // cost (471 vs 411 s) and crawled at cap 1e6 (docs/mu_i_2d.md "Nonlinear iteration and the
-  // viscosity cap"), so the collapse driver does not offer it.
+  // (solve_steady: the Bagnold layer in 7 iterates against Picard's 245); on a collapse the
+  // iterates cross the cap's kink at many points and Newton costs more than iterated Picard
+  // (docs/mu_i_2d.md "Nonlinear iteration and the viscosity cap"), so the collapse driver does
+  // not offer it.
   bool newton = false;
   // Anderson acceleration of the Picard iterates (Walker & Ni, SINUM 2011): the next iterate is
   // the combination of the last anderson_depth + 1 Picard solves whose residuals g - x combine to

@@ -9,8 +9,8 @@ namespace viscol
 {
 struct ColumnGeometry
 {
-  // Default: the 25 mm FAM column (docs/dem_collapse.md: its DEM collapse runs to rest in about
-  // 6.5 min on 2 cores; the earlier 40 mm default took 22 min), channel 5 L0.
+  // Default: the 25 mm FAM column, channel 5 L0: its DEM collapse runs to rest in minutes on 2
+  // cores, a 40 mm column's in over 20 min (docs/dem_collapse.md).
   double length = 0.025;          // m, L0
   double height = 0.025;          // m, H0
   double channel_length = 0.125;  // m, domain length in x from the back wall

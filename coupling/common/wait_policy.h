@@ -2,11 +2,10 @@
 //
 // libgomp reads OMP_WAIT_POLICY / GOMP_SPINCOUNT once, when the library loads, so the choice is
 // made before any parallel region and applied by re-executing viscol with the variable set
-// (docs/dem.md "Threads: how idle threads wait"). Measured on the 2-core machine, 6400-grain dry
-// bed, 2 threads: spinning waits 1.28-1.34e7 particle-steps per wall second on idle cores against
-// 6.6-6.8e6 with passive waits (a sleeping vCPU takes tens of microseconds to wake, ~7 times per
-// step); with a third job on the 2 cores, passive 6.4e6 against 3.0e6 (spin count 1e4) and 2.3e6
-// (libgomp's default spin).
+// (docs/dem.md "Threads: how idle threads wait"). Why: on idle cores of a virtual machine
+// spinning waits double the 2-thread rate of the dry bench (a sleeping vCPU takes tens of
+// microseconds to wake, ~7 times per step); with a third job on the cores passive waits are
+// 2-3x faster than spinning.
 #pragma once
 
 #include <string>
