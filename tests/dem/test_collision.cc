@@ -63,7 +63,8 @@ CollisionResult collide(double u, double alpha, bool clip, double steps_per_cont
 
 TEST(Collision, HertzUndampedHeadOn)
 {
-  // 0.1 m/s is the approach (relative) speed: it gives the 17.41 us and 0.5915 um.
+  // 0.1 m/s is the approach (relative) speed: Hertz's t_c = 17.41 us and d_max = 0.5915 um for
+  // two 2.5 mm grains (each at 0.1 m/s would give 15.2 us).
   const CollisionResult r = collide(0.1, 0.0, false);
   EXPECT_NEAR(r.contact_time, 17.41e-6, 0.005 * 17.41e-6);
   EXPECT_NEAR(r.peak_overlap, 0.5915e-6, 0.005 * 0.5915e-6);
