@@ -33,7 +33,7 @@ int run(const std::string& args, const fs::path& err)
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// The demo's calibrated law (revision 3d1e849, tests/coupling/calibration/data's points) rounded,
+// A demo's calibrated law (fitted to tests/coupling/calibration/data's points) rounded,
 // with its covariance of the inertial part (mu_2c, I_c0 correlated 0.997) and mu_3v, I_v0.
 constexpr const char* calibrated = R"({"schema": "viscol.rheology/1", "law": "paper_eq_3_1a",
   "parameters": {"mu_1c": 0.347, "mu_2c": 1.32, "I_c0": 1.52, "mu_3v": 0.956, "I_v0": 0.0212,

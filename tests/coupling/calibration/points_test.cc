@@ -358,7 +358,7 @@ TEST(CalibrationPoints, RunawaySaturationOfTheJointFitFallsBackToTheDryFit)
   const double se2 = p["mu_2c"]["se"].get<double>();
   EXPECT_GT(se2, 0.3 * jop["delta_mu_c"]["se"].get<double>());
   EXPECT_LT(se2, jop["delta_mu_c"]["se"].get<double>() + jop["mu_1c"]["se"].get<double>());
-  // The dry fit saturates inside a few I_c_max (1.52 +- 1.0 at revision 755ec88).
+  // The dry fit saturates inside a few I_c_max (1.52 +- 1.0 on these points).
   EXPECT_NEAR(p["I_c0"]["value"].get<double>(), 1.52, 0.05);
   // The fluid part refitted, and the fit costs little against the runaway one.
   EXPECT_NEAR(p["mu_3v"]["value"].get<double>(), 0.956, 0.01);
