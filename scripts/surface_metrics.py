@@ -3,7 +3,7 @@
 output folder over time, by the rules of docs/collapse_metrics.md (front threshold, window
 0.2-0.8 H_inf on the flank from the right-most maximum to the front). The summary.json of a run
 has these for its last profile only (coupling/collapse/metrics.cc); this reads every frame, e.g.
-the creep table of docs/dem_collapse.md:
+the frame tables of docs/results/dem_collapse_history.md:
 
     python3 scripts/surface_metrics.py OUTPUT [front_threshold_m=1e-3] [every=1] [base_level_m=0]
 
