@@ -23,6 +23,7 @@ struct Stage
 {
   std::string id, command;
   std::vector<std::string> sets;
+  std::string folder = "";  // empty: <root>/<id>
 };
 
 // Sizes of each stage for demo/size (quick | default | full). The accuracy each buys is in the
@@ -37,8 +38,10 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
       // Every collapse stage of one size uses the same column, so compare compares like with like.
       {"quick",
        {{"calibrate",  // four tiny dry cells; the viscous parameters stay the paper's
+         // (a box of 9 d holds 3 lubrication cut-offs: the loop's lubricated cells share the
+         // sweep's cell settings, so that its points are kept)
          {"sweep/targets=0.05:0, 0.1:0, 0.2:0, 0.4:0", "calibrate/hold=I_c0, mu_3v, I_v0, beta_v",
-          "shear_cell/n_particles=300", "shear_cell/lateral_size=6",
+          "shear_cell/n_particles=500", "shear_cell/lateral_size=9", "shear_cell/bulk_exclusion=2",
           "shear_cell/max_wall_time=120"}},  // a safety cap: the strain budget (12) ends them, whatever the load
         {"collapse-mu-i-2d",
          {"column/length=0.006", "column/height=0.006", "column/channel_length=0.03",
@@ -49,7 +52,10 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
           "depth_averaged/vtu=false"}},
         {"collapse-dem",
          {"column/length=0.006", "column/height=0.006", "column/channel_length=0.03",
-          "dem_collapse/youngs_modulus=1e6", "dem_collapse/vtk_every=0"}}}},
+          "dem_collapse/youngs_modulus=1e6", "dem_collapse/vtk_every=0"}},
+        // the loop's cells: the sweep's cell settings (its points are kept), capped at 10 s
+        // (the cap is not part of a point's key); a smoke run of the loop, not a calibration
+        {"calibrate-round", {"shear_cell/max_wall_time=10", "calibrate/target_Ic_min=0.02"}}}},
       {"default",
        {{"calibrate", {"shear_cell/max_wall_time=900"}},  // calibrate's default sweep; a safety cap (its viscous cells take ~7 min)
         {"collapse-mu-i-2d",
@@ -64,7 +70,10 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05"}},
         {"collapse-dem",
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
-          "dem_collapse/max_time=1.0"}}}},
+          "dem_collapse/max_time=1.0"}},
+        // the loop's cells: a cell's steps per strain grow as 1/I_c, so none below I_c 0.005
+        // (about twice the cost of the sweep's viscous cells at 0.01); flow below is served there
+        {"calibrate-round", {"calibrate/target_Ic_min=0.005"}}}},
       {"full",
        {{"calibrate",
          // the default's targets but its two viscous cells: at 2500 grains and kappa 1e4 they
@@ -149,10 +158,11 @@ std::string read_text(const std::string& path)
 std::string size_note(const std::string& size)
 {
   if (size == "quick")
-    return "a smoke run of every stage, not a measurement: four 300-grain dry shear cells at "
+    return "a smoke run of every stage, not a measurement: four 500-grain dry shear cells at "
            "I_c 0.05-0.4 fit mu_1c, mu_2c, phi_m, beta_c (I_c0 and the viscous parameters mu_3v, "
            "I_v0, beta_v stay the paper's: that range cannot constrain them), a 6 mm column "
-           "(256 DEM grains: it barely flows, its angle means nothing).";
+           "(256 DEM grains: it barely flows, its angle means nothing); one round of the "
+           "calibration loop with two lubricated cells capped at 10 s (not steady, so not fitted).";
   if (size == "default")
     return "calibrate's default sweep (small soft cells: kappa 1e3, a few hundred grains; "
            "mu_eff to about +-0.015, phi_s to +-0.003 per point, cell-size effects of the order "
@@ -306,8 +316,103 @@ std::string calibration_section(const std::string& dir, const std::string& rheol
   return md.str();
 }
 
+/// What the calibration loop reads of a continuum collapse: the share of its flowing measure
+/// outside the calibrated box (results/rheology_range), the allowed share
+/// (collapse/out_of_range_fraction), runout and repose angle.
+struct FlowState
+{
+  bool read = false;
+  double outside = NAN, allowed = NAN, runout = NAN, angle = NAN;
+};
+
+FlowState flow_state(const std::string& dir)
+{
+  FlowState f;
+  const Json s = read_json_file(dir + "/summary.json");
+  if (!s.is_object() || !s.contains("results"))
+    return f;
+  const Json& r = s["results"];
+  const auto num = [](const Json& j, const char* key) {
+    return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
+  };
+  if (r.contains("rheology_range"))
+  {
+    f.outside = num(r["rheology_range"], "fraction_outside");
+    f.allowed = num(r["rheology_range"], "max_fraction");
+  }
+  if (r.contains("metrics"))
+  {
+    f.runout = num(r["metrics"], "runout_m");
+    f.angle = num(r["metrics"], "repose_angle_deg");
+  }
+  f.read = std::isfinite(f.outside) && std::isfinite(f.runout);
+  return f;
+}
+
+/// One round of the calibration loop: the cells it added (targets, their summed wall time) and
+/// the continuum collapses run on the law refitted with them.
+struct Iteration
+{
+  int index = 0;
+  std::string targets;             // I_c:I_v, ... added this round (empty in round 0)
+  int cells_added = 0;
+  double cells_wall_s = 0;         // s, summed wall time of the cells run this round
+  double uncovered_before = NAN, uncovered_after = NAN;  // flow no cell covers (target rule)
+  std::string rheology;            // the law the collapses of this round used
+  std::map<std::string, std::string> dirs;  // model -> collapse folder
+  std::map<std::string, FlowState> flow;    // model -> its state
+};
+
+/// The loop's table: one row per round.
+std::string iteration_section(const std::vector<Iteration>& rounds, const std::string& stop)
+{
+  if (rounds.empty())
+    return "";
+  std::ostringstream md;
+  md << "\n## Calibration loop: the continuum chooses the shear cells\n\n"
+     << "Each round reads where both continuum collapses flowed outside the calibrated box "
+        "(their joint (I_c, I_v) histograms), adds the shear cells that cover most of that flow "
+        "(`calibrate/target_runs`, docs/closed_loop.md), refits and runs both collapses again. "
+     << "Stopped: " << stop << ".\n\n"
+     << "| round | cells added | their wall time [s] | flow uncovered by a cell (before -> after) "
+        "| outside the box: depth-averaged | mu-i-2d | runout [mm]: depth-averaged | mu-i-2d "
+        "| repose [deg]: depth-averaged | mu-i-2d |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  const auto pct = [](double v) {
+    if (!std::isfinite(v))
+      return std::string("-");
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(1) << 100 * v << " %";
+    return o.str();
+  };
+  const auto fixed = [](double v, double scale, int digits) {
+    if (!std::isfinite(v))
+      return std::string("-");
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(digits) << scale * v;
+    return o.str();
+  };
+  for (const auto& it : rounds)
+  {
+    const auto get = [&](const char* model) {
+      const auto f = it.flow.find(model);
+      return f == it.flow.end() ? FlowState{} : f->second;
+    };
+    const FlowState da = get("depth-averaged"), mi = get("mu-i-2d");
+    md << "| " << it.index << " | "
+       << (it.index == 0 ? std::string("the sweep") : std::to_string(it.cells_added) +
+                                                          (it.targets.empty() ? "" : " (" + it.targets + ")"))
+       << " | " << (it.index == 0 ? std::string("-") : fixed(it.cells_wall_s, 1, 0)) << " | "
+       << (std::isfinite(it.uncovered_before) ? pct(it.uncovered_before) + " -> " + pct(it.uncovered_after)
+                                              : std::string("-"))
+       << " | " << pct(da.outside) << " | " << pct(mi.outside) << " | " << fixed(da.runout, 1e3, 2)
+       << " | " << fixed(mi.runout, 1e3, 2) << " | " << fixed(da.angle, 1, 2) << " | "
+       << fixed(mi.angle, 1, 2) << " |\n";
+  }
+  return md.str();
+}
+
 /// How much of each continuum collapse's flow left the calibrated (I_c, I_v) box.
-std::string range_section(const std::string& root)
+std::string range_section(const std::map<std::string, std::string>& dirs)
 {
   std::ostringstream md;
   md << "\n## Continuum flows against the calibrated range\n\n"
@@ -316,7 +421,10 @@ std::string range_section(const std::string& root)
   bool any = false;
   for (const char* model : {"depth-averaged", "mu-i-2d"})
   {
-    const Json s = read_json_file(root + "/collapse-" + model + "/summary.json");
+    const auto d = dirs.find(model);
+    if (d == dirs.end())
+      continue;
+    const Json s = read_json_file(d->second + "/summary.json");
     if (s.is_null() || !s["results"].contains("rheology_range"))
       continue;
     any = true;
@@ -409,6 +517,18 @@ Command demo_command()
     prm.declare("demo/size", "default", Pattern::choice({"quick", "default", "full"}), "",
                 "quick: reduced sizes (a smoke run, ~15-30 s on 2 cores); default: ~10 min on 2 "
                 "cores; full: converged sizes");
+    prm.declare("demo/iterations", "3", Pattern::integer(1, 10), "-",
+                "Calibration rounds: after the first, each round adds shear cells where both "
+                "continuum collapses flowed outside the calibrated box, refits and reruns them "
+                "(1: no loop; demo/size = quick runs at most 2 rounds and 2 cells)");
+    prm.declare("demo/cell_budget", "6", Pattern::integer(0, 100), "-",
+                "The most shear cells the calibration loop adds over all its rounds");
+    prm.declare("demo/cells_per_round", "3", Pattern::integer(1, 100), "-",
+                "The most shear cells one round of the calibration loop adds");
+    prm.declare("demo/convergence", "0.01", Pattern::real(0, 1), "-",
+                "The loop stops when both continuum collapses have at most "
+                "collapse/out_of_range_fraction of their flow outside the box and their runout "
+                "and repose angle changed by less than this fraction since the previous round");
     prm.declare("checkpoint/restart", "false", Pattern::boolean(), "",
                 "continue an interrupted demo in the same output folder: stages that finished "
                 "with the same settings are kept, the interrupted one continues from its "
@@ -428,7 +548,7 @@ Command demo_command()
     const auto run = [&](const Stage& st) {
       auto sets = size_sets(size, st.id);
       sets.insert(sets.end(), st.sets.begin(), st.sets.end());
-      const std::string dir = root + "/" + st.id;
+      const std::string dir = st.folder.empty() ? root + "/" + st.id : st.folder;
       std::cout << "[" << st.id << "] viscol " << st.command << " ..." << std::flush;
       if (restart && st.command != "compare")
       {
@@ -460,16 +580,166 @@ Command demo_command()
       return r.status == "done";
     };
 
-    if (run({"calibrate", "calibrate", {}}) && std::filesystem::exists(root + "/calibrate/rheology.json"))
-      rheology = root + "/calibrate/rheology.json";
-    for (const std::string model : {"depth-averaged", "mu-i-2d", "dem"})
+    namespace fs = std::filesystem;
+    // Round 0: the sweep into calibrate/, then both continuum collapses on its law. Round k
+    // calibrates into calibrate-round<k>/, which starts with the finished points of the round
+    // before (their result.json: the sweep keeps them) and runs only the cells it adds.
+    std::string sweep_targets;  // later rounds list them with the cells added before
+    std::string calibrate_dir = root + "/calibrate";
+    if (run({"calibrate", "calibrate", {}}) && fs::exists(calibrate_dir + "/rheology.json"))
     {
-      Stage st{"collapse-" + model, "collapse", {"collapse/model=" + model}};
-      if (!rheology.empty() && model != "dem")
-        st.sets.push_back("collapse/rheology=" + rheology);
-      if (run(st))
-        collapse_dirs.push_back(root + "/" + st.id);
+      rheology = calibrate_dir + "/rheology.json";
+      const Json cal = read_json_file(calibrate_dir + "/summary.json");
+      if (cal.is_object() && cal.contains("parameters") && cal["parameters"].contains("sweep"))
+        sweep_targets = cal["parameters"]["sweep"].value("targets", "");
     }
+    const auto carry_points = [&](const std::string& from, const std::string& to) {
+      std::error_code ec;
+      if (!fs::is_directory(from + "/points"))
+        return;
+      for (const auto& e : fs::directory_iterator(from + "/points", ec))
+      {
+        const fs::path result = e.path() / "result.json";
+        const fs::path target = fs::path(to) / "points" / e.path().filename() / "result.json";
+        if (fs::exists(result) && !fs::exists(target))
+        {
+          fs::create_directories(target.parent_path());
+          fs::copy_file(result, target, ec);
+        }
+      }
+    };
+    std::vector<Iteration> rounds;
+    std::string stop = "one round (demo/iterations = 1)";
+    const auto continuum_round = [&](Iteration& it) {
+      for (const std::string model : {"depth-averaged", "mu-i-2d"})
+      {
+        Stage st{"collapse-" + model, "collapse", {"collapse/model=" + model}};
+        if (it.index > 0)
+        {
+          st.id += "-round" + std::to_string(it.index);
+          st.folder = root + "/rounds/" + std::to_string(it.index) + "/collapse-" + model;
+          fs::create_directories(root + "/rounds/" + std::to_string(it.index));
+        }
+        if (it.index > 0)
+        {
+          // the size's sets of the collapse (run() adds those of st.id, and a round's has none)
+          const auto sizes = size_sets(size, "collapse-" + model);
+          st.sets.insert(st.sets.begin(), sizes.begin(), sizes.end());
+        }
+        if (!rheology.empty())
+          st.sets.push_back("collapse/rheology=" + rheology);
+        const std::string dir = st.folder.empty() ? root + "/" + st.id : st.folder;
+        if (run(st))
+        {
+          it.dirs[model] = dir;
+          it.flow[model] = flow_state(dir);
+        }
+      }
+      it.rheology = rheology;
+    };
+    {
+      Iteration first;
+      continuum_round(first);
+      rounds.push_back(first);
+    }
+    // quick: one extra round of at most two cells (a smoke run of the loop)
+    const bool quick = size == "quick";
+    const int max_rounds = std::min(static_cast<int>(ctx.prm.get_integer("demo/iterations")), quick ? 2 : 10);
+    const long cell_budget = std::min(ctx.prm.get_integer("demo/cell_budget"), quick ? 2L : 100L);
+    const long per_round = std::min(ctx.prm.get_integer("demo/cells_per_round"), quick ? 2L : 100L);
+    const double tolerance = ctx.prm.get_double("demo/convergence");
+    long cells_left = cell_budget;
+    for (int k = 1; k < max_rounds; ++k)
+    {
+      const Iteration& last = rounds.back();
+      bool inside = true, settled = k > 1, readable = !rheology.empty();
+      for (const char* model : {"depth-averaged", "mu-i-2d"})
+      {
+        const auto f = last.flow.find(model);
+        if (f == last.flow.end() || !f->second.read)
+        {
+          readable = false;
+          continue;
+        }
+        inside = inside && f->second.outside <= f->second.allowed;
+        if (k > 1)
+        {
+          const FlowState& before = rounds[rounds.size() - 2].flow.at(model);
+          const auto changed = [&](double a, double b) { return std::abs(a - b) > tolerance * std::abs(b); };
+          settled = settled && !changed(f->second.runout, before.runout) &&
+                    !changed(f->second.angle, before.angle);
+        }
+      }
+      if (!readable || sweep_targets.empty())
+      {
+        stop = "a continuum collapse or the calibration did not finish, so no flow to target";
+        break;
+      }
+      if (inside && (settled || k == 1))
+      {
+        stop = inside && k == 1 ? "both collapses flow inside the calibrated box after the sweep"
+                                : "both collapses inside the box and runout, angle settled";
+        break;
+      }
+      if (cells_left <= 0)
+      {
+        stop = "cell budget spent (demo/cell_budget = " + std::to_string(cell_budget) + ")";
+        break;
+      }
+      Iteration it;
+      it.index = k;
+      const long budget = std::min(cells_left, per_round);
+      std::vector<std::string> sets{"calibrate/target_runs=" + last.dirs.at("depth-averaged") + "," +
+                                        last.dirs.at("mu-i-2d"),
+                                    "calibrate/target_budget=" + std::to_string(budget),
+                                    "sweep/targets=" + sweep_targets};
+      const auto loop_sets = size_sets(size, "calibrate-round");
+      sets.insert(sets.end(), loop_sets.begin(), loop_sets.end());
+      const auto calibrate_sets = size_sets(size, "calibrate");
+      sets.insert(sets.begin(), calibrate_sets.begin(), calibrate_sets.end());
+      const std::string round_dir = root + "/calibrate-round" + std::to_string(k);
+      carry_points(calibrate_dir, round_dir);
+      if (!run({"calibrate-round" + std::to_string(k), "calibrate", sets}) ||
+          !fs::exists(round_dir + "/rheology.json"))
+      {
+        stop = "the calibration of round " + std::to_string(k) + " did not finish";
+        break;
+      }
+      calibrate_dir = round_dir;
+      const Json cal = read_json_file(round_dir + "/summary.json");
+      if (cal.is_object() && cal["results"].contains("targets_from_runs"))
+      {
+        const Json& t = cal["results"]["targets_from_runs"];
+        it.targets = t.value("chosen", "");
+        it.cells_added = t.contains("targets") ? static_cast<int>(t["targets"].size()) : 0;
+        const auto frac = [&](const char* key) {
+          return t.contains(key) && t[key].is_number() ? t[key].get<double>() : NAN;
+        };
+        it.uncovered_before = frac("fraction_uncovered_before");
+        it.uncovered_after = frac("fraction_uncovered_after");
+      }
+      if (cal.is_object() && cal["results"].contains("sweep"))
+        for (const auto& p : cal["results"]["sweep"]["points"])
+          if (p.value("status", "") == "run" && p.contains("wall_time_s") && p["wall_time_s"].is_number())
+            it.cells_wall_s += p["wall_time_s"].get<double>();
+      cells_left -= it.cells_added;
+      if (!it.targets.empty())
+        sweep_targets += ", " + it.targets;
+      if (it.cells_added == 0)
+      {
+        stop = "the target rule found no flow worth a new cell";
+        break;
+      }
+      rheology = round_dir + "/rheology.json";
+      continuum_round(it);
+      rounds.push_back(it);
+      if (k + 1 == max_rounds)
+        stop = "rounds spent (demo/iterations = " + std::to_string(max_rounds) + ")";
+    }
+    for (const auto& [model, dir] : rounds.back().dirs)
+      collapse_dirs.push_back(dir);
+    if (run({"collapse-dem", "collapse", {"collapse/model=dem"}}))
+      collapse_dirs.push_back(root + "/collapse-dem");
     // The same depth-averaged collapse with every other fitted friction law (cheap: 0.1-0.3 s each).
     std::vector<LawRun> law_runs;
     if (!rheology.empty())
@@ -512,12 +782,13 @@ Command demo_command()
          << " | " << std::fixed << std::setprecision(1) << s["wall_time"].get<double>() << " | "
          << s["message"].get<std::string>() << " |\n";
     md << "\nSizes (`" << size << "`): " << size_note(size) << "\n";
-    md << calibration_section(root + "/calibrate", rheology);
+    md << calibration_section(calibrate_dir, rheology);
     md << "\nRheology used by the continuum collapses: "
        << (rheology.empty() ? "the paper's Eq. 3.1a/3.2 fit (the calibration did not finish)"
                             : "`" + rheology + "`")
        << ".\n";
-    md << range_section(root);
+    md << iteration_section(rounds, stop);
+    md << range_section(rounds.back().dirs);
     if (!compare_md.empty())
     {
       md << "\n## Collapse comparison\n\n" << compare_md.substr(compare_md.find('|'));
@@ -535,6 +806,22 @@ Command demo_command()
     results["size"] = size;
     results["stages"] = stages;
     results["rheology"] = rheology;
+    Json loop = Json::array();
+    for (const auto& it : rounds)
+    {
+      Json row{{"round", it.index}, {"targets_added", it.targets}, {"cells_added", it.cells_added},
+               {"cells_wall_time_s", it.cells_wall_s}, {"rheology", it.rheology}};
+      if (std::isfinite(it.uncovered_before))
+        row["flow_uncovered_before"] = it.uncovered_before, row["flow_uncovered_after"] = it.uncovered_after;
+      for (const auto& [model, f] : it.flow)
+        row["collapses"][model] = Json{{"folder", it.dirs.at(model)},
+                                       {"fraction_outside", f.outside},
+                                       {"allowed_fraction", f.allowed},
+                                       {"runout_m", f.runout},
+                                       {"repose_angle_deg", f.angle}};
+      loop.push_back(row);
+    }
+    results["calibration_loop"] = Json{{"rounds", loop}, {"stopped", stop}};
     write_summary(ctx.out, "demo", ctx.prm, results);
     std::cout << "report: " << ctx.out.path("report.md") << "\n";
   };

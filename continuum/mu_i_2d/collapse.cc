@@ -355,19 +355,29 @@ rheology::RangeReport range_report(const CollapseRun& run, const Settings& s,
 
 struct MpiSession::Impl
 {
-  std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> init;
+};
+
+namespace
+{
+/// The process's MPI state when the solver initialised it: kept until static destruction at exit.
+struct ProcessMpi
+{
   int argc = 1;
   char name[8] = "viscol";
   char* argv_storage[2] = {name, nullptr};
   char** argv = argv_storage;
+  std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> init;
 };
+}  // namespace
 
 MpiSession::MpiSession() : impl(std::make_unique<Impl>())
 {
+  static ProcessMpi process;
   int initialised = 0;
   MPI_Initialized(&initialised);
   if (!initialised)
-    impl->init = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(impl->argc, impl->argv, 1);
+    process.init =
+        std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(process.argc, process.argv, 1);
 }
 
 MpiSession::~MpiSession() = default;

@@ -86,8 +86,10 @@ CollapseRun run_collapse(const Settings& s, const Material& material, const Colu
 rheology::RangeReport range_report(const CollapseRun& run, const Settings& s,
                                    const rheology::RangeSettings& policy);
 
-/// MPI for the solver: initialises MPI (and deal.II's MPI state) if nobody has, finalises it on
-/// destruction only if it initialised it. The viscol main is MPI-agnostic; tests own MPI.
+/// MPI for the solver: initialises MPI (and deal.II's MPI state) if nobody has, and keeps it for
+/// the rest of the process (finalised at exit): MPI can be initialised only once per process, and
+/// a chain (viscol demo) runs the solver more than once. The viscol main is MPI-agnostic; tests
+/// own MPI.
 class MpiSession
 {
 public:

@@ -194,13 +194,31 @@ TEST_F(Cli, SuccessfulRunWritesProvenance)
   // The whole chain ran: its own calibration feeds the continuum collapses.
   for (const auto& stage : j["results"]["stages"])
     EXPECT_EQ(stage["status"], "done") << stage.dump();
-  EXPECT_EQ(j["results"]["stages"].size(), 5u);
-  EXPECT_NE(j["results"]["rheology"].get<std::string>().find("calibrate/rheology.json"),
+  // calibrate, two continuum collapses, one round of the calibration loop (its calibration and
+  // both collapses again), the DEM collapse, compare.
+  EXPECT_EQ(j["results"]["stages"].size(), 8u);
+  EXPECT_NE(j["results"]["rheology"].get<std::string>().find("calibrate-round1/rheology.json"),
             std::string::npos);
+  const auto& loop = j["results"]["calibration_loop"];
+  ASSERT_EQ(loop["rounds"].size(), 2u) << loop.dump();
+  EXPECT_EQ(loop["rounds"][1]["cells_added"], 2);  // quick: at most two cells
+  EXPECT_GT(loop["rounds"][1]["cells_wall_time_s"].get<double>(), 0.0);
+  for (const char* model : {"depth-averaged", "mu-i-2d"})
+  {
+    const auto& c = loop["rounds"][1]["collapses"][model];
+    EXPECT_TRUE(fs::exists(fs::path(c["folder"].get<std::string>()) / "summary.json")) << model;
+    EXPECT_GE(c["fraction_outside"].get<double>(), 0.0);
+    EXPECT_LE(c["fraction_outside"].get<double>(), 1.0);
+  }
+  // The round's calibration kept the sweep's four points and ran only its two new cells.
+  const auto cal = nlohmann::json::parse(slurp(out / "calibrate-round1" / "summary.json"));
+  EXPECT_EQ(cal["results"]["sweep"]["n_kept"], 4);
+  EXPECT_EQ(cal["results"]["sweep"]["n_run"], 2);
   const std::string report = slurp(out / "report.md");
   EXPECT_NE(report.find("## Calibration"), std::string::npos);
   EXPECT_NE(report.find("| Ic_0.05_Iv_0 |"), std::string::npos);
   EXPECT_NE(report.find("## Agreement targets"), std::string::npos);
+  EXPECT_NE(report.find("## Calibration loop"), std::string::npos);
   // Every fitted friction law, each in a depth-averaged run of the same column (the dry quick
   // sweep fits at least Jop and Eq. 3.1a).
   EXPECT_NE(report.find("## Which fitted law?"), std::string::npos);
@@ -213,7 +231,7 @@ TEST_F(Cli, SuccessfulRunWritesProvenance)
       run("demo --quick --threads 2 --output " + out.string() + " --set checkpoint/restart=true");
   ASSERT_EQ(again.code, 0) << again.err;
   const auto k = nlohmann::json::parse(slurp(out / "summary.json"));
-  ASSERT_EQ(k["results"]["stages"].size(), 5u);
+  ASSERT_EQ(k["results"]["stages"].size(), 8u);
   for (const auto& stage : k["results"]["stages"])
   {
     EXPECT_EQ(stage["status"], "done") << stage.dump();
