@@ -1,5 +1,6 @@
 #include "dem/measure/fabric.h"
 
+#include <algorithm>
 #include <sstream>
 
 namespace viscol::dem::measure
@@ -31,6 +32,59 @@ Coordination coordination(const ParticleSet& p, const std::vector<int>& contacts
   if (volume > 0)
     c.phi_NR = volume_NR / volume;
   return c;
+}
+
+StrongNetwork strong_network_measures(const ParticleSet& p, const std::vector<PairRecord>& pairs,
+                                      double lo, double hi)
+{
+  StrongNetwork s;
+  const auto in_slab = [&](std::size_t i) { return p.group[i] < 0 && p.x[i] >= lo && p.x[i] < hi; };
+  double sum = 0;
+  for (const auto& r : pairs)
+    if (r.overlap > 0 && (in_slab(r.i) || in_slab(r.j)))
+    {
+      sum += norm(r.contact_force);
+      ++s.contacts;
+    }
+  if (s.contacts == 0)
+    return s;
+  const double mean = sum / static_cast<double>(s.contacts);
+  // Union-find over the grains of the strong contacts (path halving).
+  std::vector<std::size_t> parent(p.size());
+  for (std::size_t i = 0; i < parent.size(); ++i)
+    parent[i] = i;
+  const auto find = [&](std::size_t i) {
+    while (parent[i] != i)
+      i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  std::vector<char> member(p.size(), 0);
+  double strong_sum = 0;
+  for (const auto& r : pairs)
+  {
+    if (!(r.overlap > 0 && (in_slab(r.i) || in_slab(r.j))))
+      continue;
+    const double f = norm(r.contact_force);
+    if (f < mean)
+      continue;
+    ++s.strong;
+    strong_sum += f;
+    member[r.i] = member[r.j] = 1;
+    parent[find(r.i)] = find(r.j);
+  }
+  std::vector<std::size_t> size(p.size(), 0);
+  std::size_t grains = 0, largest = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (member[i])
+    {
+      ++grains;
+      largest = std::max(largest, ++size[find(i)]);
+    }
+  s.contact_share = static_cast<double>(s.strong) / static_cast<double>(s.contacts);
+  s.force_share = sum > 0 ? strong_sum / sum : 0;
+  s.largest_cluster = grains ? static_cast<double>(largest) / static_cast<double>(grains) : 0;
+  s.strong_degree = grains ? 2.0 * static_cast<double>(s.strong) / static_cast<double>(grains) : 0;
+  return s;
 }
 
 std::vector<ForceChain> strong_network(const ParticleSet& p, const std::vector<PairRecord>& pairs,

@@ -36,6 +36,21 @@ struct ForceChain
 std::vector<ForceChain> strong_network(const ParticleSet& p, const std::vector<PairRecord>& pairs,
                                        double& mean_force);
 
+/// The strong network as numbers (paper Fig. 10): over the contacts (overlap > 0) that touch a
+/// free grain centred in [lo, hi) along x, those with |F_c| >= the mean |F_c| of that set.
+struct StrongNetwork
+{
+  double contact_share = 0;  // -, strong contacts over all contacts
+  double force_share = 0;    // -, summed |F_c| of the strong contacts over that of all
+  double largest_cluster = 0;  // -, grains of the largest connected strong cluster over the
+                               //    grains with a strong contact (1: one connected network)
+  double strong_degree = 0;  // -, mean strong contacts per grain with one (2 N_strong / N_grains)
+  std::size_t contacts = 0, strong = 0;
+};
+/// Clusters connect grains through strong contacts (a wall grain joins the cluster it touches).
+StrongNetwork strong_network_measures(const ParticleSet& p, const std::vector<PairRecord>& pairs,
+                                      double lo, double hi);
+
 /// ASCII VTK PolyData (.vtp): one line per chain with cell data "force" (N).
 std::string force_network_vtp(const std::vector<ForceChain>& chains);
 /// ASCII VTK PolyData (.vtp): one vertex per grain with point data radius, velocity, group.

@@ -389,6 +389,9 @@ struct Series
 {
   std::vector<double> t, strain, h, sigma, tau, tau_c, tau_v, sigma_v, sigma_top, tau_top, tau_bottom, mu,
       phi, shear_rate, Z_c, phi_NR, T_g;
+  // the strong network (measure::strong_network_measures): shares of contacts and force, the
+  // largest cluster's share of its grains
+  std::vector<double> strong_contacts, strong_force, strong_cluster;
   std::vector<measure::Profile> profiles;
 };
 
@@ -404,7 +407,8 @@ std::vector<TableColumn> series_columns(const Series& s)
           {"tau_bottom", "Pa", s.tau_bottom}, {"mu", "-", s.mu},
           {"phi", "-", s.phi},             {"shear_rate", "1/s", s.shear_rate},
           {"Z_c", "-", s.Z_c},             {"phi_NR", "-", s.phi_NR},
-          {"T_g", "Pa", s.T_g}};
+          {"T_g", "Pa", s.T_g},            {"strong_contacts", "-", s.strong_contacts},
+          {"strong_force", "-", s.strong_force}, {"strong_cluster", "-", s.strong_cluster}};
 }
 
 std::string columns_csv(const std::vector<TableColumn>& columns)
@@ -443,6 +447,9 @@ void save_series(const Series& S, SceneData& d)
   series_arrays(S, [&](const char* n, const std::vector<double>& v) {
     d.reals[std::string("series_") + n] = v;
   });
+  d.reals["series_strong_contacts"] = S.strong_contacts;
+  d.reals["series_strong_force"] = S.strong_force;
+  d.reals["series_strong_cluster"] = S.strong_cluster;
   std::vector<double> lo, width, phi, ux, uy, uz, count;
   std::vector<std::int64_t> size;
   for (const auto& p : S.profiles)
@@ -473,6 +480,15 @@ Series load_series(const SceneData& d)
   series_arrays(S, [&](const char* name, std::vector<double>& v) {
     v = d.real_array(std::string("series_") + name, n);
   });
+  // Series added later: a checkpoint written before them restarts with them unknown (NaN)
+  // for its earlier samples.
+  for (auto [name, v] : {std::pair{"strong_contacts", &S.strong_contacts},
+                         std::pair{"strong_force", &S.strong_force},
+                         std::pair{"strong_cluster", &S.strong_cluster}})
+  {
+    const std::string key = std::string("series_") + name;
+    *v = d.reals.count(key) ? d.real_array(key, n) : std::vector<double>(n, NAN);
+  }
   const auto& size = d.integer_array("profile_size");
   if (size.size() != n)
     throw InputError("checkpoint: profile_size does not match the series");
@@ -831,6 +847,12 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
     S.Z_c.push_back(co.Z_c);
     S.phi_NR.push_back(co.phi_NR);
     S.T_g.push_back(measure::granular_temperature(P, prof, lo, hi, rho));
+    {
+      const measure::StrongNetwork sn = measure::strong_network_measures(P, sim.pairs(), lo, hi);
+      S.strong_contacts.push_back(sn.contact_share);
+      S.strong_force.push_back(sn.force_share);
+      S.strong_cluster.push_back(sn.largest_cluster);
+    }
     S.profiles.push_back(std::move(prof));
 
     if (hooks.output && next_vtk >= 0 && strain >= next_vtk)
@@ -915,6 +937,9 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   res.sigma_servo = measured(S.sigma_top, b);
   res.Z_c = measured(S.Z_c, b);
   res.phi_NR = measured(S.phi_NR, b);
+  res.strong_contacts = measured(S.strong_contacts, b);
+  res.strong_force = measured(S.strong_force, b);
+  res.strong_cluster = measured(S.strong_cluster, b);
   res.T_g = measured(S.T_g, b);
   res.shear_rate = measured(S.shear_rate, b);
   const Measured hm = measured(S.h, b);

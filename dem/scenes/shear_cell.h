@@ -108,6 +108,9 @@ struct ShearCellResult
   long precompaction_steps = 0;                     // steps of the dry pre-compaction
   // Measured over the steady window.
   Measured I_c, I_v, mu_eff, phi_s, St, G, A, tau, tau_c, tau_v, sigma_wall, sigma_servo, Z_c, phi_NR, T_g;
+  // strong network (paper Fig. 10): share of the bulk contacts with |F_c| >= their mean, their
+  // share of the summed force, the largest strong cluster's share of the strong grains
+  Measured strong_contacts, strong_force, strong_cluster;
   Measured shear_rate;                              // 1/s, bulk fit of u_z(x)
   double nominal_shear_rate = 0;                    // 1/s, U_w / h
   double wall_disagreement = 0;                     // -, (tau_top - tau_bottom) / tau

@@ -230,6 +230,8 @@ nlohmann::ordered_json ShearCellResult::to_json() const
                    {"tau", mj(tau)}, {"tau_c", mj(tau_c)}, {"tau_v", mj(tau_v)},
                    {"sigma_wall", mj(sigma_wall)},
                    {"sigma_servo", mj(sigma_servo)}, {"Z_c", mj(Z_c)}, {"phi_NR", mj(phi_NR)},
+                   {"strong_contacts", mj(strong_contacts)}, {"strong_force", mj(strong_force)},
+                   {"strong_cluster", mj(strong_cluster)},
                    {"T_g", mj(T_g)}, {"shear_rate", mj(shear_rate)},
                    {"nominal_shear_rate", nominal_shear_rate},
                    {"wall_disagreement", wall_disagreement}};

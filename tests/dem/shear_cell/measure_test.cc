@@ -95,6 +95,47 @@ TEST(Fabric, ChainOfFourContacts)
   EXPECT_NEAR(std::abs(chains[0].a.x - chains[0].b.x), 1.96e-3, 1e-12);
   const std::string vtp = measure::force_network_vtp(chains);
   EXPECT_NE(vtp.find("NumberOfLines=\"1\""), std::string::npos);
+  // As numbers (paper Fig. 10): 1 of 3 contacts strong, carrying 8 of 10; its two grains form
+  // one cluster, one strong contact each.
+  const auto sn = measure::strong_network_measures(sim.particles(), sim.pairs(), -1, 1);
+  EXPECT_EQ(sn.contacts, 3u);
+  EXPECT_EQ(sn.strong, 1u);
+  EXPECT_NEAR(sn.contact_share, 1.0 / 3.0, 1e-14);
+  EXPECT_NEAR(sn.force_share, 0.8, 1e-3);
+  EXPECT_EQ(sn.largest_cluster, 1.0);
+  EXPECT_EQ(sn.strong_degree, 1.0);
+  // A slab holding the first two grains: the contacts that touch them, (0,1) and (1,2), equal
+  // forces, both at the mean: all strong, one cluster of three grains.
+  const auto left = measure::strong_network_measures(sim.particles(), sim.pairs(), -1, 3e-3);
+  EXPECT_EQ(left.contacts, 2u);
+  EXPECT_EQ(left.strong, 2u);
+  EXPECT_NEAR(left.force_share, 1.0, 1e-12);
+  EXPECT_EQ(left.largest_cluster, 1.0);
+  EXPECT_NEAR(left.strong_degree, 4.0 / 3.0, 1e-14);
+}
+
+TEST(Fabric, StrongNetworkOfTwoSeparateChains)
+{
+  // Overlaps 40, 10, 40 micrometres: forces 8 : 1 : 8, mean 17/3; the outer two contacts are
+  // strong and share no grain: two clusters of two grains (largest 2 of 4).
+  SimulationSettings s;
+  s.domain.lo = {-0.01, -0.01, -0.01};
+  s.domain.hi = {0.03, 0.01, 0.01};
+  s.contact.youngs_modulus = 1e8;
+  s.contact.alpha = 0.5;
+  s.dt = 1e-7;
+  Simulation sim(s);
+  const double r = 1e-3;
+  for (double x : {0.0, 1.96e-3, 3.95e-3, 5.91e-3})
+    sim.particles().add({x, 0, 0}, r, 2650);
+  sim.initialise();
+  const auto sn = measure::strong_network_measures(sim.particles(), sim.pairs(), -1, 1);
+  EXPECT_EQ(sn.contacts, 3u);
+  EXPECT_EQ(sn.strong, 2u);
+  EXPECT_NEAR(sn.contact_share, 2.0 / 3.0, 1e-14);
+  EXPECT_NEAR(sn.force_share, 16.0 / 17.0, 1e-3);
+  EXPECT_EQ(sn.largest_cluster, 0.5);
+  EXPECT_EQ(sn.strong_degree, 1.0);
 }
 
 TEST(WallStress, SplitSumsToTotal)
