@@ -21,6 +21,15 @@ struct StokesDrag
   }
 };
 
+/// The simple-shear fluid profile of a shear cell (paper section 4.2): u_f,z(x) = U (1 - x / h),
+/// U at the moving wall's plane x = 0, at rest at the other wall's plane x = h.
+inline void set_shear_profile(StokesDrag& s, double U, double h)
+{
+  s.u0 = {0, 0, U};
+  s.grad_row[0] = s.grad_row[1] = {0, 0, 0};
+  s.grad_row[2] = {-U / h, 0, 0};
+}
+
 /// Drag force on a sphere of radius r at x moving with v.
 inline Vec3 stokes_drag(const StokesDrag& s, double r, const Vec3& x, const Vec3& v)
 {

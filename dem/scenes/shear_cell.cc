@@ -190,8 +190,7 @@ SimulationSettings make_cell_settings(const ShearCellSettings& cs, const Materia
     // u_f,z(x) = U_w (1 - x / h): U_w at the bottom wall plane x = 0, 0 at the top plane.
     s.drag.enabled = true;
     s.drag.eta_f = eta_f;
-    s.drag.u0 = {0, 0, U_w};
-    s.drag.grad_row[2] = {-U_w / h, 0, 0};
+    set_shear_profile(s.drag, U_w, h);
   }
   s.domain.lo = {-2 * m.d_max, 0, 0};
   s.domain.hi = {x_top + 2 * m.d_max, L, L};
@@ -798,6 +797,7 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
     d.set_integer("compaction_sheared", compaction.sheared ? 1 : 0);
     d.texts["stage"] = "shear";
   };
+  const bool drag_on = sim.settings().drag.active();
   for (;;)
   {
     RigidGroup acc_b, acc_t;  // sums of the wall forces over the sample interval
@@ -811,6 +811,13 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
         const double u = ramp.speed(sim.time());
         raise_linear_profile(sim, ib, u, cell.x_top0 + tp.displacement.x);
         travel += u * est.stable;
+      }
+      if (drag_on)
+      {
+        // The fluid's linear profile (paper section 4.2) spans the current gap at the moving
+        // wall's current speed: u_f,z(x) = U (1 - x / h), h the servo wall's plane now.
+        set_shear_profile(sim.mutable_settings().drag, bot.velocity.z,
+                          cell.x_top0 + tp.displacement.x);
       }
       sim.step();
       acc_b.contact_force += bot.contact_force;

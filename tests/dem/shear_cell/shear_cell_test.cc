@@ -2,6 +2,7 @@
 // plausible band, the servo holds sigma, tau = tau_c + tau_v, lubrication adds a viscous part;
 // the start-up ramp of the wall (WallRamp, shear_cell/ramp_strain).
 
+#include "dem/contact/drag.h"
 #include "dem/scenes/shear_cell.h"
 
 #include <gtest/gtest.h>
@@ -156,6 +157,40 @@ TEST(WallRamp, SettingsRefuseARampWithoutRoomForTheSteadyWindowOrWithADryPreShea
   s.ramp_strain = 1;
   s.precompact_shear_strain = 0.5;
   EXPECT_THROW(s.validate(), InputError);
+}
+
+// The drag's fluid profile (paper section 4.2): U at the moving wall's plane, 0 at the servo
+// wall's, linear between; the cell resets it to the current gap and wall speed every step.
+TEST(StokesDrag, ShearProfileSpansTheGap)
+{
+  StokesDrag d;
+  d.eta_f = 1;
+  d.enabled = true;
+  set_shear_profile(d, 0.3, 0.02);
+  EXPECT_NEAR(d.fluid_velocity({0, 0.1, 0.2}).z, 0.3, 1e-15);
+  EXPECT_NEAR(d.fluid_velocity({0.01, 0, 0}).z, 0.15, 1e-15);
+  EXPECT_NEAR(d.fluid_velocity({0.02, 0, 0}).z, 0.0, 1e-15);
+  EXPECT_EQ(d.fluid_velocity({0.01, 0, 0}).x, 0.0);
+  // A grain moving with the fluid feels no drag; one at rest at the moving wall is dragged along.
+  EXPECT_NEAR(norm(stokes_drag(d, 1e-3, {0.01, 0, 0}, {0, 0, 0.15})), 0.0, 1e-18);
+  EXPECT_NEAR(stokes_drag(d, 1e-3, {0, 0, 0}, {0, 0, 0}).z, 6 * M_PI * 1e-3 * 0.3, 1e-15);
+}
+
+// Drag on (paper Fig. 13c): a lubricated cell (not run to steady state) runs with it, and the
+// drag changes what it measures.
+TEST(ShearCell, DragFollowsTheGapAndChangesTheLubricatedCell)
+{
+  ShearCellSettings s = tiny(0.2, 0.05);
+  s.lateral_size = 8;  // the periodic box must hold 3 lubrication cut-offs (d_max + gap_max)
+  s.n_particles = 500;
+  s.strain_budget = 1;
+  s.min_steady_strain = 0.5;
+  const ShearCellResult off = run_shear_cell(s, paper_material());
+  s.drag = true;
+  const ShearCellResult on = run_shear_cell(s, paper_material());
+  EXPECT_TRUE(std::isfinite(on.mu_eff.value));
+  EXPECT_GT(on.mu_eff.value, 0.2);
+  EXPECT_NE(on.mu_eff.value, off.mu_eff.value);
 }
 
 // shear_cell/ramp_coefficient: the ramp by rule, max(ramp_strain, c I_c^1.5 h/d), with h the
