@@ -1,5 +1,6 @@
 // viscol bench: the DEM reference scene (docs/dem.md), particle-steps per second per configuration.
 #include "apps/command.h"
+#include "apps/commands/bench_depth_averaged.h"
 #include "apps/commands/bench_stability.h"
 #include "coupling/common/material.h"
 #include "coupling/common/summary.h"
@@ -185,11 +186,15 @@ Command bench_command()
       "viscol bench --target dem runs the DEM reference scene (dense bed under 50 g between flat "
       "walls, periodic in x and y), dry and lubricated, for each thread count. viscol bench "
       "--target stability maps the largest stable step of the DEM, depth-averaged and 2-D "
-      "solvers (stability_map.md/json, docs/stability.md).";
+      "solvers (stability_map.md/json, docs/stability.md). viscol bench --target depth-averaged "
+      "times the depth-averaged kernel (cell-steps per second) on the default collapse, with its "
+      "errors against the exact Coulomb stopping time, and with bench/da_study=true runs the "
+      "convergence study of docs/depth_averaged.md (study.md).";
   c.declare = [](Parameters& prm) {
-    prm.declare("bench/target", "dem", Pattern::choice({"dem", "stability"}), "",
-                "Which benchmark to run: dem (particle-steps per second) or stability (the largest "
-                "stable step of each solver, docs/stability.md)");
+    prm.declare("bench/target", "dem", Pattern::choice({"dem", "stability", "depth-averaged"}), "",
+                "Which benchmark to run: dem (particle-steps per second), stability (the largest "
+                "stable step of each solver, docs/stability.md) or depth-averaged (cell-steps per "
+                "second and errors against exact references, docs/depth_averaged.md)");
     prm.declare("bench/particles", "6400", Pattern::integer(10, 10000000), "-",
                 "Grains in the reference bed");
     prm.declare("bench/steps", "20000", Pattern::integer(1, 100000000), "-",
@@ -216,10 +221,13 @@ Command bench_command()
     prm.set("material/eta_f", "0", "bench default");
     dem::DemParameters::declare(prm);
     declare_stability_bench(prm);
+    declare_depth_averaged_bench(prm);
   };
   c.run = [](RunContext& ctx) {
     if (ctx.prm.get("bench/target") == "stability")
       run_stability_bench(ctx);
+    else if (ctx.prm.get("bench/target") == "depth-averaged")
+      run_depth_averaged_bench(ctx);
     else
       run_dem_bench(ctx);
   };

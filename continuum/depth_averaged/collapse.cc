@@ -15,6 +15,9 @@ namespace viscol::depth_averaged
 namespace
 {
 constexpr double pi = 3.141592653589793238462643383279502884;
+/// Steps between two samples of the calibrated-range monitor (each weighs stride x dt): the CFL
+/// step changes by well under 1 % over 8 steps, and the monitor costs < 2 % of a run.
+constexpr long range_stride = 8;
 
 Friction friction_from(const std::string& s)
 {
@@ -60,6 +63,10 @@ void DepthAveragedSettings::declare(Parameters& prm, const std::string& s)
               "A 1-D channel mesh read with deal.II GridIn (e.g. meshes/channel_1d.msh); empty: uniform");
   prm.declare(s + "/reconstruction", "muscl", Pattern::choice({"muscl", "first_order"}), "",
               "Piecewise-linear (minmod) or piecewise-constant reconstruction of h and u");
+  prm.declare(s + "/limiter", "minmod", Pattern::choice({"minmod", "mc"}), "",
+              "Slope limiter of the muscl reconstruction of h and u: minmod or monotonised central");
+  prm.declare(s + "/one_sided_front", "false", Pattern::boolean(), "",
+              "Velocity slope of a wet cell next to a dry one from its wet side only (muscl)");
   prm.declare(s + "/cfl", "0.45", Pattern::real(0.01, 0.5), "-",
               "Courant number of each SSP-RK2 stage (0.5: positivity limit of the MUSCL-HLL stage)");
   prm.declare(s + "/max_time_step", "1", Pattern::real(1e-9, 1e3), "s",
@@ -110,6 +117,8 @@ DepthAveragedSettings DepthAveragedSettings::parse(const Parameters& prm, const 
   d.mesh_file = prm.get(s + "/mesh_file");
   d.scheme.reconstruction =
       prm.get(s + "/reconstruction") == "muscl" ? Reconstruction::muscl : Reconstruction::first_order;
+  d.scheme.limiter = prm.get(s + "/limiter") == "mc" ? Limiter::mc : Limiter::minmod;
+  d.scheme.one_sided_front = prm.get_bool(s + "/one_sided_front");
   d.scheme.cfl = prm.get_double(s + "/cfl");
   d.scheme.max_dt = prm.get_double(s + "/max_time_step");
   d.scheme.dry_depth = prm.get_double(s + "/dry_depth");
@@ -217,10 +226,12 @@ CollapseRun run_collapse(const DepthAveragedSettings& s, const ColumnGeometry& c
   while (solver.time() < s.end_time)
   {
     const double dt = solver.step(std::min(s.end_time, next_profile));
-    if (monitor)
+    // The range monitor samples every range_stride-th step with the measure of the steps since
+    // the previous sample (stride x dt): the time integral of the flowing measure, off the hot path.
+    if (monitor && solver.n_steps() % range_stride == 0)
     {
       const auto m0_time = std::chrono::steady_clock::now();
-      solver.tally_range(run.range, dt, s.stop_velocity);
+      solver.tally_range(run.range, range_stride * dt, s.stop_velocity);
       run.range_wall_time += seconds_since(m0_time);
     }
     const double t = solver.time();

@@ -23,6 +23,29 @@ inline double minmod(double a, double b)
   return std::abs(a) < std::abs(b) ? a : b;
 }
 
+/// Slope limiters of the piecewise-linear reconstruction.
+enum class Limiter
+{
+  minmod,  // minmod(dl, dr): the most diffusive TVD limiter
+  mc       // monotonised central (van Leer 1977): minmod(2 dl, (dl + dr) / 2, 2 dr)
+};
+
+/// mc(a, b) = minmod(2a, (a + b) / 2, 2b): second order on smooth data, TVD. The face values
+/// c -/+ dx/2 * slope of a uniform mesh stay within the neighbours' range (positivity).
+inline double mc_limiter(double a, double b)
+{
+  if (a * b <= 0)
+    return 0;
+  const double m = std::min({2 * std::abs(a), 2 * std::abs(b), 0.5 * std::abs(a + b)});
+  return a > 0 ? m : -m;
+}
+
+/// The limited slope from the left and right one-sided slopes.
+inline double limited_slope(double left, double right, Limiter l)
+{
+  return l == Limiter::mc ? mc_limiter(left, right) : minmod(left, right);
+}
+
 struct Flux
 {
   double mass = 0, momentum = 0;
@@ -117,6 +140,17 @@ struct FrictionModel
   double static_mu() const { return mode == Friction::none ? 0.0 : law.mu_static(); }
 };
 
+/// The law's constants the friction update needs, evaluated once (not per cell).
+struct FrictionConstants
+{
+  double mu_s = 0;   // static friction mu(0, 0) (0 without friction)
+  double phi_m = 0;  // solid fraction at rest phi(0, 0)
+  static FrictionConstants of(const FrictionModel& fm)
+  {
+    return {fm.static_mu(), fm.mode == Friction::none ? 0.0 : fm.law.phi_max()};
+  }
+};
+
 /// Implicit basal friction over one step: the velocity after the explicit update is u* = q*/h;
 /// returns u solving u = u* - dt G mu(|u|) sign(u*) with |u| in [0, |u*|] (it cannot reverse).
 /// When |q*| <= dt G mu_static h the material stops exactly (u = 0): a deposit whose driving force
@@ -125,6 +159,9 @@ struct FrictionModel
 /// The volume fraction in the Bagnold pressure is Eq. 3.2 evaluated once at the explicit speed |u*|
 /// (inertial numbers from phi_m), bounded to [phi_m / 2, phi_m]; I_c, I_v are capped at 1e10.
 double friction_update(double q_star, double h, double dt, double G, const FrictionModel& fm);
+/// The same with the law's constants passed in (the solver evaluates them once per run).
+double friction_update(double q_star, double h, double dt, double G, const FrictionModel& fm,
+                       const FrictionConstants& k);
 
 /// mu_eff at depth h and speed |u| (for output), with the inertial numbers.
 struct BasalState

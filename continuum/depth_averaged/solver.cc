@@ -90,6 +90,36 @@ void Solver::resize_work()
   face_mass.assign(n + 1, 0.0);
   face_mom.assign(n + 1, 0.0);
   stuck.assign(n, 0);
+  fconst = FrictionConstants::of(prm.friction);
+  mu_s = fconst.mu_s;
+  win_lo = 0;
+  win_hi = -1;
+  update_window();
+}
+
+void Solver::update_window()
+{
+  // Margin: a stage moves the front by at most half a cell (CFL <= 1/2), so a step wets at most
+  // two more cells; the reconstruction reads one neighbour beyond those.
+  constexpr int margin = 3;
+  const int n = mesh.n_cells();
+  int a = 0, b = n - 1;
+  while (a < n && depth[a] <= 0)
+    ++a;
+  while (b >= a && depth[b] <= 0)
+    --b;
+  int lo = 0, hi = -1;
+  if (a <= b)
+  {
+    lo = std::max(0, a - margin);
+    hi = std::min(n - 1, b + margin);
+  }
+  // Cells leaving the window: their stage arrays must read dry from now on.
+  for (int k = win_lo; k <= win_hi; ++k)
+    if (k < lo || k > hi)
+      h1[k] = q1[k] = h2[k] = q2[k] = 0;
+  win_lo = lo;
+  win_hi = hi;
 }
 
 double Solver::mass() const
@@ -103,7 +133,7 @@ double Solver::mass() const
 double Solver::max_velocity(double min_depth) const
 {
   double u = 0;
-  for (int k = 0; k < mesh.n_cells(); ++k)
+  for (int k = win_lo; k <= win_hi; ++k)
     if (depth[k] > min_depth && depth[k] > sch.dry_depth)
       u = std::max(u, std::abs(discharge[k] / depth[k]));
   return u;
@@ -113,65 +143,108 @@ double Solver::cfl_step() const
 {
   // HLL signal speeds of the first-order face states: max(|u| + c) between wet cells, |u| + 2c
   // towards a dry neighbour (the dry-front speed). The stages check the speeds of the
-  // reconstructed states and halve the step if the positivity limit is exceeded.
+  // reconstructed states and halve the step if the positivity limit is exceeded. Faces outside
+  // the window lie between dry cells (speed 0).
   const int n = mesh.n_cells();
-  const std::vector<double>& dx = mesh.widths();
-  auto speed = [this](int k, bool dry_next) {
-    const double h = depth[k];
-    if (h <= 0)
+  const double* dx = mesh.widths().data();
+  const double* h = depth.data();
+  const double* q = discharge.data();
+  const double dry = sch.dry_depth;
+  auto speed = [&](int k, bool dry_next) {
+    const double hk = h[k];
+    if (hk <= 0)
       return 0.0;
-    const double u = h > sch.dry_depth ? std::abs(discharge[k] / h) : 0.0;
-    return u + (dry_next ? 2.0 : 1.0) * std::sqrt(kG * h);
+    const double u = hk > dry ? std::abs(q[k] / hk) : 0.0;
+    return u + (dry_next ? 2.0 : 1.0) * std::sqrt(kG * hk);
   };
   double rate = 0;  // max speed / width
-  for (int f = 0; f <= n; ++f)
+  for (int f = win_lo; f <= win_hi + 1; ++f)
   {
     const int L = f > 0 ? f - 1 : 0, R = f < n ? f : n - 1;
-    const bool dryL = depth[L] <= 0, dryR = depth[R] <= 0;
-    const double s = std::max(speed(L, dryR), speed(R, dryL));
-    rate = std::max(rate, s / std::min(dx[L], dx[R]));
+    const bool dryL = h[L] <= 0, dryR = h[R] <= 0;
+    if (dryL && dryR)
+      continue;
+    const double sp = std::max(speed(L, dryR), speed(R, dryL));
+    rate = std::max(rate, sp / std::min(dx[L], dx[R]));
   }
   return rate > 0 ? sch.cfl / rate : sch.max_dt;
 }
 
-double Solver::euler_stage(const std::vector<double>& h, const std::vector<double>& q, double dt,
-                           std::vector<double>& h_out, std::vector<double>& q_out, double& mass_lost)
+double Solver::euler_stage(const double* h, const double* q, double dt, double* h_out,
+                           double* q_out, double& mass_lost)
 {
   const int n = mesh.n_cells();
-  const std::vector<double>& dx = mesh.widths();
-  const std::vector<double>& xc = mesh.centres();
+  const int lo = win_lo, hi = win_hi;
+  mass_lost = 0;
+  if (hi < lo)
+    return 0;  // all dry
+  const double* dx = mesh.widths().data();
+  const double* xc = mesh.centres().data();
   const double dry = sch.dry_depth;
   const double wall_l = prm.left == Boundary::wall ? -1.0 : 1.0;
   const double wall_r = prm.right == Boundary::wall ? -1.0 : 1.0;
-  for (int k = 0; k < n; ++k)
-    u_c[k] = h[k] > dry ? q[k] / h[k] : 0.0;
+  double* u = u_c.data();
+  double* sh = slope_h.data();
+  double* su = slope_u.data();
+  double* fm = face_mass.data();
+  double* fq = face_mom.data();
+  char* st = stuck.data();
+  for (int k = lo; k <= hi; ++k)
+    u[k] = h[k] > dry ? q[k] / h[k] : 0.0;
 
-  // Limited slopes; ghost cells mirror the boundary cells (wall: u reversed).
-  if (sch.reconstruction == Reconstruction::muscl && n > 1)
-    for (int k = 0; k < n; ++k)
+  // Limited slopes; ghost cells mirror the boundary cells (wall: u reversed); cells beyond the
+  // window are dry (h = u = 0).
+  const bool muscl = sch.reconstruction == Reconstruction::muscl && n > 1;
+  const Limiter lim = sch.limiter;
+  const bool one_sided = sch.one_sided_front;
+  if (muscl)
+    for (int k = lo; k <= hi; ++k)
     {
-      const double hl = k > 0 ? h[k - 1] : h[0], hr = k < n - 1 ? h[k + 1] : h[n - 1];
-      const double ul = k > 0 ? u_c[k - 1] : wall_l * u_c[0];
-      const double ur = k < n - 1 ? u_c[k + 1] : wall_r * u_c[n - 1];
+      const bool in_l = k > lo, in_r = k < hi;
+      const double hl = k > 0 ? (in_l ? h[k - 1] : 0.0) : h[0];
+      const double hr = k < n - 1 ? (in_r ? h[k + 1] : 0.0) : h[n - 1];
+      const double ul = k > 0 ? (in_l ? u[k - 1] : 0.0) : wall_l * u[0];
+      const double ur = k < n - 1 ? (in_r ? u[k + 1] : 0.0) : wall_r * u[n - 1];
       const double dl = k > 0 ? xc[k] - xc[k - 1] : dx[0];
       const double dr = k < n - 1 ? xc[k + 1] - xc[k] : dx[n - 1];
-      slope_h[k] = minmod((h[k] - hl) / dl, (hr - h[k]) / dr);
-      slope_u[k] = minmod((u_c[k] - ul) / dl, (ur - u_c[k]) / dr);
+      double s_h = limited_slope((h[k] - hl) / dl, (hr - h[k]) / dr, lim);
+      // Positivity on any mesh: both face depths h -/+ dx/2 s_h stay >= 0.
+      const double s_max = 2 * h[k] / dx[k];
+      s_h = std::clamp(s_h, -s_max, s_max);
+      sh[k] = s_h;
+      const double gl = (u[k] - ul) / dl, gr = (ur - u[k]) / dr;
+      if (one_sided && h[k] > dry)
+      {
+        const bool dry_l = k > 0 && hl <= dry, dry_r = k < n - 1 && hr <= dry;
+        if (dry_r && !dry_l)
+          su[k] = k > 0 ? gl : 0.0;
+        else if (dry_l && !dry_r)
+          su[k] = k < n - 1 ? gr : 0.0;
+        else if (dry_l && dry_r)
+          su[k] = 0;
+        else
+          su[k] = limited_slope(gl, gr, lim);
+      }
+      else
+        su[k] = limited_slope(gl, gr, lim);
     }
+  else
+    for (int k = lo; k <= hi; ++k)
+      sh[k] = su[k] = 0;
 
   double cfl_used = 0;
-  for (int f = 0; f <= n; ++f)
+  for (int f = lo; f <= hi + 1; ++f)
   {
     double hL = 0, uL = 0, hR = 0, uR = 0;
-    if (f > 0)
+    if (f > lo)
     {
-      hL = h[f - 1] + 0.5 * dx[f - 1] * slope_h[f - 1];
-      uL = u_c[f - 1] + 0.5 * dx[f - 1] * slope_u[f - 1];
+      hL = h[f - 1] + 0.5 * dx[f - 1] * sh[f - 1];
+      uL = u[f - 1] + 0.5 * dx[f - 1] * su[f - 1];
     }
-    if (f < n)
+    if (f <= hi)
     {
-      hR = h[f] - 0.5 * dx[f] * slope_h[f];
-      uR = u_c[f] - 0.5 * dx[f] * slope_u[f];
+      hR = h[f] - 0.5 * dx[f] * sh[f];
+      uR = u[f] - 0.5 * dx[f] * su[f];
     }
     if (f == 0)
     {
@@ -188,36 +261,36 @@ double Solver::euler_stage(const std::vector<double>& h, const std::vector<doubl
     if (hR <= dry)
       uR = 0;
     const Flux F = hll_flux(hL, uL, hR, uR, kG);
-    face_mass[f] = F.mass;
-    face_mom[f] = F.momentum;
+    fm[f] = F.mass;
+    fq[f] = F.momentum;
     const double width = f == 0 ? dx[0] : f == n ? dx[n - 1] : std::min(dx[f - 1], dx[f]);
     cfl_used = std::max(cfl_used, dt * F.max_speed / width);
   }
-  if (prm.left == Boundary::wall)
-    face_mass[0] = 0;
-  if (prm.right == Boundary::wall)
-    face_mass[n] = 0;
+  if (prm.left == Boundary::wall && lo == 0)
+    fm[0] = 0;
+  if (prm.right == Boundary::wall && hi == n - 1)
+    fm[n] = 0;
 
   // Explicit momentum update with gravity along the bed; which cells friction holds at rest.
-  const double mu_s = prm.friction.static_mu();
-  for (int k = 0; k < n; ++k)
+  for (int k = lo; k <= hi; ++k)
   {
-    q_out[k] = q[k] - dt / dx[k] * (face_mom[k + 1] - face_mom[k]) + dt * g_sin * h[k];
-    stuck[k] = h[k] <= dry || (q[k] == 0 && std::abs(q_out[k]) <= dt * G * mu_s * h[k]);
+    q_out[k] = q[k] - dt / dx[k] * (fq[k + 1] - fq[k]) + dt * g_sin * h[k];
+    st[k] = h[k] <= dry || (q[k] == 0 && std::abs(q_out[k]) <= dt * G * mu_s * h[k]);
   }
   // No mass crosses a face between material at rest that stays at rest (no diffusive creep).
-  for (int f = 1; f < n; ++f)
-    if (stuck[f - 1] && stuck[f] && q[f - 1] == 0 && q[f] == 0)
-      face_mass[f] = 0;
-  if (prm.left == Boundary::outflow && stuck[0] && q[0] == 0)
-    face_mass[0] = 0;
-  if (prm.right == Boundary::outflow && stuck[n - 1] && q[n - 1] == 0)
-    face_mass[n] = 0;
-  mass_lost = dt * (face_mass[n] - face_mass[0]);
+  for (int f = lo + 1; f <= hi; ++f)
+    if (st[f - 1] && st[f] && q[f - 1] == 0 && q[f] == 0)
+      fm[f] = 0;
+  if (lo == 0 && prm.left == Boundary::outflow && st[0] && q[0] == 0)
+    fm[0] = 0;
+  if (hi == n - 1 && prm.right == Boundary::outflow && st[n - 1] && q[n - 1] == 0)
+    fm[n] = 0;
+  mass_lost = dt * ((hi == n - 1 ? fm[n] : 0.0) - (lo == 0 ? fm[0] : 0.0));
 
-  for (int k = 0; k < n; ++k)
+  const bool friction = prm.friction.mode != Friction::none;
+  for (int k = lo; k <= hi; ++k)
   {
-    double hn = h[k] - dt / dx[k] * (face_mass[k + 1] - face_mass[k]);
+    double hn = h[k] - dt / dx[k] * (fm[k + 1] - fm[k]);
     if (hn < 0)
     {
       if (hn < -roundoff * std::max(h[k], dry))
@@ -229,10 +302,10 @@ double Solver::euler_stage(const std::vector<double>& h, const std::vector<doubl
       hn = 0;
     }
     h_out[k] = hn;
-    if (hn <= dry)
+    // Friction acts once per step, on the averaged state (step()); within a stage it only holds
+    // material at rest whose driving force it balances (the stop test of friction_update).
+    if (hn <= dry || (friction && q[k] == 0 && std::abs(q_out[k]) <= dt * G * mu_s * hn))
       q_out[k] = 0;
-    else if (prm.friction.mode != Friction::none)
-      q_out[k] = hn * friction_update(q_out[k], hn, dt, G, prm.friction);
   }
   return cfl_used;
 }
@@ -245,35 +318,46 @@ double Solver::step(double t_stop)
   {
     double m1 = 0, m2 = 0;
     const bool guard = sch.positivity_guard;
-    const double c1 = euler_stage(depth, discharge, dt, h1, q1, m1);
+    const double c1 = euler_stage(depth.data(), discharge.data(), dt, h1.data(), q1.data(), m1);
     const double c2 = guard && (c1 < 0 || c1 > positivity_cfl * (1 + roundoff))
                           ? -1.0
-                          : euler_stage(h1, q1, dt, h2, q2, m2);
+                          : euler_stage(h1.data(), q1.data(), dt, h2.data(), q2.data(), m2);
     if (guard && (c2 < 0 || c2 > positivity_cfl * (1 + roundoff)))
     {
       ++retries;
       dt *= 0.5;  // a stage broke the positivity limit (reconstructed speeds, or stage 2 faster)
       continue;
     }
-    const int n = mesh.n_cells();
-    for (int k = 0; k < n; ++k)
+    double* h = depth.data();
+    double* q = discharge.data();
+    const double dry = sch.dry_depth;
+    const bool friction = prm.friction.mode != Friction::none;
+    bool finite = true;
+    for (int k = win_lo; k <= win_hi; ++k)
     {
       // Heun / SSP-RK2: the average of the start and the second stage.
-      depth[k] = 0.5 * (depth[k] + h2[k]);
+      h[k] = 0.5 * (h[k] + h2[k]);
       // A cell that friction holds at rest in the last stage is at rest at the end of the step
       // (else the average would only halve its momentum each step and never stop it).
-      discharge[k] = depth[k] > sch.dry_depth && q2[k] != 0 ? 0.5 * (discharge[k] + q2[k]) : 0.0;
-      if (!std::isfinite(depth[k]) || !std::isfinite(discharge[k]))
-      {
-        std::ostringstream s;
-        s << "depth-averaged solver: non-finite state at t = " << t << " s, x = " << x()[k]
-          << " m (h = " << depth[k] << ", q = " << discharge[k] << ")";
-        throw std::runtime_error(s.str());
-      }
+      q[k] = h[k] > dry && q2[k] != 0 ? 0.5 * (q[k] + q2[k]) : 0.0;
+      // Implicit basal friction over the step (first-order splitting after the SSP-RK2 update).
+      if (friction && q[k] != 0)
+        q[k] = h[k] * friction_update(q[k], h[k], dt, G, prm.friction, fconst);
+      finite = finite && std::isfinite(h[k]) && std::isfinite(q[k]);
     }
+    if (!finite)
+      for (int k = win_lo; k <= win_hi; ++k)
+        if (!std::isfinite(h[k]) || !std::isfinite(q[k]))
+        {
+          std::ostringstream s;
+          s << "depth-averaged solver: non-finite state at t = " << t << " s, x = " << x()[k]
+            << " m (h = " << h[k] << ", q = " << q[k] << ")";
+          throw std::runtime_error(s.str());
+        }
     outflow_mass += 0.5 * (m1 + m2);
     t = dt >= t_stop - t ? t_stop : t + dt;
     ++steps;
+    update_window();
     if (sch.adaptive && steps % sch.adapt_interval == 0)
       adapt();
     return dt;
@@ -347,9 +431,8 @@ SurfaceProfile Solver::profile() const
 
 void Solver::tally_range(rheology::RangeTally& tally, double dt, double min_speed) const
 {
-  const int n = mesh.n_cells();
   const std::vector<double>& dx = mesh.widths();
-  for (int k = 0; k < n; ++k)
+  for (int k = win_lo; k <= win_hi; ++k)
   {
     const double h = depth[k];
     if (h <= sch.dry_depth || std::abs(discharge[k]) <= min_speed * h)

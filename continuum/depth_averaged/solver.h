@@ -25,7 +25,7 @@ enum class Boundary
 enum class Reconstruction
 {
   first_order,  // piecewise constant (Godunov-type HLL)
-  muscl         // piecewise linear (h, u) limited by minmod
+  muscl         // piecewise linear (h, u), slopes limited by SchemeSettings::limiter
 };
 
 /// The physical problem: channel, bed, gravity, friction and the initial depth (at rest).
@@ -49,6 +49,11 @@ struct ShallowProblem
 struct SchemeSettings
 {
   Reconstruction reconstruction = Reconstruction::muscl;
+  Limiter limiter = Limiter::minmod;
+  /// true: the velocity slope of a wet cell next to a dry one is the one-sided slope from its wet
+  /// neighbour (a dry cell holds no velocity); false: the dry cell's u = 0 enters the limiter,
+  /// which then flattens u in the front cell.
+  bool one_sided_front = false;
   double cfl = 0.45;       // Courant number per stage; 0.5 is the positivity limit
   double max_dt = 1.0;     // s, upper bound on the step (the CFL step wins when smaller)
   double dry_depth = 1e-10;  // m: below it a cell holds no momentum (u = 0)
@@ -124,15 +129,23 @@ private:
   std::vector<double> depth, discharge;
   double t = 0, outflow_mass = 0, G = 0, g_sin = 0, kG = 0, clipped = 0;
   long steps = 0, retries = 0;
+  FrictionConstants fconst;  // the law's constants, evaluated once
+  double mu_s = 0;           // fconst.mu_s
   // work arrays (sized once per mesh change; no allocation in the step loop)
   std::vector<double> h1, q1, h2, q2, face_mass, face_mom, u_c, slope_h, slope_u;
   std::vector<char> stuck;
+  /// Every cell outside [lo, hi] is dry (h = q = 0) at the start of the step and in both stages'
+  /// work arrays: the loops run over this window only (the state is the same bit for bit).
+  int win_lo = 0, win_hi = -1;
 
   void resize_work();
-  /// Forward Euler stage from (h, q) to (h_out, q_out); returns the largest CFL number it used
-  /// (dt * speed / dx); negative when a depth turned negative (the caller retries).
-  double euler_stage(const std::vector<double>& h, const std::vector<double>& q, double dt,
-                     std::vector<double>& h_out, std::vector<double>& q_out, double& mass_lost);
+  /// The window of the current state: the wet cells plus a margin that the front cannot cross
+  /// in one step (CFL <= 1/2 per stage), and the reconstruction's neighbours.
+  void update_window();
+  /// Forward Euler stage from (h, q) to (h_out, q_out) on the window; returns the largest CFL
+  /// number it used (dt * speed / dx); negative when a depth turned negative (the caller retries).
+  double euler_stage(const double* h, const double* q, double dt, double* h_out, double* q_out,
+                     double& mass_lost);
   double cfl_step() const;
   void adapt();
 };
