@@ -59,6 +59,7 @@ void declare_depth_averaged_bench(Parameters& prm)
               "0.45; meshes 1x .. 2^(da_study_levels - 1) x of 20 cells per H0): study.md, study.json");
   prm.declare("bench/da_study_levels", "7", Pattern::integer(3, 10), "-",
               "depth-averaged target: meshes of the study (7: 1x to 64x)");
+  depth_averaged::DepthAveragedSettings::declare(prm);  // the scheme of the timed runs
 }
 
 void run_depth_averaged_bench(RunContext& ctx)
@@ -66,17 +67,16 @@ void run_depth_averaged_bench(RunContext& ctx)
   using namespace depth_averaged;
   const Parameters& prm = ctx.prm;
   const std::vector<int> cells = parse_cells(prm.get("bench/da_cells"));
-  // The default collapse: every section at its default (the bench's own material defaults are
-  // the DEM scene's and do not apply).
+  // The default collapse: every section but depth_averaged at its default (the bench's own
+  // material defaults are the DEM scene's and do not apply).
   Parameters p;
   Material::declare(p);
   ColumnGeometry::declare(p);
   MetricsSettings::declare(p);
-  DepthAveragedSettings::declare(p);
   const Material material = Material::parse(p);
   const ColumnGeometry column = ColumnGeometry::parse(p);
   const MetricsSettings metrics = MetricsSettings::parse(p, material.d_mean());
-  DepthAveragedSettings da = DepthAveragedSettings::parse(p);
+  DepthAveragedSettings da = DepthAveragedSettings::parse(prm);
   da.vtu = false;
   const rheology::RheologyLaw law = rheology::RheologyLaw::paper_default();
   auto say = [&](const std::string& line) {
@@ -137,10 +137,13 @@ void run_depth_averaged_bench(RunContext& ctx)
     minmod.one_sided_front = false;
     SchemeSettings mc = da.scheme;
     mc.limiter = Limiter::mc;
-    mc.one_sided_front = true;
+    mc.one_sided_front = false;
+    SchemeSettings mc1 = mc;
+    mc1.one_sided_front = true;
     std::string md;
+    // The last scheme is the reference's (its Richardson limits serve every scheme).
     const Json study = coulomb_study({0.5, 1, 2}, {0.3, 0.45},
-                                     {{"minmod", minmod}, {"mc + one-sided front", mc}}, 20,
+                                     {{"minmod", minmod}, {"mc", mc}, {"mc + one-sided front", mc1}}, 20,
                                      static_cast<int>(prm.get_integer("bench/da_study_levels")), md);
     ctx.out.write("study.json", study.dump(2) + "\n");
     ctx.out.write("study.md", md);

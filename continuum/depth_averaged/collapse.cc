@@ -56,16 +56,17 @@ std::string vtu_name(int counter)
 
 void DepthAveragedSettings::declare(Parameters& prm, const std::string& s)
 {
-  prm.declare(s + "/n_cells", "100", Pattern::integer(2, 1000000), "-",
-              "Cells of the initial uniform mesh over the channel (default: the cheapest within 1 % of "
-              "the converged runout, docs/depth_averaged.md)");
+  prm.declare(s + "/n_cells", "400", Pattern::integer(2, 1000000), "-",
+              "Cells of the initial uniform mesh over the channel (default: 80 per H0 of the default "
+              "column, the coarsest mesh of the convergence study within 1 % / 2 % of the runout at "
+              "h = 1e-2 / 1e-3 H0 and 2 % of the stopping time, docs/depth_averaged.md)");
   prm.declare(s + "/mesh_file", "", Pattern::text(), "",
               "A 1-D channel mesh read with deal.II GridIn (e.g. meshes/channel_1d.msh); empty: uniform");
   prm.declare(s + "/reconstruction", "muscl", Pattern::choice({"muscl", "first_order"}), "",
               "Piecewise-linear (minmod) or piecewise-constant reconstruction of h and u");
-  prm.declare(s + "/limiter", "minmod", Pattern::choice({"minmod", "mc"}), "",
-              "Slope limiter of the muscl reconstruction of h and u: minmod or monotonised central");
-  prm.declare(s + "/one_sided_front", "false", Pattern::boolean(), "",
+  prm.declare(s + "/limiter", "mc", Pattern::choice({"minmod", "mc"}), "",
+              "Slope limiter of the muscl reconstruction of h and u: monotonised central or minmod");
+  prm.declare(s + "/one_sided_front", "true", Pattern::boolean(), "",
               "Velocity slope of a wet cell next to a dry one from its wet side only (muscl)");
   prm.declare(s + "/cfl", "0.45", Pattern::real(0.01, 0.5), "-",
               "Courant number of each SSP-RK2 stage (0.5: positivity limit of the MUSCL-HLL stage)");

@@ -17,7 +17,7 @@ namespace viscol::depth_averaged
 {
 struct DepthAveragedSettings
 {
-  int n_cells = 100;
+  int n_cells = 400;
   std::string mesh_file;
   SchemeSettings scheme;
   Friction friction = Friction::full;

@@ -74,12 +74,13 @@ double friction_update(double q_star, double h, double dt, double G, const Frict
   const double kv_scale = fm.mode == Friction::mu_i ? 0.0 : 1.0;
   const InertialFactors k = closure_factors(h, a, G, fm, fc.phi_m);
   const double kc = k.kc, kv = kv_scale * k.kv;
-  // Newton from v = a (F(a) = c mu(a) > 0), each iterate inside the bracket [lo, hi] (else
-  // bisection). Quadratic convergence: after a Newton correction below newton_accept * a the
-  // remaining error is below round-off (c mu'' dv^2 / 2 with c = dt G << 1), so the iterate is
-  // taken without another law evaluation.
+  // Newton from the Coulomb step v = a - c mu_s (> 0 here; F >= 0 there since mu >= mu_s, so
+  // it bounds the root from above), each iterate inside the bracket [lo, hi] (else bisection).
+  // Quadratic convergence: after a Newton correction below newton_accept * a the remaining error
+  // is below round-off (c mu'' dv^2 / 2 with c = dt G << 1), so the corrected iterate is taken
+  // without another law evaluation.
   constexpr double newton_accept = 1e-6;
-  double lo = 0, hi = a, v = a;
+  double lo = 0, hi = a, v = a - c * mu_s;
   constexpr int max_iterations = 60;
   const double tol = 1e-15 * a;
   for (int it = 0; it < max_iterations; ++it)

@@ -90,6 +90,14 @@ void Solver::resize_work()
   face_mass.assign(n + 1, 0.0);
   face_mom.assign(n + 1, 0.0);
   stuck.assign(n, 0);
+  inv_width.resize(n);
+  inv_spacing.assign(n + 1, 0.0);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    inv_width[k] = 1 / mesh.widths()[k];
+    if (k > 0)
+      inv_spacing[k] = 1 / (mesh.centres()[k] - mesh.centres()[k - 1]);
+  }
   fconst = FrictionConstants::of(prm.friction);
   mu_s = fconst.mu_s;
   win_lo = 0;
@@ -179,7 +187,8 @@ double Solver::euler_stage(const double* h, const double* q, double dt, double* 
   if (hi < lo)
     return 0;  // all dry
   const double* dx = mesh.widths().data();
-  const double* xc = mesh.centres().data();
+  const double* idx = inv_width.data();
+  const double* idc = inv_spacing.data();
   const double dry = sch.dry_depth;
   const double wall_l = prm.left == Boundary::wall ? -1.0 : 1.0;
   const double wall_r = prm.right == Boundary::wall ? -1.0 : 1.0;
@@ -197,37 +206,36 @@ double Solver::euler_stage(const double* h, const double* q, double dt, double* 
   const bool muscl = sch.reconstruction == Reconstruction::muscl && n > 1;
   const Limiter lim = sch.limiter;
   const bool one_sided = sch.one_sided_front;
+  // Slopes of cell k from its neighbours' values and the inverse centre distances.
+  auto slopes = [&](int k, double hl, double hr, double ul, double ur, double il, double ir,
+                    bool dry_l, bool dry_r) {
+    const double s_max = 2 * h[k] * idx[k];  // both face depths h -/+ dx/2 s_h stay >= 0
+    sh[k] = std::clamp(limited_slope((h[k] - hl) * il, (hr - h[k]) * ir, lim), -s_max, s_max);
+    const double gl = (u[k] - ul) * il, gr = (ur - u[k]) * ir;
+    if (one_sided && h[k] > dry && (dry_l || dry_r))
+      su[k] = dry_l && dry_r ? 0.0 : dry_r ? gl : gr;
+    else
+      su[k] = limited_slope(gl, gr, lim);
+  };
+  auto edge_slopes = [&](int k) {
+    const bool in_l = k > lo, in_r = k < hi;
+    const double hl = k > 0 ? (in_l ? h[k - 1] : 0.0) : h[0];
+    const double hr = k < n - 1 ? (in_r ? h[k + 1] : 0.0) : h[n - 1];
+    const double ul = k > 0 ? (in_l ? u[k - 1] : 0.0) : wall_l * u[0];
+    const double ur = k < n - 1 ? (in_r ? u[k + 1] : 0.0) : wall_r * u[n - 1];
+    // A mirrored ghost is not a dry neighbour (the one-sided slope looks at real cells only).
+    slopes(k, hl, hr, ul, ur, k > 0 ? idc[k] : idx[0], k < n - 1 ? idc[k + 1] : idx[n - 1],
+           k > 0 && hl <= dry, k < n - 1 && hr <= dry);
+  };
   if (muscl)
-    for (int k = lo; k <= hi; ++k)
-    {
-      const bool in_l = k > lo, in_r = k < hi;
-      const double hl = k > 0 ? (in_l ? h[k - 1] : 0.0) : h[0];
-      const double hr = k < n - 1 ? (in_r ? h[k + 1] : 0.0) : h[n - 1];
-      const double ul = k > 0 ? (in_l ? u[k - 1] : 0.0) : wall_l * u[0];
-      const double ur = k < n - 1 ? (in_r ? u[k + 1] : 0.0) : wall_r * u[n - 1];
-      const double dl = k > 0 ? xc[k] - xc[k - 1] : dx[0];
-      const double dr = k < n - 1 ? xc[k + 1] - xc[k] : dx[n - 1];
-      double s_h = limited_slope((h[k] - hl) / dl, (hr - h[k]) / dr, lim);
-      // Positivity on any mesh: both face depths h -/+ dx/2 s_h stay >= 0.
-      const double s_max = 2 * h[k] / dx[k];
-      s_h = std::clamp(s_h, -s_max, s_max);
-      sh[k] = s_h;
-      const double gl = (u[k] - ul) / dl, gr = (ur - u[k]) / dr;
-      if (one_sided && h[k] > dry)
-      {
-        const bool dry_l = k > 0 && hl <= dry, dry_r = k < n - 1 && hr <= dry;
-        if (dry_r && !dry_l)
-          su[k] = k > 0 ? gl : 0.0;
-        else if (dry_l && !dry_r)
-          su[k] = k < n - 1 ? gr : 0.0;
-        else if (dry_l && dry_r)
-          su[k] = 0;
-        else
-          su[k] = limited_slope(gl, gr, lim);
-      }
-      else
-        su[k] = limited_slope(gl, gr, lim);
-    }
+  {
+    edge_slopes(lo);
+    for (int k = lo + 1; k < hi; ++k)
+      slopes(k, h[k - 1], h[k + 1], u[k - 1], u[k + 1], idc[k], idc[k + 1], h[k - 1] <= dry,
+             h[k + 1] <= dry);
+    if (hi > lo)
+      edge_slopes(hi);
+  }
   else
     for (int k = lo; k <= hi; ++k)
       sh[k] = su[k] = 0;
@@ -263,19 +271,21 @@ double Solver::euler_stage(const double* h, const double* q, double dt, double* 
     const Flux F = hll_flux(hL, uL, hR, uR, kG);
     fm[f] = F.mass;
     fq[f] = F.momentum;
-    const double width = f == 0 ? dx[0] : f == n ? dx[n - 1] : std::min(dx[f - 1], dx[f]);
-    cfl_used = std::max(cfl_used, dt * F.max_speed / width);
+    const double inv_w = f == 0 ? idx[0] : f == n ? idx[n - 1] : std::max(idx[f - 1], idx[f]);
+    cfl_used = std::max(cfl_used, F.max_speed * inv_w);
   }
+  cfl_used *= dt;
   if (prm.left == Boundary::wall && lo == 0)
     fm[0] = 0;
   if (prm.right == Boundary::wall && hi == n - 1)
     fm[n] = 0;
 
   // Explicit momentum update with gravity along the bed; which cells friction holds at rest.
+  const double hold = dt * G * mu_s;
   for (int k = lo; k <= hi; ++k)
   {
-    q_out[k] = q[k] - dt / dx[k] * (fq[k + 1] - fq[k]) + dt * g_sin * h[k];
-    st[k] = h[k] <= dry || (q[k] == 0 && std::abs(q_out[k]) <= dt * G * mu_s * h[k]);
+    q_out[k] = q[k] - dt * idx[k] * (fq[k + 1] - fq[k]) + dt * g_sin * h[k];
+    st[k] = h[k] <= dry || (q[k] == 0 && std::abs(q_out[k]) <= hold * h[k]);
   }
   // No mass crosses a face between material at rest that stays at rest (no diffusive creep).
   for (int f = lo + 1; f <= hi; ++f)
@@ -290,7 +300,7 @@ double Solver::euler_stage(const double* h, const double* q, double dt, double* 
   const bool friction = prm.friction.mode != Friction::none;
   for (int k = lo; k <= hi; ++k)
   {
-    double hn = h[k] - dt / dx[k] * (fm[k + 1] - fm[k]);
+    double hn = h[k] - dt * idx[k] * (fm[k + 1] - fm[k]);
     if (hn < 0)
     {
       if (hn < -roundoff * std::max(h[k], dry))
@@ -304,7 +314,7 @@ double Solver::euler_stage(const double* h, const double* q, double dt, double* 
     h_out[k] = hn;
     // Friction acts once per step, on the averaged state (step()); within a stage it only holds
     // material at rest whose driving force it balances (the stop test of friction_update).
-    if (hn <= dry || (friction && q[k] == 0 && std::abs(q_out[k]) <= dt * G * mu_s * hn))
+    if (hn <= dry || (friction && q[k] == 0 && std::abs(q_out[k]) <= hold * hn))
       q_out[k] = 0;
   }
   return cfl_used;

@@ -49,11 +49,11 @@ struct ShallowProblem
 struct SchemeSettings
 {
   Reconstruction reconstruction = Reconstruction::muscl;
-  Limiter limiter = Limiter::minmod;
+  Limiter limiter = Limiter::mc;
   /// true: the velocity slope of a wet cell next to a dry one is the one-sided slope from its wet
   /// neighbour (a dry cell holds no velocity); false: the dry cell's u = 0 enters the limiter,
   /// which then flattens u in the front cell.
-  bool one_sided_front = false;
+  bool one_sided_front = true;
   double cfl = 0.45;       // Courant number per stage; 0.5 is the positivity limit
   double max_dt = 1.0;     // s, upper bound on the step (the CFL step wins when smaller)
   double dry_depth = 1e-10;  // m: below it a cell holds no momentum (u = 0)
@@ -134,6 +134,7 @@ private:
   // work arrays (sized once per mesh change; no allocation in the step loop)
   std::vector<double> h1, q1, h2, q2, face_mass, face_mom, u_c, slope_h, slope_u;
   std::vector<char> stuck;
+  std::vector<double> inv_width, inv_spacing;  // 1/dx[k]; 1/(x[k] - x[k-1]) (k >= 1)
   /// Every cell outside [lo, hi] is dry (h = q = 0) at the start of the step and in both stages'
   /// work arrays: the loops run over this window only (the state is the same bit for bit).
   int win_lo = 0, win_hi = -1;
