@@ -40,14 +40,15 @@ TEST(CollapseDepthAveraged, DefaultRunWritesSummaryAndFields)
   const auto& r = j["results"];
   EXPECT_EQ(r["model"], "depth-averaged");
   const auto& m = r["metrics"];
-  // Measured with the defaults (the 25 mm column, 100 cells): runout 0.06249 m, (L - L0)/L0 =
-  // 1.499, H_inf 0.01806 m, repose 15.05 deg. The run stops at the stop speed while the flank still
-  // creeps (a rate-dependent law never stops exactly): 0.2 deg above the law's static angle
-  // atan(0.265) = 14.84 deg here (the 40 mm column's slower creep stopped at 14.72 deg).
+  // Measured with the defaults (the 25 mm column, 400 cells, MC reconstruction): runout
+  // 0.06251 m, (L - L0)/L0 = 1.500, H_inf 0.01812 m, repose 14.89 deg. The run stops at the stop
+  // speed while the flank still creeps (a rate-dependent law never stops exactly), just above the
+  // law's static angle atan(0.265) = 14.84 deg (the finest meshes of docs/depth_averaged.md give
+  // 14.94 deg).
   EXPECT_NEAR(m["runout_m"].get<double>(), 0.0625, 0.0006);
   EXPECT_NEAR(m["relative_runout"].get<double>(), (m["runout_m"].get<double>() - 0.025) / 0.025, 1e-12);
   EXPECT_NEAR(m["final_height_m"].get<double>(), 0.0181, 0.0003);
-  EXPECT_NEAR(m["repose_angle_deg"].get<double>(), 15.05, 0.1);
+  EXPECT_NEAR(m["repose_angle_deg"].get<double>(), 14.89, 0.1);
   EXPECT_LT(m["max_volume_error"].get<double>(), 1e-12);
   EXPECT_GT(m["front"]["x_f_m"].size(), 10u);
   EXPECT_TRUE(r["solver"]["stopped"].get<bool>());
@@ -187,7 +188,7 @@ fs::path scratch_dir(const std::string& name)
 TEST(DepthAveragedCheckpoint, StoppedRunRestartsBitForBit)
 {
   const fs::path dir = scratch_dir("stop");
-  // The default collapse (the 25 mm column, 100 cells, 1750 steps), fields every 0.2 s.
+  // The default collapse (the 25 mm column, 400 cells, 6966 steps), fields every 0.2 s.
   const std::string args = "collapse --model depth-averaged --set depth_averaged/vtu_interval=0.2";
   ASSERT_EQ(run_into(args, dir / "ref"), 0) << slurp(dir / "ref.err");
 
@@ -232,7 +233,7 @@ TEST(DepthAveragedCheckpoint, StoppedRunRestartsBitForBit)
   EXPECT_FALSE(fs::exists(cut / "checkpoint.json"));  // removed once the run is complete
   const nlohmann::json a = results_of(dir / "ref"), b = results_of(cut);
   EXPECT_EQ(a, b);  // every number bit for bit
-  EXPECT_EQ(a["solver"]["n_steps"], 1750);
+  EXPECT_EQ(a["solver"]["n_steps"], 6966);
   std::printf("runout: uninterrupted %.17g m, restarted %.17g m\n",
               a["metrics"]["runout_m"].get<double>(), b["metrics"]["runout_m"].get<double>());
   EXPECT_EQ(without_stamp(slurp(dir / "ref" / "depth_averaged.pvd")),

@@ -19,7 +19,7 @@ rheology::RheologyLaw law_with(const rheology::ValidityRange& r)
 
 CollapseRun run_with(const rheology::RheologyLaw& law, Friction f = Friction::full)
 {
-  DepthAveragedSettings s;  // the default column on the default 100 cells (well under 1 s)
+  DepthAveragedSettings s;  // the default column on the default 400 cells (well under 1 s)
   s.vtu = false;
   s.friction = f;
   return run_collapse(s, ColumnGeometry{}, Material{}, law, MetricsSettings{}, nullptr);
