@@ -1,6 +1,7 @@
 // Analytic checks of the depth-averaged solver: Ritter dam break (frictionless) with its observed
 // L1 convergence rate, and the Coulomb dam break on a slope of Mangeney et al. (2000).
 #include "continuum/depth_averaged/solver.h"
+#include "continuum/depth_averaged/study.h"
 
 #include <gtest/gtest.h>
 
@@ -129,7 +130,7 @@ TEST(Ritter, L1ConvergenceRate)
     {
       EXPECT_GT(overall, 0.8);
       EXPECT_GT(rate, 0.8);
-      EXPECT_LT(err.back(), 2e-3);
+      EXPECT_LT(err.back(), 4e-4);  // MC limiter: 2.7e-4 at N = 1600
     }
     else
       EXPECT_GT(overall, 0.5);
@@ -160,11 +161,61 @@ TEST(Mangeney, CoulombDamBreakOnSlopeFront)
     std::cout << "Mangeney N=" << n << ": front error at h = 1e-2 h0: " << rel2.back()
               << ", at h = 1e-3 h0: " << rel3.back() << ", L1(h) = " << l1.back() << "\n";
   }
-  EXPECT_LT(rel2.back(), 0.01);
-  EXPECT_LT(rel3.back(), 0.025);
+  EXPECT_LT(rel2.back(), 0.003);  // MC + one-sided front slopes: 0.13 % at N = 3600
+  EXPECT_LT(rel3.back(), 0.008);  // 0.40 %
   for (std::size_t i = 1; i < rel3.size(); ++i)
   {
     EXPECT_LT(rel3[i], rel3[i - 1]);
     EXPECT_GT(std::log2(l1[i - 1] / l1[i]), 0.9);  // L1 rate of h
   }
+}
+
+TEST(Limiter, MonotonisedCentralSlopes)
+{
+  EXPECT_DOUBLE_EQ(mc_limiter(1.0, 1.0), 1.0);
+  EXPECT_DOUBLE_EQ(mc_limiter(1.0, 3.0), 2.0);    // 2 min(|a|, |b|) bounds the centred 2
+  EXPECT_DOUBLE_EQ(mc_limiter(1.0, 1.5), 1.25);   // centred
+  EXPECT_DOUBLE_EQ(mc_limiter(-1.0, -3.0), -2.0);
+  EXPECT_EQ(mc_limiter(1.0, -1.0), 0.0);          // extremum: flat
+  EXPECT_EQ(mc_limiter(0.0, 2.0), 0.0);
+  EXPECT_DOUBLE_EQ(limited_slope(1.0, 3.0, Limiter::minmod), 1.0);
+  EXPECT_DOUBLE_EQ(limited_slope(1.0, 3.0, Limiter::mc), 2.0);
+}
+
+TEST(Richardson, RecoversTheLimitAndOrderOfAPowerSequence)
+{
+  // v_i = 2 + 0.1 h_i^1.5 with h halving: exact limit 2, order 1.5.
+  std::vector<double> v;
+  for (int i = 0; i < 4; ++i)
+    v.push_back(2 + 0.1 * std::pow(0.5, 1.5 * i));
+  const Richardson r = richardson(v);
+  EXPECT_TRUE(r.observed);
+  EXPECT_NEAR(r.order, 1.5, 1e-12);
+  EXPECT_NEAR(r.limit, 2.0, 1e-12);
+  // Non-monotone differences: order 1 assumed.
+  const Richardson f = richardson({1.0, 1.2, 1.1});
+  EXPECT_FALSE(f.observed);
+  EXPECT_NEAR(f.limit, 1.0, 1e-12);
+}
+
+TEST(CoulombColumn, StopsAtTheExactTimeWithTheExtrapolatedRunout)
+{
+  // The default scheme at 80 cells per H0 (the default column's resolution), a = 1, mu = 0.45:
+  // the flow stops at 2/mu sqrt(H0/g) = 0.2244 s, and the runouts are those extrapolated from
+  // meshes up to 1280 cells per H0 (docs/depth_averaged.md, convergence study): L - L0 = 0.08510 m
+  // at h = 1e-2 H0 and 0.1018 m at 1e-3 H0.
+  CoulombColumn c;
+  c.aspect = 1;
+  c.mu = 0.45;
+  c.channel = c.L0() + 0.25;
+  const int n = static_cast<int>(std::lround(c.channel / (c.H0 / 80)));
+  const CoulombRun r = run_coulomb_column(c, n, SchemeSettings{});
+  ASSERT_TRUE(r.stopped);
+  const double ts = c.exact_stop_time();
+  std::cout << "Coulomb column a = 1, mu = 0.45, " << n << " cells: stop " << r.stop_time
+            << " s (exact " << ts << "), L - L0 = " << r.runout_1e2 - c.L0() << " m (1e-2 H0), "
+            << r.runout_1e3 - c.L0() << " m (1e-3 H0)\n";
+  EXPECT_NEAR(r.stop_time, ts, 0.02 * ts);
+  EXPECT_NEAR(r.runout_1e2 - c.L0(), 0.08510, 0.01 * 0.08510);
+  EXPECT_NEAR(r.runout_1e3 - c.L0(), 0.1018, 0.02 * 0.1018);
 }
