@@ -284,6 +284,7 @@ TEST_F(Cli, EveryExampleFileIsAcceptedByItsCommand)
   const fs::path examples = fs::path(VISCOL_SOURCE_DIR) / "examples";
   const std::pair<const char*, const char*> files[] = {
       {"calibrate_paper.prm", "calibrate"},
+      {"calibrate_paper_reduced.prm", "calibrate"},
       {"calibrate_viscous.prm", "calibrate"},
       {"collapse_dem_stiff.prm", "collapse"},
       {"paper_granite_wet_point.prm", "shear-cell"}};
