@@ -98,9 +98,9 @@ def main():
     ap.add_argument("--title", default="Fits beside the paper's coefficients")
     a = ap.parse_args()
     rep_path = os.path.join(a.dir, "fit_report.json")
-    if not os.path.exists(rep_path):
-        sys.exit(f"paper_fit_table: {rep_path} not found (run viscol calibrate into {a.dir})")
-    rep = json.load(open(rep_path))
+    if not os.path.exists(rep_path) and not os.path.exists(os.path.join(a.dir, "points.csv")):
+        sys.exit(f"paper_fit_table: neither {rep_path} nor points.csv in {a.dir} (run viscol calibrate into it)")
+    rep = json.load(open(rep_path)) if os.path.exists(rep_path) else {"laws": {}, "data_range": {}}
     summary = {}
     if os.path.exists(os.path.join(a.dir, "summary.json")):
         summary = json.load(open(os.path.join(a.dir, "summary.json")))
@@ -112,8 +112,9 @@ def main():
                + (f"; viscol {rev}" if rev else "") + ". Fitted +- standard error (docs/calibration.md, "
                "\"Fitting method\"); \"held\": fixed at the value the fit takes from another law.")
     out.append("")
-    out += ["| law | points | RMSE | parameter | fitted | paper | (fitted - paper) / se |",
-            "|---|---|---|---|---|---|---|"]
+    if rep["laws"]:
+        out += ["| law | points | RMSE | parameter | fitted | paper | (fitted - paper) / se |",
+                "|---|---|---|---|---|---|---|"]
     for name in LAW_TITLES:
         if name in rep.get("laws", {}):
             out += law_rows(name, rep["laws"][name])
