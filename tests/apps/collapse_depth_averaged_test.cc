@@ -269,11 +269,11 @@ TEST(DepthAveragedCheckpoint, AdaptiveMeshRestartsBitForBit)
 
 TEST(DepthAveragedCheckpoint, TerminatedOrKilledRunRestartsBitForBit)
 {
-  // 400 cells (8315 steps on the 25 mm default, about 2 s): long enough to be signalled after
-  // its first wall-clock checkpoint (every 0.2 s).
+  // 1600 cells (a few seconds on the 25 mm default): long enough to be signalled well after
+  // its first wall-clock checkpoint (every 0.2 s), so that the signal never arrives after the end.
   const fs::path dir = scratch_dir("signal");
   const std::string args = "collapse --model depth-averaged --set depth_averaged/vtu=false"
-                           " --set depth_averaged/n_cells=400";
+                           " --set depth_averaged/n_cells=1600";
   ASSERT_EQ(run_into(args, dir / "ref"), 0) << slurp(dir / "ref.err");
   const nlohmann::json a = results_of(dir / "ref");
   const std::string ticking = args + " --set checkpoint/interval=0.2";

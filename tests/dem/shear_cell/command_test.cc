@@ -36,7 +36,10 @@ TEST(ShearCellCommand, WritesSummarySeriesAndVtk)
   EXPECT_TRUE(std::filesystem::exists(dir + "/time_series.csv"));
   // The same series in HDF5, one dataset per column with its unit; as many samples as CSV rows.
   const auto series = viscol::read_hdf5_table(dir + "/time_series.h5", "time_series");
-  ASSERT_EQ(series.size(), 17u);
+  ASSERT_EQ(series.size(), 20u);  // 17 + the strong network's three (paper Fig. 10)
+  EXPECT_EQ(series[17].name, "strong_contacts");
+  EXPECT_EQ(series[19].name, "strong_cluster");
+  EXPECT_TRUE(r["measured"]["strong_cluster"]["value"].is_number());
   std::size_t csv_rows = 0;
   {
     std::ifstream csv(dir + "/time_series.csv");
