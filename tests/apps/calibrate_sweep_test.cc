@@ -6,6 +6,7 @@
 #include "coupling/calibration/points_hdf5.h"
 #include "coupling/rheology/rheology_json.h"
 #include "dem/scenes/shear_cell.h"
+#include "../test_helpers.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -20,6 +21,9 @@
 #include <sstream>
 #include <sys/wait.h>
 #include <thread>
+
+using viscol::testing::read_json;
+using viscol::testing::slurp;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -55,20 +59,6 @@ std::string write_synthetic_points(const fs::path& dir)
   const std::string file = (dir / "synthetic.csv").string();
   viscol::calibration::write_csv(file, points);
   return file;
-}
-
-json read_json(const fs::path& file)
-{
-  std::ifstream in(file);
-  return json::parse(in);
-}
-
-std::string slurp(const fs::path& file)
-{
-  std::ifstream in(file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 }  // namespace
 

@@ -2,6 +2,7 @@
 // run chooses the new shear cell, which runs after sweep/targets; run again into the same folder
 // every point is kept. Bad run folders and a grid sweep are one-line input errors (exit 2).
 #include "coupling/rheology/flow_histogram.h"
+#include "../test_helpers.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -14,25 +15,14 @@
 #include <sstream>
 #include <sys/wait.h>
 
+using viscol::testing::read_json;
+using viscol::testing::slurp;
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace
 {
-std::string slurp(const fs::path& file)
-{
-  std::ifstream in(file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-json read_json(const fs::path& file)
-{
-  std::ifstream in(file);
-  return json::parse(in);
-}
-
 /// A continuum run's folder whose whole flow lies in the dry bin of I_c 0.12 (centre 0.133).
 fs::path synthetic_run(const fs::path& dir)
 {

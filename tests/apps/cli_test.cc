@@ -1,6 +1,8 @@
 // The command-line contract: --print-parameters round-trips, bad input gives exit
 // code 2 and one line naming the key or file, failed runs leave no summary.json.
 
+#include "../test_helpers.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -15,6 +17,8 @@
 #include <utility>
 #include <sys/wait.h>
 
+using viscol::testing::slurp;
+
 namespace fs = std::filesystem;
 
 namespace
@@ -24,14 +28,6 @@ struct Result
   int code;
   std::string out, err;
 };
-
-std::string slurp(const fs::path& p)
-{
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 class Cli : public ::testing::Test
 {

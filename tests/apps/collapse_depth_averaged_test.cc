@@ -1,4 +1,6 @@
 // App-level run: viscol collapse --model depth-averaged with the defaults (FAM column, paper law).
+#include "../test_helpers.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -16,6 +18,8 @@
 #include <iterator>
 #include <string>
 #include <thread>
+
+using viscol::testing::slurp;
 
 namespace fs = std::filesystem;
 
@@ -112,12 +116,6 @@ TEST(CollapseDepthAveraged, PicksAnotherFittedLawFromTheRheologyFile)
 // but for deal.II's clock stamp).
 namespace
 {
-std::string slurp(const fs::path& p)
-{
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 /// Runs viscol with `args` into `dir`; the console output (stdout and stderr) goes to dir.err.
 int run_into(const std::string& args, const fs::path& dir)
 {

@@ -1,5 +1,7 @@
 // viscol collapse --model mu-i-2d as a user runs it: the same tiny collapse on one process and
 // under `mpirun -np 2` gives the same runout.
+#include "../test_helpers.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -17,6 +19,8 @@
 #include <sstream>
 #include <string>
 #include <thread>
+
+using viscol::testing::slurp;
 
 namespace fs = std::filesystem;
 
@@ -38,10 +42,7 @@ Result run(const std::string& launcher, const std::string& args, const fs::path&
   const int status = std::system(cmd.c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(capture);
-  std::stringstream s;
-  s << in.rdbuf();
-  r.output = s.str();
+  r.output = slurp(capture);
   return r;
 }
 
@@ -121,10 +122,7 @@ TEST(MuI2dMpi, TwoRanksGiveTheRunoutOfOne)
   EXPECT_NEAR(fb, fa, 1e-6 * fa);
   EXPECT_LT(l1, 1e-3);
   // Only rank 0 writes: one log line per run, not two.
-  std::ifstream log(dir / "np2" / "log.txt");
-  std::stringstream text;
-  text << log.rdbuf();
-  const std::string l = text.str();
+  const std::string l = slurp(dir / "np2" / "log.txt");
   const auto first = l.find("mu-i-2d: runout");
   ASSERT_NE(first, std::string::npos) << l;
   EXPECT_EQ(l.find("mu-i-2d: runout", first + 1), std::string::npos) << l;
@@ -133,14 +131,6 @@ TEST(MuI2dMpi, TwoRanksGiveTheRunoutOfOne)
 
 namespace
 {
-std::string read_text(const fs::path& p)
-{
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 /// Compares two JSON values: numbers to a relative `tol`, everything else exactly.
 void expect_close(const nlohmann::json& a, const nlohmann::json& b, double tol, const std::string& where)
 {
@@ -218,7 +208,7 @@ TEST(MuI2dCheckpoint, StoppedRunRestartsToTheSameResult)
   expect_close(a, b, 1e-9, "results");
   std::printf("runout: uninterrupted %.15g m, restarted %.15g m\n",
               a["metrics"]["runout_m"].get<double>(), b["metrics"]["runout_m"].get<double>());
-  EXPECT_EQ(read_text(dir / "ref" / "mu_i_2d.pvd"), read_text(out / "mu_i_2d.pvd"));
+  EXPECT_EQ(slurp(dir / "ref" / "mu_i_2d.pvd"), slurp(out / "mu_i_2d.pvd"));
   fs::remove_all(dir);
 }
 
@@ -254,7 +244,7 @@ bool wait_for(const fs::path& file, const std::string& text, int count)
 {
   for (int k = 0; k < 12000; ++k)
   {
-    const std::string s = read_text(file);
+    const std::string s = slurp(file);
     int n = 0;
     for (auto p = s.find(text); p != std::string::npos; p = s.find(text, p + 1))
       ++n;
@@ -297,7 +287,7 @@ TEST(MuI2dCheckpoint, TerminatedOrKilledRunRestartsToTheSameResult)
   ASSERT_TRUE(wait_for(term / "log.txt", "mu_i_2d: step 50 ", 1));
   ::kill(pid, SIGTERM);
   EXPECT_EQ(wait_exit(pid), 143);
-  const std::string said = read_text(term / "console.txt");
+  const std::string said = slurp(term / "console.txt");
   EXPECT_NE(said.find("interrupted by SIGTERM at step "), std::string::npos) << said;
   EXPECT_EQ(lines(said), 1) << said;
   ASSERT_TRUE(fs::exists(term / "checkpoint" / "state.json"));

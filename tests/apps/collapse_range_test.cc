@@ -1,6 +1,8 @@
 // viscol collapse checks the flow against the calibrated range of rheology.json: results/
 // rheology_range in summary.json (warn), exit code 1 with one message (refuse), "no calibrated
 // range" for the paper law. Both continuum models, on small runs.
+#include "../test_helpers.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -9,6 +11,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
+using viscol::testing::slurp;
 
 namespace fs = std::filesystem;
 
@@ -28,10 +32,7 @@ Result run(const std::string& args, const fs::path& dir)
   const int status = std::system(cmd.c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(capture);
-  std::stringstream s;
-  s << in.rdbuf();
-  r.output = s.str();
+  r.output = slurp(capture);
   return r;
 }
 
@@ -73,11 +74,9 @@ void expect_flow_histogram(const fs::path& run)
   EXPECT_GT(flowing, 0.0);
   EXPECT_NEAR(total, flowing, 1e-12 * flowing);
   EXPECT_EQ(h["measure_unit"], "m^2 s");
-  std::ifstream in(run / "log.txt");
-  std::stringstream log;
-  log << in.rdbuf();
-  if (log.str().find("plots skipped") == std::string::npos)
-    EXPECT_TRUE(fs::exists(run / "flow_histogram.png")) << log.str();
+  const std::string log = slurp(run / "log.txt");
+  if (log.find("plots skipped") == std::string::npos)
+    EXPECT_TRUE(fs::exists(run / "flow_histogram.png")) << log;
 }
 
 fs::path temp(const std::string& tag)

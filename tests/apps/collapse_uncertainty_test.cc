@@ -1,6 +1,8 @@
 // End to end: a small depth-averaged calibration ensemble (collapse/ensemble_size) in
 // summary.json, and compare.json's uncertainty entries from it; bad values are one-line input
 // errors (docs/closed_loop.md, "Calibration uncertainty").
+#include "../test_helpers.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -14,18 +16,12 @@
 #include <sstream>
 #include <string>
 
+using viscol::testing::slurp;
+
 namespace fs = std::filesystem;
 
 namespace
 {
-std::string slurp(const fs::path& p)
-{
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 int run(const std::string& args, const fs::path& err)
 {
   const std::string cmd = std::string(VISCOL_BINARY) + " " + args + " > /dev/null 2> " + err.string();

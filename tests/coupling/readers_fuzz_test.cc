@@ -8,6 +8,7 @@
 #include "coupling/calibration/points.h"
 #include "coupling/common/parameters.h"
 #include "coupling/rheology/rheology_json.h"
+#include "../test_helpers.h"
 
 #include <gtest/gtest.h>
 
@@ -15,20 +16,13 @@
 #include <filesystem>
 #include <fstream>
 
+using viscol::testing::put;
+using viscol::testing::scratch_file;
+using viscol::testing::slurp;
 using viscol::InputError;
 
 namespace
 {
-std::string scratch_file(const std::string& name)
-{
-  return (std::filesystem::temp_directory_path() / ("viscol_fuzz_" + name)).string();
-}
-
-void put(const std::string& path, const std::string& text)
-{
-  std::ofstream(path, std::ios::binary) << text;
-}
-
 template <typename F>
 void expect_accepted_or_one_line(const std::string& input, F&& read)
 {
@@ -57,8 +51,7 @@ TEST(ReadersFuzz, MutatedRheologyJson)
   r.source = "fuzz seed";
   const std::string path = scratch_file("rheology.json");
   write_rheology_file(path, r);
-  std::ifstream in(path);
-  const std::string seed((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string seed = slurp(path);
   std::mt19937 rng(2026);
   int accepted = 0;
   for (int i = 0; i < 400; ++i)

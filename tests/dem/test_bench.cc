@@ -1,6 +1,8 @@
 // Smoke test of `viscol bench` on a small bed: prepares, times both configurations, writes
 // summary.json and bed.csv, and reloads the CSV (tests/dem).
 
+#include "../test_helpers.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -8,16 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace
-{
-std::string slurp(const std::filesystem::path& p)
-{
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-}  // namespace
+using viscol::testing::slurp;
 
 TEST(Bench, SmallBedRunsAndReloads)
 {

@@ -4,6 +4,7 @@
 #include "dem/io/hdf5.h"
 #include "dem/io/vtk.h"
 #include "helpers.h"
+#include "../test_helpers.h"
 
 #include <gtest/gtest.h>
 
@@ -13,6 +14,7 @@
 
 using namespace viscol::dem;
 using namespace viscol::dem::test;
+using viscol::testing::slurp;
 
 namespace
 {
@@ -156,8 +158,7 @@ TEST(Vtk, WritesParticlesContactsAndSeries)
   sim.run(100);
   series.write(sim);
   EXPECT_EQ(series.n_frames(), 2u);
-  std::ifstream pvd(dir / "grains.pvd");
-  std::string text((std::istreambuf_iterator<char>(pvd)), std::istreambuf_iterator<char>());
+  const std::string text = slurp(dir / "grains.pvd");
   EXPECT_NE(text.find("grains_00001.vtp"), std::string::npos);
   EXPECT_GT(std::filesystem::file_size(dir / "grains_00001.vtp"), 1000u);
   EXPECT_TRUE(std::filesystem::exists(dir / "grains_contacts_00001.vtp"));

@@ -7,6 +7,7 @@
 #include "coupling/common/step_search.h"
 #include "dem/contact/restitution.h"
 #include "dem/scenes/stability.h"
+#include "../test_helpers.h"
 
 #include <gtest/gtest.h>
 
@@ -15,6 +16,7 @@
 #include <fstream>
 #include <sstream>
 
+using viscol::testing::slurp;
 using namespace viscol;
 using namespace viscol::dem;
 
@@ -36,14 +38,6 @@ SimulationSettings settings(double eta, LubricationIntegration scheme)
   s.lubrication.integration = scheme;
   s.impact_speed = 0.5;
   return s;
-}
-
-std::string slurp(const std::filesystem::path& p)
-{
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
 }
 }  // namespace
 

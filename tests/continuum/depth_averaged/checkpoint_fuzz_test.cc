@@ -6,6 +6,7 @@
 #include "continuum/depth_averaged/checkpoint.h"
 #include "coupling/common/interrupt.h"
 #include "coupling/common/parameters.h"
+#include "../../test_helpers.h"
 
 #include "../../fuzz_mutate.h"
 
@@ -20,17 +21,12 @@
 #include <random>
 #include <string>
 
+using viscol::testing::slurp;
 using namespace viscol;
 using namespace viscol::depth_averaged;
 
 namespace
 {
-std::string slurp(const std::string& path)
-{
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 /// The file as checkpoint.cc writes it around a state text (FNV-1a 64, 16 hex digits).
 std::string sign(const std::string& state)
 {

@@ -3,6 +3,8 @@
 // SIGTERM from this test) and restarted, give the same results as the uninterrupted run, bit
 // for bit at one thread; a restart with other parameters is refused with exit status 2.
 
+#include "../../test_helpers.h"
+
 #include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
@@ -20,6 +22,8 @@
 #include <sstream>
 #include <string>
 #include <thread>
+
+using viscol::testing::slurp;
 
 namespace
 {
@@ -52,12 +56,6 @@ int run(const std::string& args, const std::string& dir, const std::string& extr
                           " > " + dir + ".out 2> " + dir + ".err";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const std::string& path)
-{
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 /// summary.json's results without the wall-clock entries.

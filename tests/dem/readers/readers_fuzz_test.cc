@@ -11,6 +11,7 @@
 #include "coupling/common/parameters.h"
 #include "dem/io/hdf5.h"
 #include "dem/scenes/bed.h"
+#include "../../test_helpers.h"
 
 #include <gtest/gtest.h>
 
@@ -21,27 +22,14 @@
 #include <random>
 #include <sstream>
 
+using viscol::testing::put;
+using viscol::testing::scratch_file;
+using viscol::testing::slurp;
 using namespace viscol::dem;
 using viscol::InputError;
 
 namespace
 {
-std::string scratch_file(const std::string& name)
-{
-  return (std::filesystem::temp_directory_path() / ("viscol_fuzz_" + name)).string();
-}
-
-std::string slurp(const std::string& path)
-{
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-void put(const std::string& path, const std::string& bytes)
-{
-  std::ofstream(path, std::ios::binary) << bytes;
-}
-
 /// Returns true when accepted; fails the test for anything but a one-line InputError.
 template <typename F>
 bool accepted_or_one_line(F&& read, const std::string& what)
