@@ -2,14 +2,30 @@
 # Installs the dependencies (if missing), builds viscol and runs the whole test suite, then the
 # input-reader tests (parameter files, JSON, --set, rheology.json, points CSV, particle CSV and
 # HDF5 checkpoint fuzzing) again under AddressSanitizer + UBSan.
+#   scripts/test.sh            every tier (ctest labels unit, integration, validation)
+#   scripts/test.sh --quick    builds, then runs the unit tier only (ctest -L unit)
 # SANITIZE=0 skips the sanitizer stage.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+quick=0
+for arg in "$@"; do
+  case "$arg" in
+    --quick) quick=1 ;;
+    *) echo "usage: scripts/test.sh [--quick]" >&2; exit 2 ;;
+  esac
+done
 start=$(date +%s)
 bash "$root/scripts/build.sh"
 echo "test.sh: built in $(( $(date +%s) - start )) s"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 build="${BUILD_DIR:-$root/build}"
+if [ "$quick" = 1 ]; then
+  (cd "$build" && ctest --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 900 -L '^unit$') |
+    tee "$build/ctest.log"
+  echo "test.sh: unit tests done after $(( $(date +%s) - start )) s"
+  grep -E "tests passed, [0-9]+ tests failed out of" "$build/ctest.log" | tail -n 1
+  exit 0
+fi
 (cd "$build" && ctest --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 900) | tee "$build/ctest.log"
 summary=$(grep -E "tests passed, [0-9]+ tests failed out of" "$build/ctest.log" | tail -n 1)
 echo "test.sh: release tests done after $(( $(date +%s) - start )) s"

@@ -11,6 +11,51 @@ else()
   endif()
 endif()
 option(VISCOL_TESTS_BUILD_BINARY "Every test target also builds the viscol executable" ON)
+
+# Test tiers, as ctest labels (ctest -L <label>); every test has exactly one:
+#   validation   slow physics checks: the paper's granite cells, long shear cells, the DEM column
+#                collapse, continuum heaps and collapses run to rest
+#   integration  runs of the viscol executable (commands, checkpoint and restart, MPI, plots by
+#                the Python scripts) and whole runs checked for their reports
+#   unit         everything else: one component in process, about a second or less each
+# The lists are GoogleTest filters (Suite.Test, * wildcards); a test in neither list is a unit test.
+set(VISCOL_VALIDATION_TESTS
+  PaperGranite.*
+  ShearCell.LubricatedCellSplitsTheWallStress
+  ShearCell.TinyDryCellIsSteadyAndServoHolds
+  ShearCell.RampedStartKeepsAnIc1BedDenseAndOnTheMovingWall
+  ShearCell.DragFollowsTheGapAndChangesTheLubricatedCell
+  ColumnCollapse.SmallLubricatedColumnRunsToRest
+  MuI2dHeap.*
+  MuI2dCollapse.DefaultColumnKeepsItsVolume
+  MuI2dCollapse.IterativeFlowSolverGivesTheDirectAnswer
+  MuI2dMesh.SillOnTheBedShortensTheRunout
+  MuI2dMesh.RectangleFromFileGivesTheGeneratedCollapse)
+set(VISCOL_INTEGRATION_TESTS
+  Cli.*
+  CalibrateCommand.*
+  CalibrateSweep.*
+  CalibrateTargets.*
+  CollapseDepthAveraged.*
+  CollapseRange.*
+  CollapseUncertainty.*
+  DepthAveragedCheckpoint.*
+  MuI2dCheckpoint.*
+  MuI2dMpi.*
+  MuI2dRange.*
+  CheckpointRestart.*
+  ShearCellCommand.*
+  Bench.*
+  StabilityMap.BenchTargetWritesTheMap
+  CalibrationPlots.*)
+list(JOIN VISCOL_VALIDATION_TESTS ":" viscol_validation_filter)
+list(JOIN VISCOL_INTEGRATION_TESTS ":" viscol_integration_filter)
+# Disjoint by construction: integration leaves out validation, unit leaves out both.
+set(viscol_tier_filters
+  validation "${viscol_validation_filter}"
+  integration "${viscol_integration_filter}-${viscol_validation_filter}"
+  unit "-${viscol_integration_filter}:${viscol_validation_filter}")
+
 function(viscol_test_dir dir)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cc)
   if(NOT sources)
@@ -27,8 +72,14 @@ function(viscol_test_dir dir)
   if(VISCOL_TESTS_BUILD_BINARY)
     add_dependencies(${target} viscol)  # tests may run the executable (VISCOL_BINARY)
   endif()
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  # One discovery per tier, each with its filter and label.
+  set(tiers ${viscol_tier_filters})
+  while(tiers)
+    list(POP_FRONT tiers tier filter)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_FILTER "${filter}"
+      TEST_LIST ${target}_${tier}_tests
+      PROPERTIES LABELS ${tier} ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endwhile()
 endfunction()
 
 viscol_test_dir(coupling viscol_coupling)
