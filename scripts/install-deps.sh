@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Installs what viscol needs from Debian 12 packages. Idempotent: does nothing (in about a
-# second) when everything is there. Runs apt-get as root, or through sudo.
+# second) when everything is there. Runs apt-get as root, or through sudo. Prints a line per
+# stage and per 10 % of the download and the installation; apt-get's own output goes to
+# VISCOL_DEPS_LOG (default: $TMPDIR/viscol-install-deps.log).
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/progress.sh"
 
 PACKAGES=(
   cmake g++ make git ca-certificates
@@ -35,7 +38,13 @@ if [ "$(id -u)" -ne 0 ]; then
   fi
 fi
 echo "install-deps: installing ${missing[*]}"
+log="${VISCOL_DEPS_LOG:-${TMPDIR:-/tmp}/viscol-install-deps.log}"
 export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install-deps: updating the package lists (full log: $log)" >&2
+$SUDO apt-get update -qq >"$log" 2>&1 ||
+  { rc=$?; tail -n 30 "$log" >&2; echo "install-deps: apt-get update failed (full log: $log)" >&2; exit $rc; }
+echo "install-deps: downloading and installing ${#missing[@]} packages with their dependencies" >&2
+$SUDO apt-get install -y -qq --no-install-recommends -o APT::Status-Fd=1 "${missing[@]}" 2>>"$log" |
+  apt_progress install-deps "$log" ||
+  { rc=$?; tail -n 30 "$log" >&2; echo "install-deps: apt-get install failed (full log: $log)" >&2; exit $rc; }
 echo "install-deps: done"

@@ -14,6 +14,7 @@ for arg in "$@"; do
     *) echo "usage: scripts/test.sh [--quick]" >&2; exit 2 ;;
   esac
 done
+source "$root/scripts/progress.sh"
 start=$(date +%s)
 bash "$root/scripts/build.sh"
 echo "test.sh: built in $(( $(date +%s) - start )) s"
@@ -33,10 +34,11 @@ echo "test.sh: release tests done after $(( $(date +%s) - start )) s"
 if [ "${SANITIZE:-1}" != "0" ]; then
   asan="$root/build-asan"
   targets=(test_coupling test_coupling_collapse test_coupling_rheology test_dem_readers)
+  echo "test.sh: sanitizer build of ${targets[*]} in $asan (full logs: $asan.cmake.log, $asan.make.log)" >&2
   cmake -S "$root" -B "$asan" -DCMAKE_BUILD_TYPE=Sanitize -DVISCOL_TESTS_BUILD_BINARY=OFF \
     >"$asan.cmake.log" 2>&1 || { cat "$asan.cmake.log" >&2; exit 1; }
-  cmake --build "$asan" -j "${JOBS:-$(nproc)}" --target "${targets[@]}" >"$asan.make.log" 2>&1 ||
-    { tail -n 60 "$asan.make.log" >&2; exit 1; }
+  cmake --build "$asan" -j "${JOBS:-$(nproc)}" --target "${targets[@]}" 2>&1 |
+    make_progress "sanitizer build" "$asan.make.log" || { tail -n 60 "$asan.make.log" >&2; exit 1; }
   for t in "${targets[@]}"; do
     ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
       "$asan/tests/$t" --gtest_brief=1
