@@ -58,17 +58,26 @@ TEST(Profiles, LineFit)
   EXPECT_NEAR(f.intercept, 3.0, 1e-12);
 }
 
-TEST(Fabric, ChainOfFourContacts)
+namespace
 {
-  // Four grains in a row along x, each overlapping its neighbours: contacts 1, 2, 2, 1 ->
-  // Z_c = 1.5, phi_NR = 0.5; plus one isolated grain (0 contacts): Z_c = 1.2, phi_NR = 0.4.
+/// A box for a row of 1 mm grains along x, soft Hertz contacts (E 1e8 Pa), at rest.
+SimulationSettings row_settings()
+{
   SimulationSettings s;
   s.domain.lo = {-0.01, -0.01, -0.01};
   s.domain.hi = {0.03, 0.01, 0.01};
   s.contact.youngs_modulus = 1e8;
   s.contact.alpha = 0.5;
   s.dt = 1e-7;
-  Simulation sim(s);
+  return s;
+}
+}  // namespace
+
+TEST(Fabric, ChainOfFourContacts)
+{
+  // Four grains in a row along x, each overlapping its neighbours: contacts 1, 2, 2, 1 ->
+  // Z_c = 1.5, phi_NR = 0.5; plus one isolated grain (0 contacts): Z_c = 1.2, phi_NR = 0.4.
+  Simulation sim(row_settings());
   const double r = 1e-3;
   // Overlaps 10, 10 and 40 micrometres: Hertz forces in the ratio 1 : 1 : 8.
   const double xs[4] = {0, 1.99e-3, 3.98e-3, 5.94e-3};
@@ -118,13 +127,7 @@ TEST(Fabric, StrongNetworkOfTwoSeparateChains)
 {
   // Overlaps 40, 10, 40 micrometres: forces 8 : 1 : 8, mean 17/3; the outer two contacts are
   // strong and share no grain: two clusters of two grains (largest 2 of 4).
-  SimulationSettings s;
-  s.domain.lo = {-0.01, -0.01, -0.01};
-  s.domain.hi = {0.03, 0.01, 0.01};
-  s.contact.youngs_modulus = 1e8;
-  s.contact.alpha = 0.5;
-  s.dt = 1e-7;
-  Simulation sim(s);
+  Simulation sim(row_settings());
   const double r = 1e-3;
   for (double x : {0.0, 1.96e-3, 3.95e-3, 5.91e-3})
     sim.particles().add({x, 0, 0}, r, 2650);
