@@ -72,7 +72,7 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
           "dem_collapse/max_time=1.0"}},
         // the loop's cells: a cell's steps per strain grow as 1/I_c, so none below I_c 0.005
-        // (about twice the cost of the sweep's viscous cells at 0.01); flow below is served there
+        // (about twice the cost of the sweep's viscous cells at 0.01, by that rule); flow below is served there
         {"calibrate-round", {"calibrate/target_Ic_min=0.005"}}}},
       {"full",
        {{"calibrate",

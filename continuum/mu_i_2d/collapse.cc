@@ -353,10 +353,6 @@ rheology::RangeReport range_report(const CollapseRun& run, const Settings& s,
   return r;
 }
 
-struct MpiSession::Impl
-{
-};
-
 namespace
 {
 /// The process's MPI state when the solver initialised it: kept until static destruction at exit.
@@ -370,7 +366,7 @@ struct ProcessMpi
 };
 }  // namespace
 
-MpiSession::MpiSession() : impl(std::make_unique<Impl>())
+MpiSession::MpiSession()
 {
   static ProcessMpi process;
   int initialised = 0;
@@ -379,8 +375,6 @@ MpiSession::MpiSession() : impl(std::make_unique<Impl>())
     process.init =
         std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(process.argc, process.argv, 1);
 }
-
-MpiSession::~MpiSession() = default;
 
 unsigned int MpiSession::rank() const { return dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD); }
 unsigned int MpiSession::size() const { return dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD); }

@@ -94,15 +94,10 @@ class MpiSession
 {
 public:
   MpiSession();
-  ~MpiSession();
   MpiSession(const MpiSession&) = delete;
   MpiSession& operator=(const MpiSession&) = delete;
   unsigned int rank() const;
   unsigned int size() const;
-
-private:
-  struct Impl;
-  std::unique_ptr<Impl> impl;
 };
 
 }  // namespace viscol::mu_i_2d

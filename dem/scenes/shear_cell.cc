@@ -626,10 +626,8 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   // Controls.
   const double h_expected = expected_gap(cs, m);
   // The start-up ramp (shear_cell/ramp_strain, or the rule of shear_cell/ramp_coefficient).
+  cs.validate_ramp(m);
   const double ramp_strain = cs.ramp_strain_for(m);
-  if (ramp_strain + cs.min_steady_strain >= cs.strain_budget)
-    throw InputError("shear_cell/ramp_coefficient: the ramp of " + std::to_string(ramp_strain) +
-                     " strain plus min_steady_strain is not below shear_cell/strain_budget");
   res.ramp_strain = ramp_strain;
   double U_w = cs.wall_velocity, eta_f = m.eta_f;
   if (cs.control == ShearCellSettings::Control::dimensionless)

@@ -82,6 +82,9 @@ struct ShearCellSettings
   /// The start-up ramp that runs: max(ramp_strain, ramp_coefficient I_c^1.5 h/d), with I_c the
   /// target (dimensionless control) or U_w d / (h sqrt(sigma/rho_p)) and h the expected gap.
   double ramp_strain_for(const Material& material) const;
+  /// InputError (shear_cell/ramp_coefficient) when that ramp leaves no room for
+  /// min_steady_strain within strain_budget.
+  void validate_ramp(const Material& material) const;
   static void declare(Parameters& prm, const std::string& section = "shear_cell");
   static ShearCellSettings parse(const Parameters& prm, const std::string& section = "shear_cell");
 };

@@ -35,6 +35,15 @@ void ShearCellSettings::validate() const
     throw InputError("shear_cell/wall_velocity: must be > 0");
 }
 
+void ShearCellSettings::validate_ramp(const Material& m) const
+{
+  const double ramp = ramp_strain_for(m);
+  if (ramp + min_steady_strain >= strain_budget)
+    throw InputError("shear_cell/ramp_coefficient: the ramp of " + std::to_string(ramp) +
+                     " strain plus min_steady_strain is not below shear_cell/strain_budget (" +
+                     std::to_string(strain_budget) + "); allowed: a smaller coefficient or a larger budget");
+}
+
 void ShearCellSettings::validate_box(const Material& m, bool lubricated) const
 {
   // Same rounding as the cell builder (shear_cell.cc: wall lattice spacing 1.01 d_max) and the
@@ -44,11 +53,7 @@ void ShearCellSettings::validate_box(const Material& m, bool lubricated) const
     return std::max(3.0, std::round(lateral * m.d_mean() / spacing)) * spacing;
   };
   const double cutoff = m.d_max + (lubricated ? gap_max * m.d_mean() : 0.0) + 0.1 * m.d_min;
-  const double ramp = ramp_strain_for(m);
-  if (ramp + min_steady_strain >= strain_budget)
-    throw InputError("shear_cell/ramp_coefficient: the ramp of " + std::to_string(ramp) +
-                     " strain plus min_steady_strain is not below shear_cell/strain_budget (" +
-                     std::to_string(strain_budget) + "); allowed: a smaller coefficient or a larger budget");
+  validate_ramp(m);
   if (box(lateral_size) >= 3 * cutoff * 1.001)
     return;
   double need = lateral_size;
