@@ -138,6 +138,9 @@ void DemParameters::declare(Parameters& prm, const std::string& s)
               "Verlet skin; the list is rebuilt when a grain has moved half of it");
   prm.declare(s + "/max_overlap_fraction", "0.2", Pattern::real(1e-3, 1), "-",
               "Blow-up detection: stop when an overlap exceeds this fraction of the smaller radius");
+  prm.declare(s + "/adaptive_threads", "true", Pattern::boolean(), "",
+              "Run the step on one thread while that is faster than the thread team (another "
+              "process on the cores); the trajectory is the same bit for bit either way");
 }
 
 DemParameters DemParameters::parse(const Parameters& prm, const std::string& s)
@@ -152,6 +155,7 @@ DemParameters DemParameters::parse(const Parameters& prm, const std::string& s)
   d.allow_unstable_time_step = prm.get_bool(s + "/allow_unstable_time_step");
   d.skin = prm.get_double(s + "/skin");
   d.max_overlap_fraction = prm.get_double(s + "/max_overlap_fraction");
+  d.adaptive_threads = prm.get_bool(s + "/adaptive_threads");
   return d;
 }
 
@@ -183,6 +187,7 @@ SimulationSettings make_settings(const Material& m, const DemParameters& d)
   s.allow_unstable_time_step = d.allow_unstable_time_step;
   s.skin = d.skin * m.d_min;
   s.max_overlap_fraction = d.max_overlap_fraction;
+  s.adaptive_threads = d.adaptive_threads;
   return s;
 }
 

@@ -31,6 +31,7 @@ struct DemParameters
   double time_step_safety = 0.2;         // -
   double impact_speed = 0.5;             // m/s
   bool allow_unstable_time_step = false;
+  bool adaptive_threads = true;  // thread_governor.h
   double skin = 0.1;                     // smallest diameters
   double max_overlap_fraction = 0.2;     // -
 

@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -114,6 +115,8 @@ void Simulation::allocate_buffers()
   far_sf.assign(geo_hold ? n : 0, 0.0);
   geo_wait = 0;
   overlap_flags.assign(n_threads, {});
+  governor = ThreadGovernor(n_threads, s.adaptive_threads);
+  active_threads = forced_threads > 0 ? std::min(forced_threads, n_threads) : governor.threads();
   wall_hist.resize(walls.size());
   for (auto& h : wall_hist)
     h.resize(3 * n, 0.0);
@@ -287,7 +290,7 @@ void Simulation::kick_half()
   const double* fx = p.fx.data(); const double* fy = p.fy.data(); const double* fz = p.fz.data();
   const double* tx = p.tx.data(); const double* ty = p.ty.data(); const double* tz = p.tz.data();
   const double* im = p.inv_mass.data(); const double* ii = p.inv_inertia.data();
-#pragma omp parallel for schedule(static) if (n_threads > 1) num_threads(n_threads)
+#pragma omp parallel for schedule(static) if (active_threads > 1) num_threads(active_threads)
   for (std::size_t i = 0; i < n; ++i)
   {
     vx[i] += h * fx[i] * im[i];
@@ -310,7 +313,7 @@ void Simulation::drift()
   const double* vx = p.vx.data(); const double* vy = p.vy.data(); const double* vz = p.vz.data();
   const double* rx = ref_x.data();
   double d2 = 0;
-#pragma omp parallel for schedule(static) if (n_threads > 1) num_threads(n_threads) reduction(max : d2)
+#pragma omp parallel for schedule(static) if (active_threads > 1) num_threads(active_threads) reduction(max : d2)
   for (std::size_t i = 0; i < n; ++i)
   {
     x[i] += dt * vx[i];
@@ -429,6 +432,18 @@ void Simulation::step()
   t += s.dt;
   ++n_steps;
   check_blow_up();
+  if (n_threads > 1 && forced_threads == 0)
+  {
+    governor.step_done(
+        std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count());
+    active_threads = governor.threads();
+  }
+}
+
+void Simulation::set_active_threads(int threads)
+{
+  forced_threads = std::max(0, threads);
+  active_threads = forced_threads > 0 ? std::min(forced_threads, n_threads) : governor.threads();
 }
 
 void Simulation::run(long n, long sample_every,

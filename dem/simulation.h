@@ -6,8 +6,10 @@
 // A scene fills the particles, adds groups and walls, then calls step() or run(). The kernels are
 // chosen once, at initialise(): the pair loop is a template instantiated for dry and lubricated
 // pairs, the per-grain loop for with/without drag; nothing is allocated or looked up per step.
-// Forces are accumulated over a half list into one buffer per OpenMP thread (deterministic for a
-// fixed thread count: a restarted run repeats the uninterrupted one bit for bit).
+// Forces are accumulated over a half list into one buffer per partition of the rows, one
+// partition per OpenMP thread at initialise() (deterministic for a fixed partition count: a
+// restarted run repeats the uninterrupted one bit for bit). The partitions are run by one thread
+// or the team, chosen per step (thread_governor.h), without changing a bit of the result.
 
 #include "dem/contact/drag.h"
 #include "dem/contact/hertz_mindlin.h"
@@ -15,6 +17,7 @@
 #include "dem/domain.h"
 #include "dem/neighbour_list.h"
 #include "dem/particles.h"
+#include "dem/thread_governor.h"
 #include "dem/timestep.h"
 #include "dem/walls.h"
 
@@ -38,6 +41,7 @@ struct SimulationSettings
   bool allow_unstable_time_step = false;  // true: warn instead of refusing dt > dt_max
   double max_overlap_fraction = 0.2; // -, blow-up: overlap beyond this fraction of the smaller R
   double max_speed = 1e3;            // m/s, blow-up: runaway (also catches NaN)
+  bool adaptive_threads = true;      // one thread while the team is slower (thread_governor.h)
 };
 
 /// One contact or lubricated pair at the current state (measurements and output, not the loop).
@@ -136,6 +140,15 @@ public:
   /// After restoring a state (io/hdf5): re-derive buffers; neither rebuilds nor evaluates.
   void resume();
 
+  /// The partition count of the step (OpenMP threads at initialise(); 1 below 1000 grains).
+  int thread_partitions() const { return n_threads; }
+  /// Threads that run the next step (thread_governor.h).
+  int active_thread_count() const { return active_threads; }
+  const ThreadGovernor& thread_governor() const { return governor; }
+  /// Runs the partitions on `threads` threads from the next step on, governor off (tests: the
+  /// trajectory does not depend on it); 0 gives the choice back to the governor.
+  void set_active_threads(int threads);
+
 private:
   template <bool Lubricated, bool Indexed, bool Tangential>
   void pair_forces();
@@ -221,7 +234,12 @@ private:
   // Per-thread force buffers: 9 arrays (f, torque, lubrication force) of n each, with explicit
   // lubrication 6 more (far-pair force and torque); thread 0 writes f and torque directly into
   // the particle arrays.
+  // n_threads partitions (fixed at allocate_buffers), run by active_threads threads (chosen per
+  // step by the governor, or fixed by set_active_threads: forced_threads > 0).
   int n_threads = 1;
+  int active_threads = 1;
+  int forced_threads = 0;
+  ThreadGovernor governor;
   std::vector<std::vector<double>> buffers;
   struct OverlapFlag
   {

@@ -175,9 +175,11 @@ void Simulation::pair_forces()
   const bool geo_fresh = geo_now, geo_store = geo_hold;
   double* geo = far_geo.data();
 
-#pragma omp parallel if (n_threads > 1) num_threads(n_threads)
+  // Partition tid (of n_threads: rows and buffers) is run by thread tid mod active_threads, so
+  // the sums do not depend on how many threads run (thread_governor.h).
+#pragma omp parallel if (active_threads > 1) num_threads(active_threads)
+  for (int tid = omp_get_thread_num(); tid < n_threads; tid += omp_get_num_threads())
   {
-    const int tid = omp_get_thread_num();
     double* buf = buffers[tid].data();
     double* Fx = tid == 0 ? p.fx.data() : buf;
     double* Fy = tid == 0 ? p.fy.data() : buf + n;
@@ -207,8 +209,8 @@ void Simulation::pair_forces()
     }
     OverlapFlag flag;
 
-#pragma omp for schedule(static) nowait
-    for (std::size_t i = 0; i < n; ++i)
+    const auto [row_begin, row_end] = static_partition(n, n_threads, tid);
+    for (std::size_t i = row_begin; i < row_end; ++i)
     {
       const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
       const double vxi = vx[i], vyi = vy[i], vzi = vz[i], wxi = wx[i], wyi = wy[i], wzi = wz[i];
@@ -452,7 +454,7 @@ void Simulation::lubrication_sweep()
   if (far_wait <= 0)
   {
     double rate = 0;
-#pragma omp parallel for schedule(static) reduction(max : rate) if (n_threads > 1) num_threads(n_threads)
+#pragma omp parallel for schedule(static) reduction(max : rate) if (active_threads > 1) num_threads(active_threads)
     for (std::size_t i = 0; i < n; ++i)
     {
       const double ri = rad[i], iii = ii[i];
@@ -571,7 +573,7 @@ void Simulation::reduce_and_sum_groups()
   const bool refresh = far_now;
   if (T > 1 || lub)  // one thread and dry: the forces are already in place
   {
-#pragma omp parallel for schedule(static) if (n_threads > 1) num_threads(n_threads)
+#pragma omp parallel for schedule(static) if (active_threads > 1) num_threads(active_threads)
     for (std::size_t i = 0; i < n; ++i)
     {
       double f[6] = {p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i], p.tz[i]};
@@ -679,7 +681,7 @@ void Simulation::body_forces()
   const std::size_t n = p.size();
   const Vec3 g = s.gravity;
   const StokesDrag drag = s.drag;
-#pragma omp parallel for schedule(static) if (n_threads > 1) num_threads(n_threads)
+#pragma omp parallel for schedule(static) if (active_threads > 1) num_threads(active_threads)
   for (std::size_t i = 0; i < n; ++i)
   {
     if (p.group[i] != free_particle)

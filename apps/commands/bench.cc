@@ -150,7 +150,9 @@ void run_dem_bench(RunContext& ctx)
            << (lubricated ? "far pairs every " + std::to_string(sim.far_interval_in_use()) +
                                 " steps, "
                           : std::string())
-           << "contacts/grain "
+           << "steps on one thread " << sim.thread_governor().steps_on_one_thread() << " of "
+           << sim.thread_governor().steps_on_one_thread() + sim.thread_governor().steps_on_team()
+           << " (" << sim.thread_governor().switches() << " switches), contacts/grain "
            << state.mean_contacts << ", solid fraction " << state.solid_fraction
            << "; load average " << load_before << ")";
       say(line.str());
@@ -166,6 +168,8 @@ void run_dem_bench(RunContext& ctx)
                          {"list_entries", sim.neighbour_list().n_entries()},
                          {"rebuilds", sim.neighbour_list().n_builds() - builds0},
                          {"far_lubrication_interval_steps", lubricated ? sim.far_interval_in_use() : 0},
+                         {"steps_on_one_thread", sim.thread_governor().steps_on_one_thread()},
+                         {"thread_switches", sim.thread_governor().switches()},
                          {"contacts_per_grain", state.mean_contacts},
                          {"solid_fraction", state.solid_fraction},
                          {"load_average_before", load_before},

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
+#include <algorithm>
 #include <map>
 #include <sstream>
 
@@ -543,10 +544,12 @@ std::string Parameters::to_json() const
 
 std::string parameter_fingerprint(const Parameters& prm, const std::vector<std::string>& excluded)
 {
+  // Settings that change how fast a run goes, never its result.
+  static const std::vector<std::string> run_time_only = {"dem/adaptive_threads"};
   std::string f;
   for (const auto& path : prm.paths())
   {
-    bool skip = false;
+    bool skip = std::find(run_time_only.begin(), run_time_only.end(), path) != run_time_only.end();
     for (const auto& e : excluded)
       skip = skip || path.rfind(e, 0) == 0;
     if (!skip)
