@@ -73,6 +73,34 @@ const Json& uncertainty_of(const CollapseRun& r)
   return res.is_object() && res.contains("uncertainty") ? res["uncertainty"] : none;
 }
 
+// A DEM collapse's packing ensemble (dem_collapse/seeds >= 2): results/ensemble, else null.
+const Json& packing_ensemble_of(const CollapseRun& r)
+{
+  static const Json none;
+  const Json& res = r.summary.contains("results") ? r.summary["results"] : none;
+  if (!res.is_object() || !res.contains("ensemble"))
+    return none;
+  const Json& e = res["ensemble"];
+  return e.is_object() && e.value("n_packings", 0) >= 2 ? e : none;
+}
+
+// One statistic of the packing ensemble (mean, standard_deviation, standard_error); NaN if absent.
+double ensemble_number(const CollapseRun& r, const char* key, const char* stat)
+{
+  const Json& e = packing_ensemble_of(r);
+  if (e.is_null() || !e.contains(key) || !e[key].is_object())
+    return std::nan("");
+  return number(e[key], stat);
+}
+
+// A run's value of runout_m, final_height_m, relative_runout, repose_angle_deg: the packing
+// ensemble's mean where there is one (its profiles and fronts stay the first packing's).
+double metric(const CollapseRun& r, const char* key)
+{
+  const double mean = ensemble_number(r, key, "mean");
+  return std::isfinite(mean) ? mean : number(metrics_of(r), key);
+}
+
 bool has_ensemble(const CollapseRun& r)
 {
   const Json& u = uncertainty_of(r);
@@ -105,6 +133,27 @@ Json run_uncertainty(const CollapseRun& run, const std::vector<CollapseRun>& run
     out["n"] = u.value("n", 0);
     for (const char* k : band_metrics)
       out[k] = {{"value", u[k]["value"]}, {"mean", u[k]["mean"]}, {"low", u[k]["low"]}, {"high", u[k]["high"]}};
+    return out;
+  }
+  if (run.model == "dem" && !packing_ensemble_of(run).is_null())
+  {
+    const Json& e = packing_ensemble_of(run);
+    Json out;
+    out["method"] = "packing ensemble";
+    out["n"] = e.value("n_packings", 0);
+    out["description"] = "the DEM collapse over " + std::to_string(e.value("n_packings", 0)) +
+                         " random packings (dem_collapse/seeds): value = their mean, band = mean "
+                         "+- its standard error (sd / sqrt(N)); standard_deviation is one "
+                         "packing's scatter";
+    for (const char* k : band_metrics)
+    {
+      const double mean = ensemble_number(run, k, "mean"), se = ensemble_number(run, k, "standard_error");
+      if (!std::isfinite(mean) || !std::isfinite(se))
+        continue;
+      out[k] = {{"value", mean}, {"mean", mean}, {"low", mean - se}, {"high", mean + se},
+                {"standard_deviation", ensemble_number(run, k, "standard_deviation")},
+                {"standard_error", se}};
+    }
     return out;
   }
   if (run.model == "dem")
@@ -241,17 +290,17 @@ Json compare_runs(const std::vector<CollapseRun>& runs, const ComparisonSettings
     Json row;
     row["label"] = run.label;
     row["model"] = run.model;
-    row["runout"] = number(m, "runout_m");
-    row["final_height"] = number(m, "final_height_m");
-    for (const char* k : {"relative_runout", "repose_angle_deg", "max_volume_error"})
-      row[k] = number(m, k);
+    row["runout"] = metric(run, "runout_m");
+    row["final_height"] = metric(run, "final_height_m");
+    for (const char* k : {"relative_runout", "repose_angle_deg"})
+      row[k] = metric(run, k);
+    row["max_volume_error"] = number(m, "max_volume_error");
     row["wall_time"] = wall_time(run.summary["results"]);
-    const double ref_runout = number(rm, "runout_m");
+    const double ref_runout = metric(R, "runout_m"), ref_height = metric(R, "final_height_m"),
+                 ref_angle = metric(R, "repose_angle_deg");
     row["runout_difference"] = (row["runout"].get<double>() - ref_runout) / ref_runout;
-    row["final_height_difference"] =
-        (row["final_height"].get<double>() - number(rm, "final_height_m")) / number(rm, "final_height_m");
-    row["repose_angle_difference_deg"] =
-        row["repose_angle_deg"].get<double>() - number(rm, "repose_angle_deg");
+    row["final_height_difference"] = (row["final_height"].get<double>() - ref_height) / ref_height;
+    row["repose_angle_difference_deg"] = row["repose_angle_deg"].get<double>() - ref_angle;
 
     // Deposit profile difference on a common grid.
     const auto x = doubles(m["final_profile"]["x_m"]), h = doubles(m["final_profile"]["h_m"]);
@@ -288,18 +337,35 @@ Json compare_runs(const std::vector<CollapseRun>& runs, const ComparisonSettings
 
     // The calibration band, and the differences' bands against the reference's value.
     Json u = run_uncertainty(run, runs, settings.linearised_2d_uncertainty);
-    const auto band = [&](const char* into, const char* k, double ref_value, bool relative) {
-      if (!u.contains(k))
+    // The difference's band: the run's band against the reference's value, widened (in
+    // quadrature, each side) by the reference's standard error where the reference is a DEM
+    // packing ensemble (with_reference); the reference against itself has none.
+    const bool is_reference = &run == &R;
+    const auto band = [&](const char* into, const char* k, double ref_value, bool relative,
+                          bool with_reference) {
+      const double se = with_reference && !is_reference ? ensemble_number(R, k, "standard_error")
+                                                        : std::nan("");
+      const bool own = u.contains(k) && u[k].contains("low");
+      if (!own && !std::isfinite(se))
         return;
-      const double lo = u[k]["low"].get<double>(), hi = u[k]["high"].get<double>();
+      const double v = metric(run, k);
+      double lo = own ? u[k]["low"].get<double>() : v, hi = own ? u[k]["high"].get<double>() : v;
+      if (std::isfinite(se))
+      {
+        lo = v - std::hypot(v - lo, se);
+        hi = v + std::hypot(hi - v, se);
+      }
       u[into] = relative ? Json{{"low", (lo - ref_value) / ref_value}, {"high", (hi - ref_value) / ref_value}}
                          : Json{{"low", lo - ref_value}, {"high", hi - ref_value}};
+      if (std::isfinite(se))
+        u[into]["reference_standard_error"] = se;
     };
-    band("runout_difference", "runout_m", ref_runout, true);
-    band("final_height_difference", "final_height_m", number(rm, "final_height_m"), true);
-    band("repose_angle_difference_deg", "repose_angle_deg", number(rm, "repose_angle_deg"), false);
+    band("runout_difference", "runout_m", ref_runout, true, true);
+    band("final_height_difference", "final_height_m", ref_height, true, true);
+    band("repose_angle_difference_deg", "repose_angle_deg", ref_angle, false, true);
     if (settings.compare_with_experiment)
-      band("repose_angle_vs_experiment_deg", "repose_angle_deg", settings.experiment_repose_angle_deg, false);
+      band("repose_angle_vs_experiment_deg", "repose_angle_deg", settings.experiment_repose_angle_deg,
+           false, false);
     row["uncertainty"] = u;
     table.push_back(row);
   }
@@ -313,8 +379,9 @@ Json compare_runs(const std::vector<CollapseRun>& runs, const ComparisonSettings
       {"profile_max", "max |h - h_ref| / H0"},
       {"front_rms", "RMS of x_f(t) - x_f,ref(t) at the reference's output times, / L0"},
       {"uncertainty", "the run's 68 % calibration band (16th-84th percentile) of runout_m, "
-                      "repose_angle_deg, final_height_m, and of the differences against the "
-                      "reference's value (the reference's own band is not folded in)"}};
+                      "repose_angle_deg, final_height_m (a DEM packing ensemble: its mean +- "
+                      "standard error), and of the differences against the reference's value "
+                      "(a DEM ensemble reference's standard error folded in, in quadrature)"}};
   return out;
 }
 

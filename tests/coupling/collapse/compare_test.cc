@@ -98,3 +98,48 @@ TEST(Compare, KnownDifferences)
   EXPECT_NE(md.find("| ref (ref) | dem |"), std::string::npos) << md;
   EXPECT_NE(md.find("| other | mu-i-2d |"), std::string::npos) << md;
 }
+
+TEST(Compare, DemPackingEnsembleIsTheReferenceMeanWithItsStandardError)
+{
+  // A DEM reference over three packings (runout 0.100, 0.104, 0.108 m: mean 0.104, sd 0.004,
+  // se 0.004/sqrt(3)) and a continuum run without a band of its own, runout 0.11 m.
+  auto ref = make_run("dem", "dem", 0.03, 0.02, 0.100, 100);
+  const double se = 0.004 / std::sqrt(3.0);
+  ref.summary["results"]["ensemble"] = {
+      {"n_packings", 3},
+      {"runout_m", {{"values", {0.100, 0.104, 0.108}}, {"mean", 0.104}, {"standard_deviation", 0.004},
+                    {"standard_error", se}}},
+      {"repose_angle_deg", {{"values", {24.0, 25.0, 26.0}}, {"mean", 25.0}, {"standard_deviation", 1.0},
+                            {"standard_error", 1.0 / std::sqrt(3.0)}}}};
+  const auto other = make_run("da", "depth-averaged", 0.03, 0.02, 0.11, 10);
+  viscol::ComparisonSettings s;
+  s.reference = "dem";
+  const Json c = viscol::compare_runs({ref, other}, s);
+  const Json& r0 = c["runs"][0];
+  const Json& r1 = c["runs"][1];
+  // The DEM row is the ensemble's mean, its band mean +- se; against itself no difference band.
+  EXPECT_NEAR(r0["runout"].get<double>(), 0.104, 1e-15);
+  EXPECT_EQ(r0["uncertainty"]["method"], "packing ensemble");
+  EXPECT_NEAR(r0["uncertainty"]["runout_m"]["low"].get<double>(), 0.104 - se, 1e-15);
+  EXPECT_NEAR(r0["uncertainty"]["runout_m"]["high"].get<double>(), 0.104 + se, 1e-15);
+  EXPECT_NEAR(r0["runout_difference"].get<double>(), 0, 1e-15);
+  EXPECT_TRUE(r0["uncertainty"]["runout_difference"]["low"].get<double>() <= 0);
+  // Final height: no ensemble entry, so the first packing's value and no band.
+  EXPECT_FALSE(r0["uncertainty"].contains("final_height_m"));
+  // The continuum run against the mean, its band the reference's se alone.
+  EXPECT_NEAR(r1["runout_difference"].get<double>(), (0.11 - 0.104) / 0.104, 1e-14);
+  EXPECT_NEAR(r1["uncertainty"]["runout_difference"]["low"].get<double>(), (0.11 - se - 0.104) / 0.104, 1e-14);
+  EXPECT_NEAR(r1["uncertainty"]["runout_difference"]["high"].get<double>(), (0.11 + se - 0.104) / 0.104, 1e-14);
+  EXPECT_NEAR(r1["uncertainty"]["runout_difference"]["reference_standard_error"].get<double>(), se, 1e-15);
+  EXPECT_FALSE(r1["uncertainty"].contains("final_height_difference"));
+  // A continuum band of its own (0.108-0.113) widens in quadrature with the reference's se.
+  auto banded = other;
+  banded.summary["results"]["uncertainty"] = {
+      {"method", "calibration ensemble"}, {"n", 32}, {"draw", {{"distribution", "normal"}}},
+      {"runout_m", {{"value", 0.11}, {"mean", 0.11}, {"low", 0.108}, {"high", 0.113}}},
+      {"repose_angle_deg", {{"value", 20.0}, {"mean", 20.0}, {"low", 19.0}, {"high", 21.0}}},
+      {"final_height_m", {{"value", 0.03}, {"mean", 0.03}, {"low", 0.029}, {"high", 0.031}}}};
+  const Json d = viscol::compare_runs({ref, banded}, s)["runs"][1]["uncertainty"];
+  EXPECT_NEAR(d["runout_difference"]["low"].get<double>(), (0.11 - std::hypot(0.002, se) - 0.104) / 0.104, 1e-14);
+  EXPECT_NEAR(d["runout_difference"]["high"].get<double>(), (0.11 + std::hypot(0.003, se) - 0.104) / 0.104, 1e-14);
+}
