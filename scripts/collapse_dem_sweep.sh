@@ -6,6 +6,8 @@
 #   default: the 25 mm FAM column of the defaults (about 4 800 grains), ~10 min CPU a case
 #   CASES: space-separated case names to run (default: all)
 #   THREADS: OpenMP threads per run (default 1: on a loaded 2-core box 2 threads are 20x slower)
+#   STRICT_REST: dem_collapse/strict_rest_speed (default 0.1: each run stops at the end of the
+#     flow, as the documented table; 0.02 goes on to the strict rest, 3-5x the simulated time)
 # Prints a Markdown table (scripts/collapse_dem_table.py); every run keeps its folder.
 set -euo pipefail
 build=${1:-build}
@@ -13,6 +15,7 @@ out=${2:-/tmp/collapse_dem_sweep}
 size=${3:-small}
 only=${4:-}
 threads=${THREADS:-1}
+strict_rest=${STRICT_REST:-0.1}
 viscol="$build/apps/viscol"
 [ -x "$viscol" ] || viscol="$build/viscol"
 mkdir -p "$out"
@@ -39,6 +42,7 @@ for c in "${cases[@]}"; do
   if [ -n "$only" ] && [[ " $only " != *" $name "* ]]; then continue; fi
   # shellcheck disable=SC2086
   nice "$viscol" collapse --model dem --threads "$threads" "${geometry[@]}" $extra --set dem_collapse/vtk_every=0 \
+    --set dem_collapse/strict_rest_speed="$strict_rest" \
     --output "$out/$name" > "$out/$name.log" 2>&1 || { echo "$name failed: see $out/$name.log"; continue; }
   dirs+=("$out/$name")
 done

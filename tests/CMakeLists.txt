@@ -26,6 +26,7 @@ set(VISCOL_VALIDATION_TESTS
   ShearCell.RampedStartKeepsAnIc1BedDenseAndOnTheMovingWall
   ShearCell.DragFollowsTheGapAndChangesTheLubricatedCell
   ColumnCollapse.SmallLubricatedColumnRunsToRest
+  CollapseStrictRest.*
   MuI2dHeap.*
   MuI2dCollapse.DefaultColumnKeepsItsVolume
   MuI2dCollapse.IterativeFlowSolverGivesTheDirectAnswer
@@ -36,6 +37,7 @@ set(VISCOL_INTEGRATION_TESTS
   CalibrateCommand.*
   CalibrateSweep.*
   CalibrateTargets.*
+  CollapseDem.*
   CollapseDepthAveraged.*
   CollapseRange.*
   CollapseUncertainty.*

@@ -568,6 +568,7 @@ std::string fingerprint_difference(const std::string& there, const std::string& 
       {"dem/lubrication_far_geometry_accuracy", "0"},
       {"shear_cell/ramp_strain", "0"},
       {"shear_cell/ramp_coefficient", "0"},
+      {"dem_collapse/seeds", "1"},
   };
   const auto skipped = [&](const std::string& key) {
     for (const auto& m : may_differ)

@@ -20,6 +20,8 @@ void save_collapse_scene(const CollapseScene& sc, SceneData& d)
   d.reals["scene_scalars"] = {sc.width,  sc.base_level, sc.d_mean, sc.d_min, sc.d_max, sc.rho,
                               sc.deposition_time, sc.initial_solid_fraction};
   d.set_integer("scene_deposition_steps", sc.deposition_steps);
+  // Side-wall grains (rough side walls) follow the base grains; absent: none.
+  d.set_integer("scene_side_count", static_cast<std::int64_t>(sc.n_side));
 }
 
 CollapseScene load_collapse_scene(const SceneData& d)
@@ -28,7 +30,12 @@ CollapseScene load_collapse_scene(const SceneData& d)
   const auto& c = d.integer_array("scene_counts");
   if (c.size() != 3 || c[0] < 0 || c[1] < 0 || c[2] < 0 || c[0] + c[1] + c[2] > (1LL << 31))
     throw InputError("checkpoint: bad scene_counts");
-  const std::size_t n = static_cast<std::size_t>(c[0] + c[1] + c[2]);
+  std::int64_t n_side = 0;
+  if (d.integers.count("scene_side_count"))
+    n_side = d.integer("scene_side_count");
+  if (n_side < 0 || n_side > (1LL << 31))
+    throw InputError("checkpoint: bad scene_side_count");
+  const std::size_t n = static_cast<std::size_t>(c[0] + c[1] + c[2] + n_side);
   const auto& x = d.real_array("scene_x", n);
   const auto& y = d.real_array("scene_y", n);
   const auto& z = d.real_array("scene_z", n);
@@ -55,6 +62,7 @@ CollapseScene load_collapse_scene(const SceneData& d)
     sc.particles.add({x[i], y[i], z[i]}, r[i], sc.rho);
   sc.n_free = static_cast<std::size_t>(c[0]);
   sc.n_base = static_cast<std::size_t>(c[1]);
+  sc.n_side = static_cast<std::size_t>(n_side);
   sc.n_gate = static_cast<std::size_t>(c[2]);
   sc.domain.lo = {dom[0], dom[1], dom[2]};
   sc.domain.hi = {dom[3], dom[4], dom[5]};

@@ -36,6 +36,10 @@ constexpr double deposition_rest_energy = 1e-4;
 /// The cap acts on the loose fill in free fall only (a settled packing is far slower).
 constexpr double deposition_cap_gain = 0.1;
 
+/// Rough side walls reach this many d_max above the trimmed column (H0): no grain of the
+/// collapse, which only spreads and lowers the column, rises past them.
+constexpr double side_wall_clearance = 3;
+
 /// Scales down the translational velocity of free grains faster than v_cap.
 void cap_speeds(ParticleSet& p, double v_cap)
 {
@@ -67,11 +71,14 @@ struct Layout
   double channel = 0, width = 0, L0 = 0, top = 0;
   bool periodic = true;
   double floor_mu = 0.3, wall_mu = 0.3, side_mu = 0.3;
+  /// m, how far outside [0, width] the flat side planes stand: 0 for flat walls, d_max behind
+  /// the glued layers of rough walls.
+  double side_offset = 0;
 };
 
 /// The layout of `column` under `spec` in a slice of `width` (top: set by the deposition).
 Layout make_layout(const ColumnGeometry& column, const ColumnCollapseSpec& spec,
-                   const SimulationSettings& model, double width)
+                   const SimulationSettings& model, double width, double d_max)
 {
   Layout l;
   l.channel = column.channel_length;
@@ -81,6 +88,8 @@ Layout make_layout(const ColumnGeometry& column, const ColumnCollapseSpec& spec,
   l.floor_mu = spec.base_mu;
   l.wall_mu = model.contact.mu_p;
   l.side_mu = spec.side_wall_mu;
+  if (spec.sides == ColumnCollapseSpec::Sides::rough_walls)
+    l.side_offset = d_max;
   return l;
 }
 
@@ -91,8 +100,8 @@ Domain make_domain(const Layout& l, double d_max)
   d.hi = {l.channel + d_max, l.width, l.top};
   if (!l.periodic)
   {
-    d.lo.y = -d_max;
-    d.hi.y = l.width + d_max;
+    d.lo.y = -d_max - l.side_offset;
+    d.hi.y = l.width + d_max + l.side_offset;
   }
   d.periodic = {false, l.periodic, false};
   return d;
@@ -114,8 +123,8 @@ void add_channel_walls(Simulation& sim, const Layout& l)
   sim.add_flat_wall(wall({l.channel, 0, 0}, {-1, 0, 0}, l.wall_mu));     // end wall
   if (!l.periodic)
   {
-    sim.add_flat_wall(wall({0, 0, 0}, {0, 1, 0}, l.side_mu));
-    sim.add_flat_wall(wall({0, l.width, 0}, {0, -1, 0}, l.side_mu));
+    sim.add_flat_wall(wall({0, -l.side_offset, 0}, {0, 1, 0}, l.side_mu));
+    sim.add_flat_wall(wall({0, l.width + l.side_offset, 0}, {0, -1, 0}, l.side_mu));
   }
 }
 
@@ -129,8 +138,8 @@ std::vector<std::size_t> members_by_id(const ParticleSet& p, std::int64_t lo, st
   return m;
 }
 
-/// A simulation of `scene`-style particles: [0, n_free) free, then n_base base, then n_gate gate.
-/// Returns the gate group index (or -1).
+/// A simulation of `scene`-style particles: [0, n_free) free, then n_base glued (base and side
+/// walls: one rigid group at rest), then n_gate gate. Returns the gate group index (or -1).
 long assemble(Simulation& sim, std::size_t n_free, std::size_t n_base, std::size_t n_gate)
 {
   sim.sort_spatially();
@@ -170,9 +179,13 @@ void ColumnCollapseSpec::declare(Parameters& prm, const std::string& s)
 {
   prm.declare(s + "/width", "8", Pattern::real(1, 1000), "d_mean",
               "Slice width across the channel (periodic slices need >= 3 neighbour cells)");
-  prm.declare(s + "/sides", "periodic", Pattern::choice({"periodic", "walls"}), "",
-              "Across the channel: periodic slice or flat frictional side walls");
-  prm.declare(s + "/side_wall_mu", "0.3", Pattern::real(0, 10), "-", "Friction of the side walls");
+  prm.declare(s + "/sides", "periodic", Pattern::choice({"periodic", "walls", "rough_walls"}), "",
+              "Across the channel: periodic slice, flat frictional side walls, or rough side walls "
+              "(one random layer of glued grains on each, as the rough base; the free grains start "
+              "in the width, the layers outside it)");
+  prm.declare(s + "/side_wall_mu", "0.3", Pattern::real(0, 10), "-",
+              "Friction of the flat side walls (walls) or of the flat planes behind the glued "
+              "layers (rough_walls)");
   prm.declare(s + "/base", "rough", Pattern::choice({"rough", "flat"}), "",
               "Channel bed: rough (one random layer of glued grains) or flat frictional floor");
   prm.declare(s + "/base_mu", "0.3", Pattern::real(0, 10), "-", "Friction of the flat floor");
@@ -191,7 +204,11 @@ void ColumnCollapseSpec::declare(Parameters& prm, const std::string& s)
   prm.declare(s + "/rest_speed", "0.1", Pattern::real(1e-6, 1), "sqrt(g d_mean)",
               "At rest when every grain with >= 2 contacts moves slower than this ...");
   prm.declare(s + "/rest_window", "0.05", Pattern::real(0, 100), "s",
-              "... at every output over this window (and after min_time)");
+              "... at every output over this window (and after min_time): the end of the flow");
+  prm.declare(s + "/strict_rest_speed", "0.02", Pattern::real(1e-6, 1), "sqrt(g d_mean)",
+              "The verdict: after the end of the flow the run goes on until the same test holds at "
+              "this speed (at rest: the summary's metrics; the end of flow's beside them); at or "
+              "above rest_speed the end of the flow is the verdict");
   prm.declare(s + "/min_time", "2", Pattern::real(0, 1e3), "sqrt(H0/g)",
               "The collapse runs at least this long before rest is tested");
   prm.declare(s + "/max_time", "3", Pattern::real(1e-3, 1e3), "s",
@@ -207,10 +224,16 @@ void ColumnCollapseSpec::declare(Parameters& prm, const std::string& s)
   prm.declare(s + "/vtk_every", "5", Pattern::integer(0, 1000000), "",
               "Particles (.vtp) every n-th output (0: initial and final state only)");
   prm.declare(s + "/seed", "1", Pattern::integer(0, 2147483647), "", "Random seed of the packing");
+  prm.declare(s + "/seeds", "1", Pattern::integer(1, 10000), "",
+              "Packings run in turn, with seeds seed, seed + 1, ...: more than one writes each "
+              "into seed-<s>/ and reports every packing's runout, angle and H_inf with their mean, "
+              "standard deviation and standard error");
   prm.add_check([s](const Parameters& p) {
     if (p.get_double(s + "/min_time") * std::sqrt(p.get_double("column/height") / standard_gravity) >=
         p.get_double(s + "/max_time"))
       throw InputError(s + "/max_time: must exceed min_time sqrt(H0/g)");
+    if (p.get_integer(s + "/seed") + p.get_integer(s + "/seeds") - 1 > 2147483647L)
+      throw InputError(s + "/seeds: seed + seeds - 1 must not exceed 2147483647");
   });
 }
 
@@ -218,7 +241,9 @@ ColumnCollapseSpec ColumnCollapseSpec::parse(const Parameters& prm, const std::s
 {
   ColumnCollapseSpec c;
   c.width_diameters = prm.get_double(s + "/width");
-  c.sides = prm.get(s + "/sides") == "walls" ? Sides::walls : Sides::periodic;
+  const std::string sides = prm.get(s + "/sides");
+  c.sides = sides == "walls" ? Sides::walls
+                             : (sides == "rough_walls" ? Sides::rough_walls : Sides::periodic);
   c.side_wall_mu = prm.get_double(s + "/side_wall_mu");
   c.base = prm.get(s + "/base") == "flat" ? Base::flat : Base::rough;
   c.base_mu = prm.get_double(s + "/base_mu");
@@ -231,6 +256,7 @@ ColumnCollapseSpec ColumnCollapseSpec::parse(const Parameters& prm, const std::s
   c.time_step_safety = prm.get_double("dem/time_step_safety");  // the scene default 0.5
   c.rest_speed = prm.get_double(s + "/rest_speed");
   c.rest_window = prm.get_double(s + "/rest_window");
+  c.strict_rest_speed = prm.get_double(s + "/strict_rest_speed");
   c.min_time = prm.get_double(s + "/min_time");
   c.max_time = prm.get_double(s + "/max_time");
   c.max_deposition_time = prm.get_double(s + "/max_deposition_time");
@@ -239,7 +265,32 @@ ColumnCollapseSpec ColumnCollapseSpec::parse(const Parameters& prm, const std::s
   c.connect_gap = prm.get_double(s + "/connect_gap");
   c.vtk_every = static_cast<int>(prm.get_integer(s + "/vtk_every"));
   c.seed = static_cast<unsigned>(prm.get_integer(s + "/seed"));
+  c.seeds = static_cast<int>(prm.get_integer(s + "/seeds"));
   return c;
+}
+
+double clear_width(const CollapseScene& sc)
+{
+  if (sc.n_side == 0)
+    return sc.width;
+  // Mean inner face of each layer: a grain touching the plane y = -d_max reaches y = -d_max + 2r.
+  double lo = 0, hi = 0;
+  std::size_t n_lo = 0, n_hi = 0;
+  const ParticleSet& p = sc.particles;
+  for (std::size_t i = sc.n_free + sc.n_base; i < sc.n_free + sc.n_base + sc.n_side; ++i)
+    if (p.y[i] < 0.5 * sc.width)
+    {
+      lo += p.y[i] + p.radius[i];
+      ++n_lo;
+    }
+    else
+    {
+      hi += p.y[i] - p.radius[i];
+      ++n_hi;
+    }
+  if (n_lo == 0 || n_hi == 0)
+    return sc.width;
+  return hi / n_hi - lo / n_lo;
 }
 
 double stiffness_number(double E, double rho, double g, double H0)
@@ -281,7 +332,7 @@ CollapseScene prepare_column(const ColumnGeometry& column, const ColumnCollapseS
   dry.lubrication.eta_f = 0;
   dry.drag.enabled = false;
 
-  Layout l = make_layout(column, spec, model, sc.width);
+  Layout l = make_layout(column, spec, model, sc.width, d_max);
   check_periodic_width(l, full, d_max, sc.d_mean);
 
   RandomPacker packer(spec.seed, d_min, d_max, sc.width, l.periodic);
@@ -296,7 +347,10 @@ CollapseScene prepare_column(const ColumnGeometry& column, const ColumnCollapseS
     sc.base_level = tops / base.size();
   }
   const double fill_bottom = spec.base == ColumnCollapseSpec::Base::rough ? d_max : 0;
-  const double target_volume = expected_packed_fraction * column.length * sc.width *
+  // Rough side walls: the settled column also fills the layers' pockets (their inner faces
+  // stand up to d_max - d_min outside the width), so enough is deposited for that wider slice.
+  const double settled_width = sc.width + (l.side_offset > 0 ? d_max - d_min : 0);
+  const double target_volume = expected_packed_fraction * column.length * settled_width *
                                column.height * (1 + spec.fill_margin);
   const double fill_height = target_volume / (spec.fill_fraction * column.length * sc.width);
   ParticleSet fill = packer.loose_fill(column.length, fill_bottom, fill_height, target_volume, rho);
@@ -311,16 +365,37 @@ CollapseScene prepare_column(const ColumnGeometry& column, const ColumnCollapseS
     gate = gate_plate(column.length, sc.width, fill_bottom + gate_clearance * d_min, fill_top,
                       d_min, rho, l.periodic);
 
+  // Rough side walls: a glued layer on each flat side plane. Along the whole channel they reach
+  // side_wall_clearance d_max above the trimmed column; behind the gate (x < L0 + d_max), where
+  // the loose fill settles, up to the top of the fill.
+  ParticleSet sides;
+  const double z_cut = sc.base_level + column.height;
+  if (spec.sides == ColumnCollapseSpec::Sides::rough_walls)
+  {
+    const double z_low = z_cut + side_wall_clearance * d_max;
+    const double z_high = std::max(z_low, l.top);
+    for (const auto& [plane, inward] : {std::pair{-l.side_offset, 1},
+                                        std::pair{sc.width + l.side_offset, -1}})
+    {
+      const ParticleSet layer = packer.side_layer(l.channel, column.length + d_max, z_low, z_high,
+                                                  plane, inward, rho);
+      for (std::size_t i = 0; i < layer.size(); ++i)
+        sides.add(layer.position(i), layer.radius[i], rho);
+    }
+  }
+
   // Stage 1: dry deposition behind the gate.
   if (hooks.log)
     hooks.log("deposition: " + std::to_string(fill.size()) + " grains, " +
-              std::to_string(base.size()) + " base grains, fill height " + fmt(fill_top) + " m");
+              std::to_string(base.size()) + " base grains, " +
+            (sides.size() > 0 ? std::to_string(sides.size()) + " side-wall grains, " : "") +
+            "fill height " + fmt(fill_top) + " m");
   Simulation sim(dry);
   sim.mutable_settings().domain = make_domain(l, d_max);
-  for (const ParticleSet* s : {&fill, &base, &gate})
+  for (const ParticleSet* s : {&fill, &base, &sides, &gate})
     for (std::size_t i = 0; i < s->size(); ++i)
       sim.particles().add(s->position(i), s->radius[i], rho);
-  assemble(sim, fill.size(), base.size(), gate.size());
+  assemble(sim, fill.size(), base.size() + sides.size(), gate.size());
   add_channel_walls(sim, l);
   if (spec.gate == ColumnCollapseSpec::Gate::instant)
     sim.add_flat_wall(wall({column.length, 0, 0}, {-1, 0, 0}, model.contact.mu_p));
@@ -375,7 +450,6 @@ CollapseScene prepare_column(const ColumnGeometry& column, const ColumnCollapseS
 
   // Trim to H0: keep free grains inside the column whose top lies below base_level + H0.
   const ParticleSet& p = sim.particles();
-  const double z_cut = sc.base_level + column.height;
   double highest = 0;
   ParticleSet kept;
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -389,11 +463,17 @@ CollapseScene prepare_column(const ColumnGeometry& column, const ColumnCollapseS
     throw std::runtime_error("dem_collapse: the settled column (" + fmt(highest - sc.base_level) +
                              " m) is not higher than column/height + d_max; raise "
                              "dem_collapse/fill_margin");
+  // The side walls' part above the flow's reach (behind the gate, where the fill was) goes too.
+  ParticleSet kept_sides;
+  for (std::size_t i = 0; i < sides.size(); ++i)
+    if (sides.z[i] + sides.radius[i] <= z_cut + side_wall_clearance * sc.d_max)
+      kept_sides.add(sides.position(i), sides.radius[i], rho);
   sc.n_free = kept.size();
   sc.n_base = base.size();
+  sc.n_side = kept_sides.size();
   sc.n_gate = gate.size();
   sc.particles = std::move(kept);
-  for (const ParticleSet* s : {&base, &gate})
+  for (const ParticleSet* s : {&base, &kept_sides, &gate})
     for (std::size_t i = 0; i < s->size(); ++i)
       sc.particles.add(s->position(i), s->radius[i], rho);
   // The lifted gate travels until its lowest grain clears the column top; the box holds it.
@@ -413,8 +493,9 @@ CollapseScene prepare_column(const ColumnGeometry& column, const ColumnCollapseS
   ParticleSet free_only;
   for (std::size_t i = 0; i < sc.n_free; ++i)
     free_only.add(sc.particles.position(i), sc.particles.radius[i], rho);
+  // Between rough side walls the grains fill the clear width (the layers' pockets too).
   sc.initial_solid_fraction = deposit_solid_fraction(free_only, surface_profile(free_only, b, 0), b,
-                                                     sc.width, sc.d_mean)
+                                                     clear_width(sc), sc.d_mean)
                                   .bulk;
   if (hooks.log)
     hooks.log("deposition settled after " + fmt(sc.deposition_time) + " s (" +
@@ -435,13 +516,13 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
   CollapseResult res;
   SimulationSettings s = collapse_settings(model, spec, sc.d_min, sc.rho);
   s.domain = sc.domain;
-  Layout l = make_layout(column, spec, model, sc.width);
+  Layout l = make_layout(column, spec, model, sc.width, sc.d_max);
   check_periodic_width(l, s, sc.d_max, sc.d_mean);
 
   Simulation sim(s);
   for (std::size_t i = 0; i < sc.particles.size(); ++i)
     sim.particles().add(sc.particles.position(i), sc.particles.radius[i], sc.rho);
-  const long gate = assemble(sim, sc.n_free, sc.n_base, sc.n_gate);
+  const long gate = assemble(sim, sc.n_free, sc.n_base + sc.n_side, sc.n_gate);
   add_channel_walls(sim, l);
   // Instant gate: the column prepared behind it starts without it. Lifted gate: it moves up
   // from t = 0 and stops once its lowest grain is d_max above the column top.
@@ -468,6 +549,7 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
   res.kappa = stiffness_number(s.contact.youngs_modulus, sc.rho, standard_gravity, column.height);
   res.n_free = sc.n_free;
   res.n_base = sc.n_base;
+  res.n_side = sc.n_side;
   res.n_gate = sc.n_gate;
   if (hooks.log)
     hooks.log("collapse: " + std::to_string(sc.n_free) + " grains, E = " +
@@ -485,7 +567,15 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
 
   const double t_min = spec.min_time * std::sqrt(column.height / standard_gravity);
   res.rest_speed = spec.rest_speed * std::sqrt(standard_gravity * sc.d_mean);
+  res.strict_rest_speed =
+      std::min(spec.strict_rest_speed, spec.rest_speed) * std::sqrt(standard_gravity * sc.d_mean);
+  // Two tests on the same samples: the end of the flow (rest_speed), then the verdict (the
+  // strict speed). A sample quiet for the strict one is quiet for the other, so the strict test
+  // is never met first; with equal speeds both are met at once.
   RestDetector rest(res.rest_speed, spec.rest_window, t_min);
+  RestDetector strict(res.strict_rest_speed, spec.rest_window, t_min);
+  const bool strict_is_stricter = res.strict_rest_speed < res.rest_speed;
+  long end_of_flow_index = -1;  // profile index at the end of the flow (-1: not yet)
   const long every = std::max(1L, std::lround(spec.output_interval / s.dt));
   auto sample = [&](int k) {
     res.profiles.push_back(surface_profile(sim.particles(), b, sim.time()));
@@ -506,6 +596,15 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
     if (res.motion.size() != res.profiles.size() || res.profiles.size() != static_cast<std::size_t>(k) + 1)
       throw InputError(ck->path() + ": not a usable checkpoint: inconsistent collapse history");
     rest.restore(R.real("rest_quiet_since"));
+    // Absent from a checkpoint whose run had no strict test: such a run stopped at the end of
+    // the flow, so its checkpoints lie before it; the strict window starts again.
+    if (R.reals.count("strict_rest_quiet_since"))
+      strict.restore(R.real("strict_rest_quiet_since"));
+    if (R.integers.count("end_of_flow_index"))
+      end_of_flow_index = static_cast<long>(R.integer("end_of_flow_index"));
+    if (end_of_flow_index > k)
+      throw InputError(ck->path() +
+                       ": not a usable checkpoint: end of flow after the last profile");
     if (sim.time() >= spec.max_time)
       throw InputError("checkpoint/restart: " + ck->path() + " holds the run stopped at t = " +
                        fmt(sim.time()) + " s, at or past dem_collapse/max_time = " +
@@ -525,6 +624,8 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
     d.reals["kinetic_energy"] = res.kinetic_energy;
     d.set_integer("output_index", k);
     d.set("rest_quiet_since", rest.quiet_since());
+    d.set("strict_rest_quiet_since", strict.quiet_since());
+    d.set_integer("end_of_flow_index", end_of_flow_index);
     d.texts["stage"] = "collapse";
   };
   while (true)
@@ -540,27 +641,42 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
       continue;  // finish the output interval after the gate stopped
     sample(++k);
     const MotionSample& m = res.motion.back();
+    const bool quiet = rest.add(m);
+    const bool strictly_quiet = strict.add(m);
+    const bool gate_done = !(gate >= 0 && sim.rigid_group(gate).velocity.z != 0);
     if (hooks.progress)
     {
       // The flow's own time scale (3 t_min) gives the fraction; past it the deposit settles
-      // (creep above rest_speed) for a time nothing predicts: say how far from rest it is.
+      // (creep above the rest speeds) for a time nothing predicts: say how far from rest it is.
       const double f = sim.time() / (3 * t_min);
+      const double v = end_of_flow_index < 0 ? res.rest_speed : res.strict_rest_speed;
       if (f < 0.99)
         hooks.progress("collapse", sim.time(), f, "");
       else
         hooks.progress("settling", sim.time(), -1,
                        "fastest network grain " + fmt(m.max_speed_network) + " m/s, " +
                            std::to_string(m.n_moving) + " of " + std::to_string(m.n_network) +
-                           " faster than the rest speed " + fmt(res.rest_speed) + " m/s");
+                           " faster than the rest speed " + fmt(res.rest_speed) + " m/s" +
+                           (end_of_flow_index < 0 ? "" : " (after the end of the flow: to " +
+                                                              fmt(v) + " m/s)"));
     }
-    const bool quiet = rest.add(m);
-    if (quiet && !(gate >= 0 && sim.rigid_group(gate).velocity.z != 0))
+    if (quiet && gate_done && end_of_flow_index < 0)
+    {
+      end_of_flow_index = k;
+      if (hooks.log && strict_is_stricter)  // equal speeds: the one line below says it
+        hooks.log("end of flow at t = " + fmt(sim.time()) + " s: every grain with >= " +
+                  std::to_string(network_min_contacts) + " contacts slower than " +
+                  fmt(res.rest_speed) + " m/s since t = " + fmt(rest.quiet_since()) +
+                  " s (fastest of all grains " + fmt(m.max_speed_all) +
+                  " m/s); going on to the strict rest " + fmt(res.strict_rest_speed) + " m/s");
+    }
+    if (strictly_quiet && gate_done && end_of_flow_index >= 0)
     {
       res.at_rest = true;
       if (hooks.log)
         hooks.log("at rest at t = " + fmt(sim.time()) + " s: every grain with >= " +
                   std::to_string(network_min_contacts) + " contacts slower than " +
-                  fmt(res.rest_speed) + " m/s since t = " + fmt(rest.quiet_since()) +
+                  fmt(res.strict_rest_speed) + " m/s since t = " + fmt(strict.quiet_since()) +
                   " s (fastest of all grains " + fmt(m.max_speed_all) + " m/s)");
       break;
     }
@@ -568,7 +684,10 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
     {
       if (hooks.log)
         hooks.log("warning: not at rest at dem_collapse/max_time = " + fmt(spec.max_time) +
-                  " s (fastest network grain " + fmt(m.max_speed_network) + " m/s, " +
+                  " s (" +
+                  (end_of_flow_index < 0 ? "the flow has not ended" : "after the end of the flow") +
+                  "; fastest network grain " + fmt(m.max_speed_network) + " m/s against " +
+                  fmt(end_of_flow_index < 0 ? res.rest_speed : res.strict_rest_speed) + " m/s, " +
                   std::to_string(m.n_moving) + " of " + std::to_string(m.n_network) +
                   " network grains faster than " + fmt(res.rest_speed) + " m/s; the fastest at x = " +
                   fmt(m.x_fastest) + " m, z = " + fmt(m.z_fastest) + " m)");
@@ -595,8 +714,16 @@ CollapseResult run_collapse(const CollapseScene& sc, const ColumnGeometry& colum
   res.far_lubrication_interval = sim.far_interval_in_use();
   res.far_geometry_interval = sim.far_geometry_interval_in_use();
   res.metrics = measure_collapse(column, res.profiles, metrics);
+  if (end_of_flow_index >= 0)
+  {
+    res.end_of_flow = true;
+    const std::vector<SurfaceProfile> upto(res.profiles.begin(),
+                                           res.profiles.begin() + end_of_flow_index + 1);
+    res.end_of_flow_time = upto.back().time;
+    res.end_of_flow_metrics = measure_collapse(column, upto, metrics);
+  }
   const DepositSolidFraction f =
-      deposit_solid_fraction(sim.particles(), res.profiles.back(), b, sc.width, sc.d_mean);
+      deposit_solid_fraction(sim.particles(), res.profiles.back(), b, clear_width(sc), sc.d_mean);
   res.solid_fraction_bulk = f.bulk;
   res.solid_fraction_envelope = f.envelope;
   for (std::size_t i = 1; i < res.metrics.front.size(); ++i)

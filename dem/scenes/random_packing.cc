@@ -121,6 +121,34 @@ ParticleSet RandomPacker::base_layer(double length, double rho)
   return p;
 }
 
+ParticleSet RandomPacker::side_layer(double length, double x_high, double z_low, double z_high,
+                                     double y_plane, int inward, double rho)
+{
+  ParticleSet p;
+  Grid grid(2 * r_max, width, false);
+  std::uniform_real_distribution<double> u(0, 1);
+  // Tries are drawn over the whole box and the corner beyond x_high above z_low left out; only
+  // the tries inside count towards saturation.
+  int failures = 0;
+  while (failures < base_saturation_failures)
+  {
+    const double r = draw_radius();
+    const Vec3 c{r + u(rng) * (length - 2 * r), y_plane + inward * r,
+                 r + u(rng) * (z_high - 2 * r)};
+    if (c.x + r > x_high && c.z + r > z_low)
+      continue;
+    if (!grid.fits(c, r))
+    {
+      ++failures;
+      continue;
+    }
+    failures = 0;
+    grid.insert(c, r);
+    p.add(c, r, rho);
+  }
+  return p;
+}
+
 ParticleSet RandomPacker::loose_fill(double length, double z_lo, double z_hi, double volume,
                                      double rho)
 {

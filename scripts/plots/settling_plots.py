@@ -74,7 +74,13 @@ def main(argv):
     b.semilogy(t[1:], r["max_network_speed_m_s"][1:n], "C0", label="fastest network grain")
     b.semilogy(t[1:], r["max_grain_speed_m_s"][1:n], "C0", lw=0.6, alpha=0.5,
                label="fastest grain")
-    b.axhline(r["rest_speed_m_s"], color="k", ls=":", label="rest speed")
+    b.axhline(r["rest_speed_m_s"], color="k", ls=":", label="end-of-flow speed")
+    strict = r.get("strict_rest_speed_m_s")
+    if strict is not None and strict < r["rest_speed_m_s"]:
+        b.axhline(strict, color="k", ls="--", lw=0.8, label="strict rest speed")
+    eof = r.get("end_of_flow", {})
+    if eof.get("reached") and eof.get("time_s", 0) < r["collapse_time_s"]:
+        b.axvline(eof["time_s"], color="0.5", lw=0.8, label="end of flow")
     b.set_ylabel("speed [m/s]")
     b.legend(fontsize=8, loc="upper right")
 

@@ -66,6 +66,7 @@ TEST(ColumnCollapse, SmallLubricatedColumnRunsToRest)
   spec.youngs_modulus = 2e6;
   spec.output_interval = 0.01;
   spec.max_time = 1.0;  // bounds the run if the rest test fails
+  spec.strict_rest_speed = spec.rest_speed;  // the end of the flow is the verdict here
   MetricsSettings metrics;
   metrics.front_threshold = 1e-3;
   const SimulationSettings model = fam_model(0.12);
