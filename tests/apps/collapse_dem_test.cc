@@ -140,3 +140,29 @@ TEST(CollapseDem, EnsembleRestartReadsFinishedPackingsAndRunsTheOthers)
   for (const char* key : {"runout_m", "final_height_m", "repose_angle_deg"})
     EXPECT_EQ(again[key], first[key]) << key;
 }
+
+TEST(CollapseDem, StoppedAfterTheEndOfFlowGoesOnWithItsEndOfFlow)
+{
+  // The tiny column's flow ends at 0.305 s; a strict test it never meets keeps it going. Stopped
+  // by max_time at 0.35 s (after the end of the flow) and continued to 0.4 s from its checkpoint,
+  // it gives the summary of the run that had 0.4 s from the start (one thread: bit for bit).
+  const std::string args = tiny + " --set dem_collapse/strict_rest_speed=1e-6";
+  const fs::path ref = scratch("eof_ref"), dir = scratch("eof_stop");
+  ASSERT_EQ(run(args + " --set dem_collapse/max_time=0.4", ref), 0)
+      << slurp(ref.string() + ".err");
+  ASSERT_EQ(run(args + " --set dem_collapse/max_time=0.35", dir), 0)
+      << slurp(dir.string() + ".err");
+  auto first = read_json(dir / "summary.json")["results"];
+  ASSERT_TRUE(first["end_of_flow"]["reached"].get<bool>());
+  EXPECT_EQ(first["rest_verdict"], "end of flow, not at rest");
+  EXPECT_TRUE(first["continuable"].get<bool>());
+  ASSERT_EQ(run(args + " --set dem_collapse/max_time=0.4 --set checkpoint/restart=true", dir), 0)
+      << slurp(dir.string() + ".err");
+  auto a = read_json(ref / "summary.json")["results"];
+  auto b = read_json(dir / "summary.json")["results"];
+  EXPECT_EQ(b["end_of_flow"], first["end_of_flow"]);
+  EXPECT_FALSE(b["at_rest"].get<bool>());
+  a.erase("wall_time");
+  b.erase("wall_time");
+  EXPECT_EQ(a, b);
+}
