@@ -52,7 +52,9 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
           "depth_averaged/vtu=false"}},
         {"collapse-dem",
          {"column/length=0.006", "column/height=0.006", "column/channel_length=0.03",
-          "dem_collapse/youngs_modulus=1e6", "dem_collapse/vtk_every=0"}},
+          "dem_collapse/youngs_modulus=1e6", "dem_collapse/vtk_every=0",
+          // two packings: the ensemble's band in compare.json (a smoke run of it)
+          "dem_collapse/seeds=2", "dem_collapse/strict_rest_speed=0.1"}},
         // the loop's cells: the sweep's cell settings (its points are kept), capped at 10 s
         // (the cap is not part of a point's key); a smoke run of the loop, not a calibration
         {"calibrate-round", {"shear_cell/max_wall_time=10", "calibrate/target_Ic_min=0.02"}}}},
@@ -70,7 +72,11 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05"}},
         {"collapse-dem",
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
-          "dem_collapse/max_time=1.0"}},
+          "dem_collapse/max_time=1.0",
+          // three packings: the DEM's band (mean +- standard error) in compare.json and the
+          // verdicts; at rest by the test the 2-D run uses (0.1 sqrt(g d_mean)), so both deposits
+          // are compared at one definition of rest
+          "dem_collapse/seeds=3", "dem_collapse/strict_rest_speed=0.1"}},
         // the loop's cells: a cell's steps per strain grow as 1/I_c, so none below I_c 0.005
         // (about twice the cost of the sweep's viscous cells at 0.01, by that rule); flow below is served there
         {"calibrate-round", {"calibrate/target_Ic_min=0.005"}}}},
