@@ -150,9 +150,15 @@ void run_dem_bench(RunContext& ctx)
            << (lubricated ? "far pairs every " + std::to_string(sim.far_interval_in_use()) +
                                 " steps, "
                           : std::string())
-           << "steps on one thread " << sim.thread_governor().steps_on_one_thread() << " of "
-           << sim.thread_governor().steps_on_one_thread() + sim.thread_governor().steps_on_team()
-           << " (" << sim.thread_governor().switches() << " switches), contacts/grain "
+           << (sim.thread_partitions() > 1
+                   ? "steps on one thread " +
+                         std::to_string(sim.thread_governor().steps_on_one_thread()) + " of " +
+                         std::to_string(sim.thread_governor().steps_on_one_thread() +
+                                        sim.thread_governor().steps_on_team()) +
+                         " (" + std::to_string(sim.thread_governor().switches()) +
+                         " switches), "
+                   : std::string())
+           << "contacts/grain "
            << state.mean_contacts << ", solid fraction " << state.solid_fraction
            << "; load average " << load_before << ")";
       say(line.str());
