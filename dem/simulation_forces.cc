@@ -3,6 +3,8 @@
 
 #include "dem/simulation.h"
 
+#include "dem/dry_pair_batch.h"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -208,10 +210,21 @@ void Simulation::pair_forces()
         std::fill(GLx, GLx + 8 * n, 0.0);
     }
     OverlapFlag flag;
+    // The dry kernel: batched across rows (dry_pair_batch.h), the per-row code below unused.
+    constexpr bool dry_batched = !Lubricated && !Indexed;
+    const DryPairInput dry_in{x, y, z, vx, vy, vz, wx, wy, wz, rad, pk, pe, off, nb, img, shift,
+                              hx, hy, hz, hmc, dt, frac};
+    const DryPairOutput dry_out{Fx, Fy, Fz, Tx, Ty, Tz, &flag.ratio, &flag.i};
+    DryPairBatch dry;
 
     const auto [row_begin, row_end] = static_partition(n, n_threads, tid);
     for (std::size_t i = row_begin; i < row_end; ++i)
     {
+      if constexpr (dry_batched)
+      {
+        dry.add_row(dry_in, static_cast<std::uint32_t>(i), dry_out);
+        continue;
+      }
       const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
       const double vxi = vx[i], vyi = vy[i], vzi = vz[i], wxi = wx[i], wyi = wy[i], wzi = wz[i];
       const double imi = im[i], iii = ii[i];
@@ -401,6 +414,8 @@ void Simulation::pair_forces()
         Lx[i] += lxi; Ly[i] += lyi; Lz[i] += lzi;
       }
     }
+    if constexpr (dry_batched)
+      dry.finish(dry_in, dry_out);
     overlap_flags[tid] = flag;
   }
 }

@@ -149,6 +149,65 @@ inline Vec3 mindlin_tangential(const HertzMindlinPair& p, const HertzMindlinCoef
   return ft;
 }
 
+/// Branch-free twins of hertz_tsuji_normal, project_history and mindlin_tangential, for `omp
+/// simd` loops over batches of contacts (the dry pair kernel, dem/dry_pair_batch.cc): the same
+/// formulas in the same order, every branch replaced by a select of both sides (the exact length
+/// factor of project_history is evaluated for every contact and picked where s >= 1e-4; a zero
+/// history is kept as it is; the truncated history is picked while sliding). The products that
+/// GCC fuses with a sum in the reference kernels inlined into the per-row pair loop are written
+/// as std::fma, the others as plain products, so that the batched kernel, compiled without
+/// contraction (-ffp-contract=off), rounds as the per-row one does with -ffp-contract=fast: the
+/// dry runs are the same to the bit (docs/dem.md). Tested against the reference functions on
+/// random contacts (Friction.BranchFreeKernelsMatchTheReference).
+[[gnu::always_inline]] inline double hertz_tsuji_normal_select(const HertzMindlinPair& p, double d,
+                                                               double sqrt_d, double d_dot,
+                                                               bool clip)
+{
+  const double f = std::fma(p.k_n * d, sqrt_d, (p.eta_n * std::sqrt(sqrt_d)) * d_dot);
+  return clip ? std::max(f, 0.0) : f;
+}
+
+[[gnu::always_inline]] inline void project_history_select(Vec3& xi, const Vec3& n)
+{
+  const double before = std::fma(xi.z, xi.z, std::fma(xi.x, xi.x, xi.y * xi.y));
+  const double inv_before = 1.0 / before;
+  const double p = std::fma(xi.z, n.z, std::fma(n.x, xi.x, xi.y * n.y));
+  const Vec3 t{std::fma(-n.x, p, xi.x), std::fma(-n.y, p, xi.y), std::fma(-n.z, p, xi.z)};
+  const double s = inv_before * (p * p);
+  const double series = std::fma(s, std::fma(s, std::fma(s, 0.3125, 0.375), 0.5), 1.0);
+  const double after = std::fma(t.z, t.z, std::fma(t.x, t.x, t.y * t.y));
+  const double exact = after > 0 ? std::sqrt(before / after) : 1.0;
+  const double f = s < 1e-4 ? series : exact;
+  const bool zero = before == 0;
+  xi.x = zero ? xi.x : t.x * f;
+  xi.y = zero ? xi.y : t.y * f;
+  xi.z = zero ? xi.z : t.z * f;
+}
+
+[[gnu::always_inline]] inline Vec3 mindlin_tangential_select(const HertzMindlinPair& p,
+                                                             const HertzMindlinCoefficients& c,
+                                                             Vec3& xi, const Vec3& n,
+                                                             const Vec3& v_t, double sqrt_d,
+                                                             double f_n, double dt)
+{
+  project_history_select(xi, n);
+  xi = {std::fma(dt, v_t.x, xi.x), std::fma(dt, v_t.y, xi.y), std::fma(dt, v_t.z, xi.z)};
+  const double kt = p.k_t * sqrt_d;
+  const double et = p.eta_t * std::sqrt(sqrt_d);
+  const Vec3 evt{v_t.x * et, v_t.y * et, v_t.z * et};
+  Vec3 ft{std::fma(-xi.x, kt, -evt.x), std::fma(-xi.y, kt, -evt.y), std::fma(-xi.z, kt, -evt.z)};
+  const double f_max = c.mu_p * std::max(f_n, 0.0);
+  const double ft2 = std::fma(ft.z, ft.z, std::fma(ft.x, ft.x, ft.y * ft.y));
+  const bool slide = ft2 > f_max * f_max;
+  const double scale = slide ? f_max / std::sqrt(ft2) : 1.0;
+  ft = {ft.x * scale, ft.y * scale, ft.z * scale};
+  const double inv_kt = -1.0 / kt;
+  xi.x = slide ? (evt.x + ft.x) * inv_kt : xi.x;
+  xi.y = slide ? (evt.y + ft.y) * inv_kt : xi.y;
+  xi.z = slide ? (evt.z + ft.z) * inv_kt : xi.z;
+  return ft;
+}
+
 /// Relative velocity of i with respect to j at the contact point, n from j to i:
 /// v_ij = v_i - v_j - (R_i w_i + R_j w_j) x n.
 inline Vec3 contact_velocity(const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj,

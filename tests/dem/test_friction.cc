@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 using namespace viscol::dem;
 using namespace viscol::dem::test;
@@ -59,6 +60,79 @@ TEST(Friction, CoulombCapAndTruncation)
   // The truncated spring plus the dashpot reproduce the capped force.
   const Vec3 again = -p.k_t * sd * xi - p.eta_t * std::sqrt(sd) * Vec3{0.01, 0, 0};
   EXPECT_NEAR(again.x, ft.x, 1e-12 * fn);
+}
+
+TEST(Friction, BranchFreeKernelsMatchTheReference)
+{
+  // The twins the dry pair kernel vectorises (hertz_tsuji_normal_select, project_history_select,
+  // mindlin_tangential_select) give the reference kernels' forces and histories on random
+  // contacts: sticking and sliding, a zero history, the series and the exact length factor,
+  // attractive normal forces. (They differ from the reference only in which products are fused,
+  // so by rounding; the batched pair loop is compared with the per-row one on whole runs.)
+  const HertzMindlinCoefficients c = HertzMindlinCoefficients::from({29e9, 0.2, 0.1, 0.5, false});
+  std::mt19937_64 gen(33);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto unit = [&] {
+    const double ct = 2 * u(gen) - 1, ph = 2 * pi * u(gen), st = std::sqrt(1 - ct * ct);
+    return Vec3{st * std::cos(ph), st * std::sin(ph), ct};
+  };
+  const auto tangent = [&](const Vec3& n) {
+    const Vec3 a = unit();
+    return a - dot(a, n) * n;
+  };
+  const auto close = [](const Vec3& a, const Vec3& b) {
+    const double scale = std::max(norm(b), 1e-300);
+    return std::abs(a.x - b.x) <= 1e-14 * scale && std::abs(a.y - b.y) <= 1e-14 * scale &&
+           std::abs(a.z - b.z) <= 1e-14 * scale;
+  };
+  int sliding = 0, sticking = 0, zero = 0, exact_factor = 0, series = 0;
+  const int contacts = 20000;
+  for (int k = 0; k < contacts; ++k)
+  {
+    const HertzMindlinPair p = hertz_mindlin_pair(c, 6e-4 * (0.5 + u(gen)), 1e-5 * (0.5 + u(gen)));
+    const Vec3 n = unit();
+    const double d = 1e-8 * std::pow(1e3, u(gen)), sd = std::sqrt(d);
+    // Damping of up to half the elastic force either way (no cancellation beyond a factor 2),
+    // or a normal force pulling at twice the elastic one (no tangential force then).
+    const double elastic = p.k_n * d * sd, damping_rate = p.eta_n * std::sqrt(sd);
+    const double d_dot =
+        (u(gen) < 0.9 ? 0.5 * (2 * u(gen) - 1) : -3.0) * elastic / damping_rate;
+    const double fn = hertz_tsuji_normal(p, d, sd, d_dot, false);
+    EXPECT_NEAR(hertz_tsuji_normal_select(p, d, sd, d_dot, false), fn, 1e-14 * std::abs(fn));
+    EXPECT_EQ(hertz_tsuji_normal_select(p, d, sd, -1e3, true), 0.0);
+    const double dt = 2e-7;
+    const Vec3 vt = (0.3 * u(gen)) * tangent(n);
+    // A history whose spring force is 0-2 times the Coulomb cap, with a normal component
+    // (the contact turned) of relative size 1e-8..1 (s below and above the series' 1e-4).
+    Vec3 xi0;
+    if (u(gen) < 0.1)
+      ++zero;
+    else
+    {
+      const double len = 2 * u(gen) * c.mu_p * std::abs(fn) / (p.k_t * sd);
+      const Vec3 t = tangent(n);
+      xi0 = (len / std::max(norm(t), 1e-300)) * (t + (std::pow(1e-8, u(gen))) * n);
+      const double pn = dot(xi0, n);
+      (pn * pn / norm2(xi0) < 1e-4 ? series : exact_factor)++;
+    }
+    Vec3 xa = xi0, xb = xi0;
+    const Vec3 fa = mindlin_tangential(p, c, xa, n, vt, sd, fn, dt);
+    const Vec3 fb = mindlin_tangential_select(p, c, xb, n, vt, sd, fn, dt);
+    const double f_max = c.mu_p * std::max(fn, 0.0);
+    (norm2(fa) >= f_max * f_max * (1 - 1e-12) ? sliding : sticking)++;
+    EXPECT_TRUE(close(fb, fa)) << k;
+    EXPECT_TRUE(close(xb, xa)) << k;
+    Vec3 ha = xi0, hb = xi0;
+    project_history(ha, n);
+    project_history_select(hb, n);
+    EXPECT_TRUE(close(hb, ha)) << k;
+  }
+  // Every branch was taken, many times.
+  EXPECT_GT(sliding, 1000);
+  EXPECT_GT(sticking, 1000);
+  EXPECT_GT(zero, 1000);
+  EXPECT_GT(series, 1000);
+  EXPECT_GT(exact_factor, 1000);
 }
 
 TEST(Friction, ObliqueSlidingImpact)
