@@ -10,36 +10,16 @@
 
 namespace viscol::dem
 {
-void DryPairBatch::add_row(const DryPairInput& in, std::uint32_t i, const DryPairOutput& out)
+// The open row's sums into its force and torque (the per-row kernel's end of row; a row without
+// contacts adds nothing, where that kernel adds zeros).
+[[gnu::always_inline]] inline void DryPairBatch::close_row(const DryPairOutput& out)
 {
-  const double xi = in.x[i], yi = in.y[i], zi = in.z[i], ri = in.rad[i];
-  for (std::uint32_t c0 = in.off[i]; c0 < in.off[i + 1]; c0 += size)
-  {
-    const std::uint32_t c1 = std::min(in.off[i + 1], c0 + size);
-    if (m + (c1 - c0) > size)
-      evaluate(in, out);
-    for (std::uint32_t k = c0; k < c1; ++k)
-    {
-      const std::uint32_t j = in.nb[k];
-      const Vec3& sh = in.shift[in.img[k]];
-      const double dx = xi - in.x[j] + sh.x, dy = yi - in.y[j] + sh.y, dz = zi - in.z[j] + sh.z;
-      const double r2 = std::fma(dz, dz, std::fma(dx, dx, dy * dy));
-      const double reach = ri + in.rad[j];
-      const bool inside = r2 < reach * reach;
-      bi[m] = i;
-      bj[m] = j;
-      be[m] = k;
-      bdx[m] = dx;
-      bdy[m] = dy;
-      bdz[m] = dz;
-      br2[m] = r2;
-      m += inside ? 1 : 0;
-      const double keep = inside ? 1.0 : 0.0;  // no history outlives its pair's reach
-      in.hx[k] *= keep;
-      in.hy[k] *= keep;
-      in.hz[k] *= keep;
-    }
-  }
+  if (row == no_row)
+    return;
+  out.Fx[row] += fxi; out.Fy[row] += fyi; out.Fz[row] += fzi;
+  out.Tx[row] += txi; out.Ty[row] += tyi; out.Tz[row] += tzi;
+  fxi = fyi = fzi = txi = tyi = tzi = 0;
+  row = no_row;
 }
 
 void DryPairBatch::finish(const DryPairInput& in, const DryPairOutput& out)
@@ -53,7 +33,7 @@ void DryPairBatch::finish(const DryPairInput& in, const DryPairOutput& out)
 // the vectoriser give up.)
 [[gnu::always_inline]] inline void DryPairBatch::contact(const DryPairInput& in, std::uint32_t q)
 {
-  const std::uint32_t i = bi[q], j = bj[q], e = be[q];
+  const std::int32_t i = bi[q], j = bj[q], e = be[q];
   const double ri = in.rad[i], rj = in.rad[j];
   const double rs = ri + rj;
   const double dist = std::sqrt(br2[q]);
@@ -96,16 +76,18 @@ void DryPairBatch::finish(const DryPairInput& in, const DryPairOutput& out)
 
 void DryPairBatch::evaluate(const DryPairInput& in, const DryPairOutput& out)
 {
-  // Pass 2.
-  const std::uint32_t mm = m;
+  // Pass 2, to a multiple of `lanes` (no remainder loop; the slots past m are evaluated and
+  // left unused).
+  const std::uint32_t mm = m, padded = (m + lanes - 1) / lanes * lanes;
 #pragma omp simd
-  for (std::uint32_t q = 0; q < mm; ++q)
+  for (std::uint32_t q = 0; q < padded; ++q)
     contact(in, q);
   // Pass 3: in list order, as the per-row kernel.
   double *Fx = out.Fx, *Fy = out.Fy, *Fz = out.Fz, *Tx = out.Tx, *Ty = out.Ty, *Tz = out.Tz;
   for (std::uint32_t q = 0; q < mm; ++q)
   {
-    const std::uint32_t i = bi[q], j = bj[q], e = be[q];
+    const std::uint32_t i = static_cast<std::uint32_t>(bi[q]), j = static_cast<std::uint32_t>(bj[q]),
+                        e = static_cast<std::uint32_t>(be[q]);
     if (i != row)
     {
       close_row(out);
@@ -131,18 +113,6 @@ void DryPairBatch::evaluate(const DryPairInput& in, const DryPairOutput& out)
     in.hz[e] = ohz[q];
   }
   m = 0;
-}
-
-// The open row's sums into its force and torque (the per-row kernel's end of row; a row without
-// contacts adds nothing, where that kernel adds zeros).
-void DryPairBatch::close_row(const DryPairOutput& out)
-{
-  if (row == no_row)
-    return;
-  out.Fx[row] += fxi; out.Fy[row] += fyi; out.Fz[row] += fzi;
-  out.Tx[row] += txi; out.Ty[row] += tyi; out.Tz[row] += tzi;
-  fxi = fyi = fzi = txi = tyi = tzi = 0;
-  row = no_row;
 }
 
 }  // namespace viscol::dem

@@ -17,6 +17,8 @@
 #include "dem/contact/hertz_mindlin.h"
 #include "dem/vec3.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -48,22 +50,58 @@ class DryPairBatch
 {
 public:
   static constexpr std::uint32_t size = 64;
+  static constexpr std::uint32_t lanes = 16;  // the simd loop's contacts per iteration (zmm x 2)
+  static_assert(size % lanes == 0);
 
-  /// Pass 1 of row i; evaluates the batch first when the row's entries would not fit.
-  void add_row(const DryPairInput& in, std::uint32_t i, const DryPairOutput& out);
+  /// Pass 1 of row i; evaluates the batch first when the row's entries would not fit. (Inline:
+  /// it is called for every row. No product in it is summed, so it rounds alike in any file.)
+  void add_row(const DryPairInput& in, std::uint32_t i, const DryPairOutput& out)
+  {
+    const double xi = in.x[i], yi = in.y[i], zi = in.z[i], ri = in.rad[i];
+    for (std::uint32_t c0 = in.off[i]; c0 < in.off[i + 1]; c0 += size)
+    {
+      const std::uint32_t c1 = std::min(in.off[i + 1], c0 + size);
+      if (m + (c1 - c0) > size)
+        evaluate(in, out);
+      for (std::uint32_t k = c0; k < c1; ++k)
+      {
+        const std::uint32_t j = in.nb[k];
+        const Vec3& sh = in.shift[in.img[k]];
+        const double dx = xi - in.x[j] + sh.x, dy = yi - in.y[j] + sh.y,
+                     dz = zi - in.z[j] + sh.z;
+        const double r2 = std::fma(dz, dz, std::fma(dx, dx, dy * dy));
+        const double reach = ri + in.rad[j];
+        const bool inside = r2 < reach * reach;
+        bi[m] = static_cast<std::int32_t>(i);
+        bj[m] = static_cast<std::int32_t>(j);
+        be[m] = static_cast<std::int32_t>(k);
+        bdx[m] = dx;
+        bdy[m] = dy;
+        bdz[m] = dz;
+        br2[m] = r2;
+        m += inside ? 1 : 0;
+        const double keep = inside ? 1.0 : 0.0;  // no history outlives its pair's reach
+        in.hx[k] *= keep;
+        in.hy[k] *= keep;
+        in.hz[k] *= keep;
+      }
+    }
+  }
   /// After the thread's last row: the batch left and the last row's sums.
   void finish(const DryPairInput& in, const DryPairOutput& out);
 
 private:
   void evaluate(const DryPairInput& in, const DryPairOutput& out);
   [[gnu::always_inline]] inline void contact(const DryPairInput& in, std::uint32_t q);
-  void close_row(const DryPairOutput& out);
+  [[gnu::always_inline]] inline void close_row(const DryPairOutput& out);
 
   static constexpr std::uint32_t no_row = ~std::uint32_t{0};
   std::uint32_t m = 0;  // contacts in the batch
   // Pass 1: the batch (row, neighbour, entry, x_i - x_j, r^2).
-  alignas(64) std::uint32_t bi[size], bj[size], be[size];
-  alignas(64) double bdx[size], bdy[size], bdz[size], br2[size];
+  // (Signed: the gathers then take 32-bit indices.) Zero at first: the simd loop runs to a
+  // multiple of `lanes`, past m, on slots that hold a valid index (0 or an earlier contact's).
+  alignas(64) std::int32_t bi[size] = {}, bj[size] = {}, be[size] = {};
+  alignas(64) double bdx[size] = {}, bdy[size] = {}, bdz[size] = {}, br2[size] = {};
   // Pass 2: contact force on i, n x F_t, history, lever arms, overlap, min(R_i, R_j).
   alignas(64) double ofx[size], ofy[size], ofz[size], onx[size], ony[size], onz[size];
   alignas(64) double ohx[size], ohy[size], ohz[size], oai[size], oaj[size], oov[size], omn[size];
