@@ -54,7 +54,8 @@ public:
   static_assert(size % lanes == 0);
 
   /// Pass 1 of row i; evaluates the batch first when the row's entries would not fit. (Inline:
-  /// it is called for every row. No product in it is summed, so it rounds alike in any file.)
+  /// it is called for every row. Its one sum of products is an explicit std::fma, so it rounds
+  /// alike with or without contraction.)
   void add_row(const DryPairInput& in, std::uint32_t i, const DryPairOutput& out)
   {
     const double xi = in.x[i], yi = in.y[i], zi = in.z[i], ri = in.rad[i];

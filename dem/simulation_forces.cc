@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace viscol::dem
 {
@@ -215,7 +216,7 @@ void Simulation::pair_forces()
     const DryPairInput dry_in{x, y, z, vx, vy, vz, wx, wy, wz, rad, pk, pe, off, nb, img, shift,
                               hx, hy, hz, hmc, dt, frac};
     const DryPairOutput dry_out{Fx, Fy, Fz, Tx, Ty, Tz, &flag.ratio, &flag.i};
-    DryPairBatch dry;
+    std::conditional_t<dry_batched, DryPairBatch, char> dry{};  // nothing for the others
 
     const auto [row_begin, row_end] = static_partition(n, n_threads, tid);
     for (std::size_t i = row_begin; i < row_end; ++i)
