@@ -247,6 +247,12 @@ void Simulation::rebuild()
         c[i] = s.domain.wrap(k, c[i]);
     }
   list.build(p, s.domain, range, s.skin);
+  // The batched dry kernel gathers with signed 32-bit indices (dry_pair_batch.h).
+  constexpr std::size_t index_limit = std::size_t(1) << 31;
+  if (n >= index_limit || list.n_entries() >= index_limit)
+    throw std::runtime_error("DEM: " + std::to_string(n) + " grains and " +
+                             std::to_string(list.n_entries()) +
+                             " neighbour-list entries; the pair kernels index both with 31 bits");
   for (std::size_t i = 0; i < n; ++i)
   {
     ref_x[3 * i] = p.x[i];

@@ -1,6 +1,7 @@
 #include "dem/scenes/random_packing.h"
 
 #include <cmath>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -85,6 +86,32 @@ private:
   std::vector<double> rad;
   std::unordered_map<long, std::vector<int>> cells;
 };
+
+/// A layer by random sequential addition, saturated when base_saturation_failures tries in a
+/// row do not fit: `draw()` gives a radius, `propose(r)` a centre (nothing: a try that does not
+/// count).
+template <class Draw, class Propose>
+ParticleSet saturate(Grid& grid, double rho, Draw draw, Propose propose)
+{
+  ParticleSet p;
+  int failures = 0;
+  while (failures < base_saturation_failures)
+  {
+    const double r = draw();
+    const std::optional<Vec3> c = propose(r);
+    if (!c)
+      continue;
+    if (!grid.fits(*c, r))
+    {
+      ++failures;
+      continue;
+    }
+    failures = 0;
+    grid.insert(*c, r);
+    p.add(*c, r, rho);
+  }
+  return p;
+}
 }  // namespace
 
 RandomPacker::RandomPacker(unsigned seed, double d_min, double d_max, double w, bool periodic_y)
@@ -100,53 +127,25 @@ double RandomPacker::draw_radius()
 
 ParticleSet RandomPacker::base_layer(double length, double rho)
 {
-  ParticleSet p;
   Grid grid(2 * r_max, width, periodic);
   std::uniform_real_distribution<double> u(0, 1);
-  int failures = 0;
-  while (failures < base_saturation_failures)
-  {
-    const double r = draw_radius();
+  return saturate(grid, rho, [&] { return draw_radius(); }, [&](double r) {
     const double y = periodic ? u(rng) * width : r + u(rng) * (width - 2 * r);
-    const Vec3 c{r + u(rng) * (length - 2 * r), y, r};
-    if (!grid.fits(c, r))
-    {
-      ++failures;
-      continue;
-    }
-    failures = 0;
-    grid.insert(c, r);
-    p.add(c, r, rho);
-  }
-  return p;
+    return std::optional<Vec3>(Vec3{r + u(rng) * (length - 2 * r), y, r});
+  });
 }
 
 ParticleSet RandomPacker::side_layer(double length, double x_high, double z_low, double z_high,
                                      double y_plane, int inward, double rho)
 {
-  ParticleSet p;
   Grid grid(2 * r_max, width, false);
   std::uniform_real_distribution<double> u(0, 1);
   // Tries are drawn over the whole box and the corner beyond x_high above z_low left out; only
   // the tries inside count towards saturation.
-  int failures = 0;
-  while (failures < base_saturation_failures)
-  {
-    const double r = draw_radius();
-    const Vec3 c{r + u(rng) * (length - 2 * r), y_plane + inward * r,
-                 r + u(rng) * (z_high - 2 * r)};
-    if (c.x + r > x_high && c.z + r > z_low)
-      continue;
-    if (!grid.fits(c, r))
-    {
-      ++failures;
-      continue;
-    }
-    failures = 0;
-    grid.insert(c, r);
-    p.add(c, r, rho);
-  }
-  return p;
+  return saturate(grid, rho, [&] { return draw_radius(); }, [&](double r) {
+    const Vec3 c{r + u(rng) * (length - 2 * r), y_plane + inward * r, r + u(rng) * (z_high - 2 * r)};
+    return c.x + r > x_high && c.z + r > z_low ? std::nullopt : std::optional<Vec3>(c);
+  });
 }
 
 ParticleSet RandomPacker::loose_fill(double length, double z_lo, double z_hi, double volume,
