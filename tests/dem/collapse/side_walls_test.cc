@@ -3,8 +3,7 @@
 // released for a short time. The layers are built, stay where they were glued, and hold every
 // free grain in the channel.
 
-#include "dem/contact/restitution.h"
-#include "dem/scenes/column_collapse.h"
+#include "tiny_column.h"
 
 #include <gtest/gtest.h>
 
@@ -16,27 +15,9 @@ namespace viscol::dem
 {
 namespace
 {
-constexpr double d_min = 0.6e-3, d_max = 1.2e-3, rho = 2650;
-
-SimulationSettings dry_model()
-{
-  SimulationSettings s;
-  s.contact.youngs_modulus = 29e9;  // replaced by the spec's softened modulus
-  s.contact.poisson_ratio = 0.2;
-  s.contact.mu_p = 0.3;
-  s.contact.alpha = alpha_from_restitution(0.2, false);
-  s.impact_speed = 0.5;
-  return s;
-}
-
-ColumnGeometry tiny_column()
-{
-  ColumnGeometry c;
-  c.length = 0.005;
-  c.height = 0.005;
-  c.channel_length = 0.012;
-  return c;
-}
+using test::tiny_column;
+constexpr double d_min = test::tiny_d_min, d_max = test::tiny_d_max, rho = test::tiny_rho;
+SimulationSettings dry_model() { return test::tiny_dry_model(); }
 }  // namespace
 
 TEST(CollapseSideWalls, RoughWallsAreGluedAndHoldTheGrains)

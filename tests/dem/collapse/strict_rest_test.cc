@@ -5,8 +5,7 @@
 // a strict test cut by max_time reports the end of flow and the last state, not at rest; a
 // reachable strict test stops later, at rest, with the end-of-flow values of the first run.
 
-#include "dem/contact/restitution.h"
-#include "dem/scenes/column_collapse.h"
+#include "tiny_column.h"
 
 #include <gtest/gtest.h>
 
@@ -17,27 +16,16 @@ namespace viscol::dem
 {
 namespace
 {
-constexpr double d_min = 0.6e-3, d_max = 1.2e-3, rho = 2650;
-
-SimulationSettings dry_model()
-{
-  SimulationSettings s;
-  s.contact.youngs_modulus = 29e9;
-  s.contact.poisson_ratio = 0.2;
-  s.contact.mu_p = 0.3;
-  s.contact.alpha = alpha_from_restitution(0.2, false);
-  s.impact_speed = 0.5;
-  return s;
-}
+using test::tiny_column;
+constexpr double d_min = test::tiny_d_min, d_max = test::tiny_d_max, rho = test::tiny_rho;
+SimulationSettings dry_model() { return test::tiny_dry_model(); }
 }  // namespace
 
 TEST(CollapseStrictRest, RunGoesOnPastTheEndOfFlowToTheStrictRest)
 {
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
-  ColumnGeometry column;
-  column.length = column.height = 0.005;
-  column.channel_length = 0.012;
+  const ColumnGeometry column = tiny_column();
   ColumnCollapseSpec spec;
   spec.output_interval = 0.005;
   spec.rest_window = 0.03;
