@@ -13,18 +13,13 @@
 
 namespace viscol::dem
 {
-namespace
-{
-using test::tiny_column;
-constexpr double d_min = test::tiny_d_min, d_max = test::tiny_d_max, rho = test::tiny_rho;
-SimulationSettings dry_model() { return test::tiny_dry_model(); }
-}  // namespace
+using namespace test::tiny;
 
 TEST(CollapseSideWalls, RoughWallsAreGluedAndHoldTheGrains)
 {
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
-  const ColumnGeometry column = tiny_column();
+  const ColumnGeometry column = test::tiny::column();
   ColumnCollapseSpec spec;
   spec.sides = ColumnCollapseSpec::Sides::rough_walls;
   spec.max_time = 0.08;  // released, spreading: the run is stopped by max_time on purpose

@@ -14,18 +14,13 @@
 
 namespace viscol::dem
 {
-namespace
-{
-using test::tiny_column;
-constexpr double d_min = test::tiny_d_min, d_max = test::tiny_d_max, rho = test::tiny_rho;
-SimulationSettings dry_model() { return test::tiny_dry_model(); }
-}  // namespace
+using namespace test::tiny;
 
 TEST(CollapseStrictRest, RunGoesOnPastTheEndOfFlowToTheStrictRest)
 {
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
-  const ColumnGeometry column = tiny_column();
+  const ColumnGeometry column = test::tiny::column();
   ColumnCollapseSpec spec;
   spec.output_interval = 0.005;
   spec.rest_window = 0.03;

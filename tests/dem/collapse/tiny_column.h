@@ -5,11 +5,11 @@
 #include "dem/contact/restitution.h"
 #include "dem/scenes/column_collapse.h"
 
-namespace viscol::dem::test
+namespace viscol::dem::test::tiny
 {
-inline constexpr double tiny_d_min = 0.6e-3, tiny_d_max = 1.2e-3, tiny_rho = 2650;
+inline constexpr double d_min = 0.6e-3, d_max = 1.2e-3, rho = 2650;
 
-inline SimulationSettings tiny_dry_model()
+inline SimulationSettings dry_model()
 {
   SimulationSettings s;
   s.contact.youngs_modulus = 29e9;  // replaced by the spec's softened modulus
@@ -20,7 +20,7 @@ inline SimulationSettings tiny_dry_model()
   return s;
 }
 
-inline ColumnGeometry tiny_column()
+inline ColumnGeometry column()
 {
   ColumnGeometry c;
   c.length = 0.005;
@@ -28,4 +28,4 @@ inline ColumnGeometry tiny_column()
   c.channel_length = 0.012;
   return c;
 }
-}  // namespace viscol::dem::test
+}  // namespace viscol::dem::test::tiny
