@@ -92,7 +92,7 @@ TEST(Threads, GovernorOffOrTeamOfOneAlwaysRunsTheTeam)
     drive(g, clock, 5000, [](int t) { return t == 1 ? 1e-3 : 5e-3; });
     EXPECT_EQ(g.threads(), team);
     EXPECT_EQ(g.switches(), 0);
-    EXPECT_EQ(g.steps_on_one_thread(), team == 1 ? 0 : 0);
+    EXPECT_EQ(g.steps_on_one_thread(), 0);
     EXPECT_EQ(g.steps_on_team(), 5000);
   }
 }
