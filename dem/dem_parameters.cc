@@ -37,8 +37,10 @@ void DemParameters::declare_fluid(Parameters& prm, const std::string& s)
               "a plane) or sphere_sphere (two spheres a, b, Jeffrey & Onishi's leading term "
               "6 pi eta 4ab(2a^2+ab+2b^2)/(15(a+b)^3) ln((a+b)/(2 gap)), 2.7x below the paper's "
               "at gap_min = <d>/10) (docs/paper_reproduction.md)");
-  prm.declare(s + "/tangential_G_f", "false", Pattern::boolean(), "",
-              "Lubrication: multiply the tangential force by G_f^2 as Eq. 2.2a does the normal");
+  prm.declare(s + "/tangential_G_f", "true", Pattern::boolean(), "",
+              "Lubrication: multiply the tangential force of Eq. 2.2b by G_f^2 as Eq. 2.2a does "
+              "the normal (the reading on the paper's Eq. 3.1a at I_c <= 0.1 and at the viscous "
+              "end; false: Eq. 2.2b as printed, docs/paper_reproduction.md)");
   prm.declare(s + "/lubrication_in_contact", "true", Pattern::boolean(), "",
               "Lubrication: overlapping pairs keep the lubrication of the clamped gap gap_min "
               "(false: none once in contact)");

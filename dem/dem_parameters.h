@@ -21,7 +21,7 @@ struct DemParameters
   double theta_c = 0.5;                  // rad
   bool tangential_lubrication = true;    // Eq. 2.2b on (false: normal lubrication only)
   TangentialLubricationForm tangential_form = TangentialLubricationForm::sphere_wall;
-  bool tangential_G_f = false;           // Eq. 2.2b times G_f^2 as Eq. 2.2a
+  bool tangential_G_f = true;            // Eq. 2.2b times G_f^2 as Eq. 2.2a
   bool lubrication_in_contact = true;    // lubrication of overlapping pairs at gap_min
   LubricationIntegration lubrication_integration = LubricationIntegration::automatic;  // lubrication.h
   int lubrication_far_interval = 20;     // steps, Lubrication::far_interval

@@ -70,7 +70,7 @@ struct Lubrication
   bool use_G_f = true;   // false: G_f = 1 (as in Trulsson et al. 2012)
   bool tangential = true;  // false: normal lubrication only (Eq. 2.2b and its torques off)
   TangentialLubricationForm tangential_form = TangentialLubricationForm::sphere_wall;
-  bool tangential_G_f = false;  // true: F_t times G_f^2 as F_n in Eq. 2.2a
+  bool tangential_G_f = true;   // F_t times G_f^2 as F_n in Eq. 2.2a (false: Eq. 2.2b as printed)
   bool in_contact = true;       // false: no lubrication between overlapping grains
   LubricationIntegration integration = LubricationIntegration::explicit_forces;
   // Explicit scheme: the lubrication-only (far) pairs are re-evaluated every `far_interval`

@@ -15,6 +15,8 @@ namespace
 {
 constexpr double R = 1.25e-3, d = 2.5e-3;
 
+/// Eqs. 2.2a,b as printed (tangential_G_f = false: the tests below check the printed formulas and
+/// switch the reading on where they test it).
 Lubrication paper_lubrication(double eta, bool G_f)
 {
   Lubrication l;
@@ -22,6 +24,7 @@ Lubrication paper_lubrication(double eta, bool G_f)
   l.gap_min = d / 10;
   l.gap_max = d;
   l.use_G_f = G_f;
+  l.tangential_G_f = false;
   return l;
 }
 }  // namespace
