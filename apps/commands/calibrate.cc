@@ -65,7 +65,7 @@ struct RunTargets
   calibration::TargetChoice choice;
   std::string text;
 };
-RunTargets targets_from_runs(const Parameters& prm)
+RunTargets targets_from_runs(const Parameters& prm, const std::string& points_folder = "")
 {
   using namespace calibration;
   RunTargets t;
@@ -91,8 +91,9 @@ RunTargets targets_from_runs(const Parameters& prm)
       have_box = true;
     }
   }
-  // Covered already: the nominal targets of the sweep and the measured points of the file.
-  std::vector<ShearPoint> points = nominal_sweep_targets(prm);
+  // Covered already: the sweep's cells (measured where finished in `points_folder`, else their
+  // targets) and the measured points of the file.
+  std::vector<ShearPoint> points = sweep_target_points(prm, points_folder);
   const std::string source = prm.get("calibrate/source"), file = prm.get("calibrate/points_file");
   if ((source == "file" || source == "both") && !file.empty())
     for (const CalibrationPoint& p : read_csv(file))
@@ -101,6 +102,7 @@ RunTargets targets_from_runs(const Parameters& prm)
   TargetRule rule;
   rule.cover_factor = prm.get_double("calibrate/target_cover_factor");
   rule.Ic_min = prm.get_double("calibrate/target_Ic_min");
+  rule.correction_reach = prm.get_double("calibrate/target_correction_reach");
   t.choice = choose_targets(combine_normalised(histograms), points, box,
                             static_cast<int>(prm.get_integer("calibrate/target_budget")), rule);
   std::ostringstream text;
@@ -155,6 +157,11 @@ Command calibrate_command()
     prm.declare("calibrate/target_cover_factor", "2", Pattern::real(1.01, 100), "-",
                 "With target_runs: a shear cell covers the flow within this factor of its I_c and "
                 "I_v");
+    prm.declare("calibrate/target_correction_reach", "4", Pattern::real(0, 100), "-",
+                "With target_runs: a new cell is run at the I_c, I_v it should measure times the "
+                "target/measured ratio of the nearest finished cell within this factor in I_c and "
+                "I_v (a cell's bulk I_c, I_v differ from its wall-speed target); 0: no correction; "
+                "values in (0, 1] are refused");
     prm.declare("calibrate/target_Ic_min", "1e-3", Pattern::real(1e-5, 0.5), "-",
                 "With target_runs: the smallest I_c of a new target (a cell's steps per strain "
                 "grow as 1/I_c); flow below it is served by a cell at it");
@@ -168,6 +175,10 @@ Command calibrate_command()
       if (source == "sweep" || source == "both" || p.get("calibrate/points_file").empty())
         check_calibration_sweep(p);
       held_parameters(p);
+      const double reach = p.get_double("calibrate/target_correction_reach");
+      if (reach > 0 && reach <= 1)
+        throw InputError("calibrate/target_correction_reach: " + p.get("calibrate/target_correction_reach") +
+                         "; allowed: 0 (no correction) or a factor above 1");
       if (!comma_list(p.get("calibrate/target_runs")).empty())
       {
         if (p.get("sweep/mode") != "targets")
@@ -200,7 +211,7 @@ Command calibrate_command()
     std::string extra_targets;
     if (!comma_list(ctx.prm.get("calibrate/target_runs")).empty())
     {
-      const RunTargets t = targets_from_runs(ctx.prm);
+      const RunTargets t = targets_from_runs(ctx.prm, ctx.out.path("points"));
       extra_targets = t.text;
       from_runs = t.choice.to_json();
       from_runs["runs"] = t.runs;

@@ -36,7 +36,7 @@ void declare_calibration_sweep(Parameters& prm)
               Pattern::text(),
               "-",
               "Comma-separated I_c:I_v targets (dry, visco-collisional and viscous regimes of the "
-              "collapse; BRIEF section 5). Run in this order: the slow viscous cells (St = "
+              "collapse). Run in this order: the slow viscous cells (St = "
               "I_c^2/I_v ~ 0.001-0.005, exact lubrication by dem/lubrication_integration = auto) "
               "come first so that they start at once");
   prm.declare("sweep/grid_sigma", "100", Pattern::text(), "Pa",
@@ -70,6 +70,10 @@ void declare_calibration_sweep(Parameters& prm)
   prm.set_default("shear_cell/tolerance_mu", "0.015");
   prm.set_default("shear_cell/tolerance_phi", "0.003");
   prm.set_default("shear_cell/check_strain", "0.5");
+  // The start-up ramp by rule (0.6 I_c^1.5 h/d strains): cells from I_c ~0.3, dry or wet, start
+  // from rest, where a dense start at the full wall speed dilates faster than sigma holds the bed
+  // and blows up (docs/calibration.md); at small I_c it is short (0.005 strains at I_c 0.01, h 9 d).
+  prm.set_default("shear_cell/ramp_coefficient", "0.6");
 }
 
 namespace
@@ -304,12 +308,30 @@ calibration::Measured measured(const Json& j, const char* name)
 
 void check_calibration_sweep(const Parameters& prm) { sweep_points(prm); }
 
-std::vector<calibration::ShearPoint> nominal_sweep_targets(const Parameters& prm)
+std::vector<calibration::ShearPoint> sweep_target_points(const Parameters& prm,
+                                                         const std::string& points_folder)
 {
   std::vector<calibration::ShearPoint> v;
-  if (prm.get("sweep/mode") == "targets")
-    for (const SweepPoint& p : sweep_points(prm))
-      v.push_back({p.cell.inertial_number, p.cell.viscous_number});
+  if (prm.get("sweep/mode") != "targets")
+    return v;
+  for (const SweepPoint& p : sweep_points(prm))
+  {
+    const double Ic = p.cell.inertial_number, Iv = p.cell.viscous_number;
+    Json result;
+    if (!points_folder.empty() &&
+        read_finished(points_folder + "/" + p.label + "/result.json", p.key, result) &&
+        result.contains("measured"))
+    {
+      const calibration::Measured mIc = measured(result["measured"], "I_c"),
+                                  mIv = measured(result["measured"], "I_v");
+      if (mIc.has() && mIc.value > 0 && (Iv == 0 || (mIv.has() && mIv.value > 0)))
+      {
+        v.push_back({mIc.value, Iv == 0 ? 0.0 : mIv.value, Ic, Iv});
+        continue;
+      }
+    }
+    v.push_back({Ic, Iv});
+  }
   return v;
 }
 

@@ -31,8 +31,11 @@ struct SweepOutcome
   nlohmann::ordered_json summary;                       // per point: label, status, wall time
 };
 
-/// The (I_c, I_v) of sweep/targets (empty in grid mode).
-std::vector<calibration::ShearPoint> nominal_sweep_targets(const Parameters& prm);
+/// The points of sweep/targets (empty in grid mode): where `points_folder` (OUTPUT/points) holds
+/// a finished cell of a target with the same settings, its measured I_c, I_v with the target
+/// beside them; else the target itself.
+std::vector<calibration::ShearPoint> sweep_target_points(const Parameters& prm,
+                                                         const std::string& points_folder = "");
 
 /// Runs (or resumes) the sweep: sweep/targets, then `extra_targets` (the same "I_c:I_v, ..."
 /// form; calibrate's targets chosen from flow histograms). Throws InputError for a malformed

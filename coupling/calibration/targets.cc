@@ -64,14 +64,63 @@ double round2(double v)
   const double scale = std::pow(10.0, std::floor(std::log10(v)) - 1);
   return std::round(v / scale) * scale;
 }
+
+/// Where a point covers: its measured (I_c, I_v), dry below the dry edge.
+Location location_of(const ShearPoint& p)
+{
+  const bool dry = !(p.I_v >= dry_Iv_edge());
+  return {std::log10(p.I_c), dry ? 0.0 : std::log10(p.I_v), dry};
+}
+
+/// The cell to run for a target that should measure at `at`: the expected location times the
+/// target/measured ratio of the nearest finished cell of the same kind (dry or wet) within
+/// rule.correction_reach in I_c and I_v (log distance; ties: the first). Without one the cell
+/// runs at the expected location.
+void correct(Target& t, const Location& at, const std::vector<ShearPoint>& points, const TargetRule& rule)
+{
+  t.I_c = t.expected_I_c;
+  t.I_v = t.expected_I_v;
+  if (!(rule.correction_reach > 1))
+    return;
+  const double reach = std::log10(rule.correction_reach);
+  const ShearPoint* nearest = nullptr;
+  double best = 0;
+  for (const ShearPoint& p : points)
+  {
+    if (!(p.I_c > 0 && p.target_I_c > 0) || (!at.dry && !(p.target_I_v > 0)))
+      continue;
+    const Location l = location_of(p);
+    if (l.dry != at.dry)
+      continue;
+    const double dx = std::abs(l.x - at.x), dy = at.dry ? 0.0 : std::abs(l.y - at.y);
+    if (dx > reach + log_slack || dy > reach + log_slack)
+      continue;
+    const double d2 = dx * dx + dy * dy;
+    if (!nearest || d2 < best)
+    {
+      nearest = &p;
+      best = d2;
+    }
+  }
+  if (!nearest)
+    return;
+  t.corrected = true;
+  t.ratio_I_c = nearest->target_I_c / nearest->I_c;
+  t.I_c = std::clamp(round2(t.expected_I_c * t.ratio_I_c), 1e-5, rule.Ic_max);
+  if (!at.dry)
+  {
+    t.ratio_I_v = nearest->target_I_v / nearest->I_v;
+    t.I_v = std::clamp(round2(t.expected_I_v * t.ratio_I_v), dry_Iv_edge(), rule.Iv_max);
+  }
+}
 }  // namespace
 
 void TargetRule::validate() const
 {
   if (!(cover_factor > 1) || !(Ic_min > 0) || !(Ic_max > Ic_min) || !(Iv_max > dry_Iv_edge()) ||
-      !(min_fraction >= 0 && min_fraction < 1))
+      !(min_fraction >= 0 && min_fraction < 1) || !(correction_reach == 0 || correction_reach > 1))
     throw std::invalid_argument("TargetRule: needs cover_factor > 1, 0 < Ic_min < Ic_max, "
-                                "Iv_max > 1e-7, 0 <= min_fraction < 1");
+                                "Iv_max > 1e-7, 0 <= min_fraction < 1, correction_reach 0 or > 1");
 }
 
 TargetChoice choose_targets(const FlowHistogram& h, const std::vector<ShearPoint>& points,
@@ -115,8 +164,7 @@ TargetChoice choose_targets(const FlowHistogram& h, const std::vector<ShearPoint
   {
     if (!(p.I_c > 0))
       continue;
-    const Location l{std::log10(p.I_c), p.I_v >= dry_Iv_edge() ? std::log10(p.I_v) : 0.0,
-                     !(p.I_v >= dry_Iv_edge())};
+    const Location l = location_of(p);
     for (Bin& b : bins)
       b.covered = b.covered || covers(l, b, r);
   }
@@ -161,9 +209,12 @@ TargetChoice choose_targets(const FlowHistogram& h, const std::vector<ShearPoint
         y += o.m * o.y;
       }
     Target t;
-    t.I_c = std::clamp(round2(std::pow(10.0, x / w)), rule.Ic_min, rule.Ic_max);
-    t.I_v = b.dry ? 0.0 : std::clamp(round2(std::pow(10.0, y / w)), dry_Iv_edge(), rule.Iv_max);
-    const Location placed{std::log10(t.I_c), b.dry ? 0.0 : std::log10(t.I_v), b.dry};
+    t.expected_I_c = std::clamp(round2(std::pow(10.0, x / w)), rule.Ic_min, rule.Ic_max);
+    t.expected_I_v =
+        b.dry ? 0.0 : std::clamp(round2(std::pow(10.0, y / w)), dry_Iv_edge(), rule.Iv_max);
+    const Location placed{std::log10(t.expected_I_c), b.dry ? 0.0 : std::log10(t.expected_I_v),
+                          b.dry};
+    correct(t, placed, points, rule);
     bins[best].covered = true;  // served, even where rounding moved the target off it
     t.measure = b.m;
     for (std::size_t i = 0; i < bins.size(); ++i)
@@ -173,10 +224,10 @@ TargetChoice choose_targets(const FlowHistogram& h, const std::vector<ShearPoint
         t.measure += bins[i].m;
       }
     c.targets.push_back(t);
-    grown.Ic_min = std::min(grown.Ic_min, t.I_c);
-    grown.Ic_max = std::max(grown.Ic_max, t.I_c);
-    grown.Iv_min = std::min(grown.Iv_min, t.I_v);
-    grown.Iv_max = std::max(grown.Iv_max, t.I_v);
+    grown.Ic_min = std::min(grown.Ic_min, t.expected_I_c);
+    grown.Ic_max = std::max(grown.Ic_max, t.expected_I_c);
+    grown.Iv_min = std::min(grown.Iv_min, t.expected_I_v);
+    grown.Iv_max = std::max(grown.Iv_max, t.expected_I_v);
   }
   c.uncovered_after = uncovered() + c.not_targetable;
 
@@ -247,6 +298,11 @@ nlohmann::ordered_json TargetChoice::to_json() const
     list.push_back({{"I_c", t.I_c},
                     {"I_v", t.I_v},
                     {"St", t.I_v > 0 ? J(t.I_c * t.I_c / t.I_v) : J(nullptr)},
+                    {"expected_I_c", t.expected_I_c},
+                    {"expected_I_v", t.expected_I_v},
+                    {"corrected", t.corrected},
+                    {"ratio_I_c", t.ratio_I_c},
+                    {"ratio_I_v", t.ratio_I_v},
                     {"fraction_covered", f(t.measure)}});
   return {{"targets", list},
           {"flowing_measure", flowing},

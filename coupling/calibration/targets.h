@@ -20,6 +20,10 @@ struct TargetRule
   double Ic_max = 1;          // largest I_c (above ~1 the cell is a granular gas)
   double Iv_max = 1;          // largest I_v of a wet target (the smallest is the dry edge, 1e-7)
   double min_fraction = 1e-3; // no target for a gain below this fraction of the flowing measure
+  // Target correction: a new cell's target is the location it should measure, times the
+  // target/measured ratio of the nearest finished cell within this factor in I_c and in I_v
+  // (cells measure a bulk I_c, I_v that differ from their wall-speed targets); 0: none.
+  double correction_reach = 4;
 
   /// Throws std::invalid_argument for an inconsistent rule (the parameters' bounds prevent it).
   void validate() const;
@@ -28,16 +32,22 @@ struct TargetRule
 /// I_v below this is the dry row: a dry cell (I_v = 0) serves it.
 inline double dry_Iv_edge() { return rheology::flow_edge(0); }
 
-/// (I_c, I_v) of a measured cell or a nominal target; I_v < dry_Iv_edge() is dry.
+/// A point that covers flow at (I_c, I_v): a finished cell's measured values (with the target it
+/// was run at, target_I_c > 0), a measured point without its target, or a nominal target not
+/// yet run (I_c, I_v the target itself). I_v < dry_Iv_edge() is dry.
 struct ShearPoint
 {
   double I_c = 0, I_v = 0;
+  double target_I_c = 0, target_I_v = 0;  // 0: unknown (not a finished cell of the sweep)
 };
 
 struct Target
 {
-  double I_c = 0, I_v = 0;  // I_v = 0: a dry cell
-  double measure = 0;       // the flowing measure it newly covers
+  double I_c = 0, I_v = 0;                    // what the cell is run at; I_v = 0: a dry cell
+  double expected_I_c = 0, expected_I_v = 0;  // where it should measure (the flow it covers)
+  double ratio_I_c = 1, ratio_I_v = 1;        // target / measured of the cell it was corrected by
+  bool corrected = false;
+  double measure = 0;                         // the flowing measure it newly covers
 };
 
 struct TargetChoice

@@ -162,7 +162,7 @@ Cell build_cell(const ShearCellSettings& cs, const Material& m, double U_w, Part
       const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
       c.max_overlap = std::max(c.max_overlap, (rs - dist) / std::min(all[i].r, all[j].r));
     }
-  // Linear profile with the wall already moving (BRIEF section 3).
+  // Linear profile with the wall already moving (the shear cell of the paper's section 2.3).
   for (const auto& g : free)
     p.add({g.x, g.y, g.z}, g.r, rho, {0, 0, U_w * std::max(0.0, 1.0 - g.x / c.x_top0)});
   return c;
@@ -687,7 +687,7 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
         volume += 4.0 / 3.0 * pi * p.radius[i] * p.radius[i] * p.radius[i];
         if (!compaction.sheared)
         {
-          // Linear profile with the wall already moving, over the compacted gap (BRIEF 3); at
+          // Linear profile with the wall already moving, over the compacted gap; at
           // rest with a ramp.
           p.vx[i] = p.vy[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0;
           p.vz[i] = U_start * std::max(0.0, 1.0 - p.x[i] / cell.x_top0);

@@ -9,9 +9,11 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 #include <sys/wait.h>
 
@@ -54,36 +56,49 @@ TEST(CalibrateTargets, FlowOfARunChoosesTheNewCellAndKeptPointsAreReused)
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path collapse = synthetic_run(dir), out = dir / "cal";
-  // The existing cell at I_c 0.4 is a factor 3 from the flow: it does not cover it.
-  const std::string args =
+  const std::string cell =
       "calibrate --threads 1 --set sweep/parallel_points=1 --set sweep/targets=0.4:0"
       " --set shear_cell/n_particles=200 --set shear_cell/lateral_size=6"
       " --set shear_cell/strain_budget=3 --set shear_cell/min_steady_strain=1"
-      " --set calibrate/plots=false --set calibrate/fit=false --set calibrate/target_budget=3"
-      " --set calibrate/target_runs=" + collapse.string() + " --output " + out.string();
+      " --set calibrate/plots=false --set calibrate/fit=false --output " + out.string();
+  // The calibration the runs used: one cell at target I_c 0.4.
+  ASSERT_EQ(run(cell, dir / "log0"), 0) << slurp(dir / "log0");
+  const double measured_Ic = read_json(out / "points" / "Ic_0.4_Iv_0" / "result.json")["result"]
+                                 ["measured"]["I_c"]["value"].get<double>();
+  // Its measured I_c is a factor ~3 from the flow (I_c centre 0.133): it does not cover it, but
+  // it corrects the new cell, run at 0.13 x 0.4 / measured (two digits) to measure near 0.13.
+  const double scale = std::pow(10.0, std::floor(std::log10(0.13 * 0.4 / measured_Ic)) - 1);
+  const double corrected = std::round(0.13 * 0.4 / measured_Ic / scale) * scale;
+  std::ostringstream chosen;
+  chosen << std::setprecision(2) << corrected << ":0";
+  const std::string args = cell + " --set calibrate/target_budget=3 --set calibrate/target_runs=" +
+                           collapse.string();
   ASSERT_EQ(run(args, dir / "log1"), 0) << slurp(dir / "log1");
-  EXPECT_NE(slurp(dir / "log1").find("calibrate: 1 target(s) from the flow of 1 run(s): 0.13:0"),
+  EXPECT_NE(slurp(dir / "log1").find("calibrate: 1 target(s) from the flow of 1 run(s): " + chosen.str()),
             std::string::npos) << slurp(dir / "log1");
   json s = read_json(out / "summary.json")["results"];
   const json& t = s["targets_from_runs"];
   ASSERT_EQ(t["targets"].size(), 1u);  // one bin: one cell covers it, the budget is not spent
-  EXPECT_DOUBLE_EQ(t["targets"][0]["I_c"].get<double>(), 0.13);
+  EXPECT_DOUBLE_EQ(t["targets"][0]["expected_I_c"].get<double>(), 0.13);
+  EXPECT_TRUE(t["targets"][0]["corrected"].get<bool>());
+  EXPECT_NEAR(t["targets"][0]["ratio_I_c"].get<double>(), 0.4 / measured_Ic, 1e-12);
+  EXPECT_NEAR(t["targets"][0]["I_c"].get<double>(), corrected, 1e-12);
   EXPECT_DOUBLE_EQ(t["targets"][0]["I_v"].get<double>(), 0.0);
   EXPECT_TRUE(t["targets"][0]["St"].is_null());
   EXPECT_DOUBLE_EQ(t["fraction_uncovered_before"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(t["fraction_uncovered_after"].get<double>(), 0.0);
-  EXPECT_DOUBLE_EQ(t["fraction_outside_box_before"].get<double>(), 1.0);  // below Ic_min 0.3
+  EXPECT_DOUBLE_EQ(t["fraction_outside_box_before"].get<double>(), 1.0);  // below the box
   EXPECT_DOUBLE_EQ(t["fraction_outside_box_after"].get<double>(), 0.0);
-  EXPECT_EQ(t["chosen"], "0.13:0");
+  EXPECT_EQ(t["chosen"], chosen.str());
   EXPECT_EQ(s["sweep"]["n_points"], 2);
-  EXPECT_EQ(s["sweep"]["n_run"], 2);
-  EXPECT_TRUE(fs::exists(out / "points" / "Ic_0.13_Iv_0" / "result.json"));
+  EXPECT_EQ(s["sweep"]["n_kept"], 1);
+  EXPECT_EQ(s["sweep"]["n_run"], 1);
   EXPECT_EQ(s["n_points"], 2);
 
   // The same command again: the same choice, both points kept, none run.
   ASSERT_EQ(run(args, dir / "log2"), 0) << slurp(dir / "log2");
   s = read_json(out / "summary.json")["results"];
-  EXPECT_EQ(s["targets_from_runs"]["chosen"], "0.13:0");
+  EXPECT_EQ(s["targets_from_runs"]["chosen"], chosen.str());
   EXPECT_EQ(s["sweep"]["n_kept"], 2);
   EXPECT_EQ(s["sweep"]["n_run"], 0);
   fs::remove_all(dir);

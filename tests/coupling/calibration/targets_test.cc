@@ -202,3 +202,54 @@ TEST(Targets, RunsCombineNormalisedAndTheRuleIsChecked)
   bad.Ic_max = bad.Ic_min;
   EXPECT_THROW(choose_targets(s, {}, unbounded, 1, bad), std::invalid_argument);
 }
+
+TEST(Targets, NewCellsAreCorrectedByTheTargetToMeasuredRatioOfTheNearestFinishedCell)
+{
+  // Flow at I_c 0.0133, I_v 0.00133 (bin centres). A finished cell run at 0.005:0.0002 measured
+  // 0.007:0.0004 (a factor 3.3 below the flow in I_v, so it does not cover it, but within the
+  // reach 4): the new cell should measure at 0.013:0.0013, so it is run at 0.013 x 5/7 and
+  // 0.0013 x 1/2, rounded to two digits.
+  FlowHistogram h;
+  bin(h, 0.012, 0.0012) = 1.0;
+  const ShearPoint finished{0.007, 0.0004, 0.005, 0.0002};
+  TargetChoice c = choose_targets(h, {finished}, unbounded, 1);
+  ASSERT_EQ(c.targets.size(), 1u);
+  const Target& t = c.targets[0];
+  EXPECT_TRUE(t.corrected);
+  EXPECT_DOUBLE_EQ(t.expected_I_c, 0.013);
+  EXPECT_DOUBLE_EQ(t.expected_I_v, 0.0013);
+  EXPECT_NEAR(t.ratio_I_c, 5.0 / 7.0, 1e-12);
+  EXPECT_NEAR(t.ratio_I_v, 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(t.I_c, 0.0093);   // 0.013 x 5/7 = 0.00929
+  EXPECT_NEAR(t.I_v, 0.00065, 1e-15);
+  EXPECT_DOUBLE_EQ(c.uncovered_after, 0.0);  // it covers where it should measure
+  const auto j = c.to_json()["targets"][0];
+  EXPECT_TRUE(j["corrected"].get<bool>());
+  EXPECT_DOUBLE_EQ(j["expected_I_c"].get<double>(), 0.013);
+
+  // Beyond the reach (a factor 4), a dry cell, a point without its target, or the correction
+  // off: no correction, the cell runs where it should measure.
+  for (const ShearPoint& p : {ShearPoint{0.0030, 0.0003, 0.002, 0.0002}, ShearPoint{0.007, 0.0, 0.005, 0.0},
+                              ShearPoint{0.007, 0.0003}})
+  {
+    c = choose_targets(h, {p}, unbounded, 1);
+    ASSERT_EQ(c.targets.size(), 1u);
+    EXPECT_FALSE(c.targets[0].corrected);
+    expect_target(c.targets[0], 0.013, 0.0013, 1.0);
+  }
+  TargetRule off;
+  off.correction_reach = 0;
+  c = choose_targets(h, {finished}, unbounded, 1, off);
+  EXPECT_FALSE(c.targets[0].corrected);
+  expect_target(c.targets[0], 0.013, 0.0013, 1.0);
+
+  // The nearest of two finished cells corrects: a dry target takes only the I_c ratio.
+  FlowHistogram dry;
+  dry.at(flow_class(0.012), rheology::flow_class_zero) = 1.0;
+  c = choose_targets(dry, {ShearPoint{0.005, 0.0, 0.004, 0.0}, ShearPoint{0.006, 0.0, 0.003, 0.0}},
+                     unbounded, 1);
+  ASSERT_EQ(c.targets.size(), 1u);
+  EXPECT_TRUE(c.targets[0].corrected);
+  EXPECT_DOUBLE_EQ(c.targets[0].I_c, 0.0065);  // 0.013 x 3/6
+  EXPECT_DOUBLE_EQ(c.targets[0].I_v, 0.0);
+}
