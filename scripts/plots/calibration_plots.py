@@ -404,7 +404,28 @@ def fig11(p, report, out, written, paper=None):
     if not has(p, "tau_c", "tau_v", "sigma", "phi_s", "I_c", "I_v"):
         return skip("fig11", ["tau_c", "tau_v", "sigma", "phi_s", "I_c", "I_v"])
     alpha = param(report, "eq3_5_fc", "alpha", 1.0)
-    fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
+    phi_m = param(report, "eq3_2_phi", "phi_m", P.phi_m)
+    fig, axes = plt.subplots(1, 3, figsize=(16.5, 4.5))
+    # Paper Fig. 11a: tau_c / [alpha rho_p (d gamma_dot)^2] = (tau_c / sigma) / (alpha I_c^2),
+    # inset against phi_m - phi_s (log-log).
+    a = axes[0]
+    m = p["I_c"] > 0
+    ni = p["tau_c"][m] / p["sigma"][m] / (alpha * p["I_c"][m] ** 2)
+    scatter_by(a, p["phi_s"][m], ni, p["I_v"][m], "I_v")
+    a.set_yscale("log")
+    a.set_xlabel("phi_s")
+    a.set_ylabel("tau_c / (alpha rho_p d^2 gamma_dot^2)")
+    a.set_title("(a) alpha = %.3g" % alpha, fontsize=9)
+    gap = phi_m - p["phi_s"][m]
+    g = gap > 0
+    if g.any():
+        ins = a.inset_axes([0.52, 0.52, 0.45, 0.45])
+        ins.scatter(gap[g], ni[g], s=6, c="0.3")
+        ins.set_xscale("log")
+        ins.set_yscale("log")
+        ins.set_xlabel("phi_m - phi_s  (phi_m = %.3g)" % phi_m, fontsize=6)
+        ins.tick_params(labelsize=6)
+    ax = axes[1:]
     # tau_c / [alpha rho_p (d gamma_dot)^2 + eta_f gamma_dot] = (tau_c / sigma) / (alpha I_c^2 + I_v)
     nc = p["tau_c"] / p["sigma"] / (alpha * p["I_c"] ** 2 + p["I_v"])
     scatter_by(ax[0], p["phi_s"], nc, p["I_v"], "I_v")
@@ -422,7 +443,7 @@ def fig11(p, report, out, written, paper=None):
     ax[0].set_yscale("log")
     ax[0].set_xlabel("phi_s")
     ax[0].set_ylabel("tau_c / (alpha rho_p d^2 gamma_dot^2 + eta_f gamma_dot)")
-    ax[0].set_title("alpha = %.3g (eq3_5_fc fit)" % alpha, fontsize=9)
+    ax[0].set_title("(b) alpha = %.3g (eq3_5_fc fit)" % alpha, fontsize=9)
     ax[0].legend(fontsize=8)
     m = p["I_v"] > 0
     nv = p["tau_v"][m] / (p["sigma"][m] * p["I_v"][m])  # tau_v / (eta_f gamma_dot)
@@ -496,6 +517,20 @@ def fig14(p, report, out, written):
     ax[2].set_xscale("log")
     ax[2].set_xlabel("I_c")
     ax[2].set_ylabel("mu_eff (T_g / sigma)^(1/6)")
+    # Inset (paper Fig. 14c): (mu_eff - mu_F)(T_g / sigma)^(1/6), mu_F = mu_3v / (1 + I_v0 / I_v)
+    # the fluid part of Eq. 3.1a (the fitted mu_3v, I_v0; the paper's 1.1, 0.05 without a fit).
+    mu_3v = param(report, "eq3_1a_mu", "mu_3v", P.mu_3v)
+    I_v0 = param(report, "eq3_1a_mu", "I_v0", P.I_v0)
+    mf = (p["I_c"] > 0) & np.isfinite(p["mu_eff"]) & np.isfinite(tg)
+    if mf.any():
+        ins = ax[2].inset_axes([0.14, 0.5, 0.38, 0.45])
+        ins.scatter(p["I_c"][mf], (p["mu_eff"][mf] - saturating(mu_3v, I_v0, p["I_v"][mf])) * tg[mf] ** (1 / 6),
+                    s=6, c="0.3")
+        ins.set_xscale("log")
+        ins.set_ylabel("(mu_eff - mu_F)(T_g/sigma)^(1/6)", fontsize=5)
+        ins.tick_params(labelsize=6)
+        ax[2].set_title("inset: mu_F = %.3g / (1 + %.3g / I_v) (Eq. 3.1a's fluid part)" % (mu_3v, I_v0),
+                        fontsize=8)
     save(fig, out, "fig14_temperature.png", written)
 
 
