@@ -69,7 +69,10 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
           // (dem_collapse/rest_speed): both deposits are compared at the same definition of rest
           "mu_i_2d/rest_speed=0.0099"}},
         {"collapse-depth-averaged",
-         {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05"}},
+         {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
+          // at rest, and flowing in its range report, by the same speed as the 2-D and DEM runs
+          // (0.1 sqrt(g d_mean)): the creep below it is neither flow nor a later deposit
+          "depth_averaged/stop_velocity=0.0099"}},
         {"collapse-dem",
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
           "dem_collapse/max_time=1.0",
