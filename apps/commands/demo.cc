@@ -62,8 +62,8 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
        {{"calibrate", {"shear_cell/max_wall_time=900"}},  // calibrate's default sweep; a safety cap (its viscous cells take ~7 min)
         {"collapse-mu-i-2d",
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
-          // 24 cells per H0: the deposit's angle at this rest test reads 22.2, 30.0, 34.4 and
-          // 33.9 deg at 8, 16, 24, 32 cells (runout 24.2, 22.2, 22.3, 22.4 mm; docs/mu_i_2d.md)
+          // 24 cells per H0: the coarsest mesh whose deposit angle at this rest test agrees
+          // with the next finer one's within 1 deg (the resolution study of docs/mu_i_2d.md)
           "mu_i_2d/cells_per_height=24", "mu_i_2d/adaptive_levels=1", "mu_i_2d/end_time=1.5",
           // at rest by the DEM's own test, 0.1 sqrt(g d_mean) = 9.9 mm/s for the FAM's 1 mm
           // (dem_collapse/rest_speed): both deposits are compared at the same definition of rest
