@@ -2,11 +2,13 @@
 # Lubrication-model ablation on the paper's granite (docs/paper_reproduction.md): shear cells at
 # wet points, one model ingredient changed at a time, tabulated against the paper's Eqs. 3.1a,b
 # and 3.2 at the measured I_c, I_v (scripts/paper_ablation_table.py).
-# Usage: [JOBS=2] scripts/paper_wet_ablation.sh [BUILD_DIR] [OUT_DIR] [screen|viscous|large|all|table]
+# Usage: [JOBS=2] scripts/paper_wet_ablation.sh [BUILD_DIR] [OUT_DIR] [screen|viscous|large|fig13|drag|all|table]
 #   screen : I_c 0.1, I_v 0.01, 1000 grains, kappa 1e3, 3 packings x 11 variants (~25-45 s each)
 #   viscous: I_c 0.01 with I_v 1e-3, 1e-2, 5e-2, 1000 grains, kappa 1e3, 5 variants (~4-25 min each)
 #   large  : I_c 0.1, I_v 0.01, 3000 grains, lateral 12 d, kappa 1e4, 3 variants (~10 min each)
 #   fig13  : I_c 0.025, I_v 0.01 (paper Fig. 13), G_f against G_f = 1 in three readings (~3-6 min each)
+#   drag   : Stokes drag against the linear fluid profile (paper Eq. 4.1, Fig. 13c) on and off at
+#            four wet points (I_c 0.025-0.3, I_v 0.01-0.05), the default reading (~2-6 min each)
 #   table  : runs nothing, tabulates the cells already in OUT_DIR
 # Runs JOBS cells at a time, one thread each; a finished cell (summary.json) is kept on a rerun.
 # Writes OUT_DIR/ablation.md (the tables, with the revision and the host).
@@ -24,7 +26,8 @@ if [ "$which" != table ]; then
   cp "$viscol" "$out/viscol"
 fi
 
-# variant | extra settings
+# variant | extra settings. Every variant starts from Eq. 2.2b as printed (base: run_one sets
+# dem/tangential_G_f=false before the variant's own settings, which may set it again).
 variants=(
   "base|"
   "notan|--set dem/tangential_lubrication=false"
@@ -38,6 +41,7 @@ variants=(
   "gmax05|--set dem/gap_max=0.5"
   "noGf|--set dem/use_G_f=false"
   "gmax05noGf|--set dem/gap_max=0.5 --set dem/use_G_f=false"
+  "drag|--set dem/tangential_G_f=true --set dem/drag=true"
 )
 extra_of() { for v in "${variants[@]}"; do [ "${v%%|*}" = "$1" ] && echo "${v#*|}"; done; }
 
@@ -65,6 +69,13 @@ if [ "$which" = large ] || [ "$which" = all ]; then
     echo "L_${v}_k1 3000 12 1e4 0.1 0.01 $(extra_of "$v")" >>"$list"
   done
 fi
+if [ "$which" = drag ] || [ "$which" = all ]; then
+  for pt in "0.025 0.01" "0.1 0.01" "0.1 0.05" "0.3 0.01"; do
+    set -- $pt
+    echo "d${1}_${2}_tGf_k1 1000 8 1e3 $1 $2 $(extra_of tGf)" >>"$list"
+    echo "d${1}_${2}_drag_k1 1000 8 1e3 $1 $2 $(extra_of drag)" >>"$list"
+  done
+fi
 if [ "$which" = fig13 ] || [ "$which" = all ]; then
   for v in base noGf tGf gmax05 gmax05noGf; do
     echo "f13_${v}_k1 1000 8 1e3 0.025 0.01 $(extra_of "$v")" >>"$list"
@@ -83,7 +94,7 @@ run_one() {
     --set shear_cell/n_particles="$N" --set shear_cell/lateral_size="$lat" \
     --set shear_cell/inertial_number="$ic" --set shear_cell/viscous_number="$iv" \
     --set shear_cell/stiffness_number="$kap" --set shear_cell/min_stiffness_number=1e3 \
-    --set shear_cell/max_wall_time=1500 "$@" >"$out/$name.log" 2>&1 ||
+    --set shear_cell/max_wall_time=1500 --set dem/tangential_G_f=false "$@" >"$out/$name.log" 2>&1 ||
     echo "paper_wet_ablation: $name failed (exit $?, $out/$name.log)" >&2
 }
 export -f run_one
@@ -104,14 +115,18 @@ table="$root/scripts/paper_ablation_table.py"
                  "v0.001|I_c 0.01, I_v 1e-3 (1000 grains, kappa 1e3)" \
                  "v0.01|I_c 0.01, I_v 1e-2 (1000 grains, kappa 1e3)" \
                  "v0.05|I_c 0.01, I_v 5e-2 (1000 grains, kappa 1e3)" \
-                 "f13|I_c 0.025, I_v 0.01: G_f against G_f = 1 (paper Fig. 13; 1000 grains, kappa 1e3)"; do
+                 "f13|I_c 0.025, I_v 0.01: G_f against G_f = 1 (paper Fig. 13; 1000 grains, kappa 1e3)" \
+                 "d0.025_0.01|drag off (tGf) and on, I_c 0.025, I_v 0.01 (paper Fig. 13c; 1000 grains, kappa 1e3)" \
+                 "d0.1_0.01|drag off (tGf) and on, I_c 0.1, I_v 0.01" \
+                 "d0.1_0.05|drag off (tGf) and on, I_c 0.1, I_v 0.05" \
+                 "d0.3_0.01|drag off (tGf) and on, I_c 0.3, I_v 0.01"; do
     prefix=${section%%|*}
     ls "$out" | grep -q "^${prefix}_" || continue
     echo
     echo "## ${section#*|}"
     echo
     python3 "$table" "$out" "$prefix" dry base notan ss tGf nocontact ss_nocontact ss_tGf gmin005 \
-      gmin02 gmax05 noGf gmax05noGf
+      gmin02 gmax05 noGf gmax05noGf drag
   done
 } >"$out/ablation.md"
 cat "$out/ablation.md"
