@@ -598,331 +598,283 @@ double ShearCellSettings::ramp_strain_for(const Material& m) const
   return std::max(ramp_strain, ramp_coefficient * std::pow(I_c, 1.5) * h / d);
 }
 
-ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
-                               const ShearCellHooks& hooks)
+namespace
 {
-  cs.validate();
-  m.validate();
-  const auto wall_start = std::chrono::steady_clock::now();
-  Checkpointer* ck = hooks.checkpoint;
-  // A checkpoint of either stage: "precompacting" (inside the dry pre-compaction: the scene is
-  // rebuilt as in a fresh run and the pre-compaction continues from the file) or "shear" (after
-  // it: its outcome and the sheared state come from the file).
-  const SceneData* R = ck && ck->restarting() ? &ck->restored() : nullptr;
-  const std::string stage = R && R->has_text("stage") ? R->text("stage") : "";
-  if (R && stage != "shear" && !(stage == "precompacting" && cs.precompact))
-    throw InputError("checkpoint/restart: " + ck->path() +
-                     " is not a usable checkpoint (scene stage '" + stage + "')");
-  const bool restart = R && stage == "shear";
-  const double elapsed_before = R ? R->real("elapsed") : 0.0;
-  auto log = [&](const std::string& line) {
-    if (hooks.log)
-      hooks.log(line);
-  };
-  ShearCellResult res;
-  const double d = m.d_mean(), rho = m.rho_p, sigma = cs.sigma;
-  const double v_inertial = std::sqrt(sigma / rho);  // m/s
-  const double t_inertial = d / v_inertial;          // s
-  // Controls.
-  const double h_expected = expected_gap(cs, m);
-  // The start-up ramp (shear_cell/ramp_strain, or the rule of shear_cell/ramp_coefficient).
-  cs.validate_ramp(m);
-  const double ramp_strain = cs.ramp_strain_for(m);
-  res.ramp_strain = ramp_strain;
-  double U_w = cs.wall_velocity, eta_f = m.eta_f;
+/// The cell's controls: the wall speed and eta_f of the dimensionless targets (gamma_dot =
+/// I_c / t_inertial over the expected gap, eta_f = I_v sigma / gamma_dot), and the contact
+/// modulus E = min(E_material, sigma kappa^1.5).
+struct CellControls
+{
+  double U_w = 0, eta_f = 0, E = 0, kappa = 0;
+};
+
+CellControls cell_controls(const ShearCellSettings& cs, const Material& m, double h_expected,
+                           double t_inertial)
+{
+  CellControls c{cs.wall_velocity, m.eta_f, 0, 0};
   if (cs.control == ShearCellSettings::Control::dimensionless)
   {
     const double gamma_dot = cs.inertial_number / t_inertial;
-    U_w = gamma_dot * h_expected;
-    eta_f = cs.viscous_number * sigma / gamma_dot;
+    c.U_w = gamma_dot * h_expected;
+    c.eta_f = cs.viscous_number * cs.sigma / gamma_dot;
   }
-  const double E = std::min(m.youngs_modulus, sigma * std::pow(cs.stiffness_number, 1.5));
-  res.stiffness_number = std::pow(E / sigma, 2.0 / 3.0);
-  if (res.stiffness_number < cs.min_stiffness_number * (1 - 1e-9))
+  c.E = std::min(m.youngs_modulus, cs.sigma * std::pow(cs.stiffness_number, 1.5));
+  c.kappa = std::pow(c.E / cs.sigma, 2.0 / 3.0);
+  if (c.kappa < cs.min_stiffness_number * (1 - 1e-9))
     throw InputError("shear_cell/stiffness_number: the material's modulus gives kappa = " +
-                     std::to_string(res.stiffness_number) + " below min_stiffness_number");
-  res.sigma = sigma;
-  res.wall_velocity = U_w;
-  res.eta_f = eta_f;
-  res.youngs_modulus = E;
+                     std::to_string(c.kappa) + " below min_stiffness_number");
+  return c;
+}
 
-  ParticleSet p;
-  std::vector<std::size_t> bottom_ids, top_ids;
-  // The wall's speed when the shear starts: U_w over a linear profile, or 0 (grains at rest)
-  // with a start-up ramp (shear_cell/ramp_strain).
-  const double U_start = ramp_strain > 0 ? 0.0 : U_w;
-  Cell cell = build_cell(cs, m, U_start, p, bottom_ids, top_ids);
-  const double x_top_built = cell.x_top0;
-  Compaction compaction;
-  if (restart)
-  {
-    // The pre-compaction is not redone: its outcome comes from the checkpoint (the particle
-    // state is read after the scene is assembled).
-    cell.x_top0 = R->real("x_top0");
-    cell.phi_initial = R->real("phi_initial");
-    compaction.x_top = cell.x_top0;
-    compaction.inertial_times = R->real("compaction_inertial_times");
-    compaction.steps = static_cast<long>(R->integer("compaction_steps"));
-    compaction.settled = R->integer("compaction_settled") != 0;
-    compaction.sheared = R->integer("compaction_sheared") != 0;
-  }
-  else if (cs.precompact)
-  {
-    const double dry_shear = eta_f > 0 ? cs.precompact_shear_strain : 0.0;
-    CompactionCheckpoint io;
-    io.ck = ck;
-    io.stamp = [&](SceneData& d) {
-      d.set("elapsed", elapsed_before + std::chrono::duration<double>(
-                                            std::chrono::steady_clock::now() - wall_start)
-                                            .count());
-    };
-    io.log = log;
-    compaction = precompact(cs, m, E, cell, h_expected, p, bottom_ids.size(), t_inertial, U_w,
-                            dry_shear, io);
-    cell.x_top0 = compaction.x_top;
-    double volume = 0;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (p.id[i] >= static_cast<std::int64_t>(cell.n_wall))
+/// The pre-compaction's outcome as a "shear"-stage checkpoint recorded it (the starting gap and
+/// solid fraction into `cell`).
+Compaction compaction_from_checkpoint(const SceneData& R, Cell& cell)
+{
+  cell.x_top0 = R.real("x_top0");
+  cell.phi_initial = R.real("phi_initial");
+  Compaction c;
+  c.x_top = cell.x_top0;
+  c.inertial_times = R.real("compaction_inertial_times");
+  c.steps = static_cast<long>(R.integer("compaction_steps"));
+  c.settled = R.integer("compaction_settled") != 0;
+  c.sheared = R.integer("compaction_sheared") != 0;
+  return c;
+}
+
+/// After the pre-compaction: the compacted gap, its solid fraction, and (unless it was sheared
+/// dry already) the free grains on the linear profile of the starting wall speed U_start (0 with
+/// a start-up ramp).
+void start_after_compaction(ParticleSet& p, Cell& cell, const Compaction& c, double U_start)
+{
+  cell.x_top0 = c.x_top;
+  double volume = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.id[i] >= static_cast<std::int64_t>(cell.n_wall))
+    {
+      volume += 4.0 / 3.0 * pi * p.radius[i] * p.radius[i] * p.radius[i];
+      if (!c.sheared)
       {
-        volume += 4.0 / 3.0 * pi * p.radius[i] * p.radius[i] * p.radius[i];
-        if (!compaction.sheared)
-        {
-          // Linear profile with the wall already moving, over the compacted gap; at
-          // rest with a ramp.
-          p.vx[i] = p.vy[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0;
-          p.vz[i] = U_start * std::max(0.0, 1.0 - p.x[i] / cell.x_top0);
-        }
+        p.vx[i] = p.vy[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0;
+        p.vz[i] = U_start * std::max(0.0, 1.0 - p.x[i] / cell.x_top0);
       }
-    cell.phi_initial = volume / (cell.area * cell.x_top0);
+    }
+  cell.phi_initial = volume / (cell.area * cell.x_top0);
+}
+
+/// The log line of the cell as it starts to shear.
+std::string start_line(const ShearCellSettings& cs, const Cell& cell, double U_w, double eta_f,
+                       double E, const ShearCellResult& res, const TimeStepEstimate& est,
+                       const WallRamp& ramp, const Compaction& compaction)
+{
+  std::ostringstream o;
+  o << "shear cell: " << cs.n_particles << " grains + " << cell.n_wall << " wall grains, L = "
+    << cell.L << " m, h0 = " << cell.x_top0 << " m, U_w = " << U_w << " m/s, eta_f = " << eta_f
+    << " Pa s, E = " << E << " Pa (kappa " << res.stiffness_number << "), dt = " << est.stable
+    << " s (" << est.limited_by << ")"
+    << (res.lubrication_integration != "none" ? ", " + res.lubrication_integration + " lubrication"
+                                              : std::string())
+    << ", deposit phi " << cell.phi_deposit << ", start phi " << cell.phi_initial;
+  if (ramp.duration > 0)
+    o << ", wall speed ramped from rest over " << ramp.duration << " s (travel " << res.ramp_strain
+      << " h0)";
+  if (cs.precompact)
+    o << " after a dry pre-compaction of " << compaction.inertial_times << " inertial times"
+      << (compaction.sheared ? " and a dry shear of " + std::to_string(cs.precompact_shear_strain) +
+                                   " strain"
+                             : std::string())
+      << " (" << compaction.steps << " steps" << (compaction.settled ? "" : ", not settled") << ")";
+  return o.str();
+}
+
+/// The bulk measures of one sample, appended to the series: wall stresses `w`, the gap h, the
+/// bulk slab (lo, hi) = (excl, h - excl) for phi_s, the shear rate, Z_c, phi_NR, T_g and the
+/// strong network, and the slab profile.
+void append_sample(Series& S, const Simulation& sim, const measure::WallStress& w, double strain,
+                   double h, double excl, double d, double area, double rho)
+{
+  const ParticleSet& P = sim.particles();
+  const double lo = excl, hi = h - excl;
+  const std::size_t n_bins = std::max<std::size_t>(4, static_cast<std::size_t>(2 * h / d));
+  measure::Profile prof = measure::slab_profile(P, 0.0, h, n_bins, area);
+  const measure::LineFit fit = measure::velocity_gradient(P, lo, hi, 2);
+  const measure::Coordination co = measure::coordination(P, sim.contact_counts(), lo, hi, area);
+  S.t.push_back(sim.time());
+  S.strain.push_back(strain);
+  S.h.push_back(h);
+  S.sigma.push_back(w.sigma);
+  S.tau.push_back(w.tau);
+  S.tau_c.push_back(w.tau_c);
+  S.tau_v.push_back(w.tau_v);
+  S.sigma_v.push_back(w.sigma_v);
+  S.sigma_top.push_back(w.sigma_top);
+  S.tau_top.push_back(w.tau_top);
+  S.tau_bottom.push_back(w.tau_bottom);
+  S.mu.push_back(w.sigma > 0 ? w.tau / w.sigma : 0.0);
+  S.phi.push_back(hi > lo ? measure::slab_solid_fraction(P, lo, hi, area) : 0.0);
+  S.shear_rate.push_back(-fit.slope);  // u_z decreases from the moving bottom wall upwards
+  S.Z_c.push_back(co.Z_c);
+  S.phi_NR.push_back(co.phi_NR);
+  S.T_g.push_back(measure::granular_temperature(P, prof, lo, hi, rho));
+  const measure::StrongNetwork sn = measure::strong_network_measures(P, sim.pairs(), lo, hi);
+  S.strong_contacts.push_back(sn.contact_share);
+  S.strong_force.push_back(sn.force_share);
+  S.strong_cluster.push_back(sn.largest_cluster);
+  S.profiles.push_back(std::move(prof));
+}
+
+/// VTK frames of the particles and the strong force network every `every` strains (0: none),
+/// with their ParaView collections.
+struct VtkFrames
+{
+  long frame = 0;
+  double next = -1;  // strain of the next frame; < 0: off
+  std::ostringstream pvd_particles, pvd_network;
+
+  void write_if_due(RunOutput& out, const Simulation& sim, double strain, double every)
+  {
+    if (next < 0 || strain < next)
+      return;
+    const std::string pn = "vtk/particles_" + std::to_string(frame) + ".vtp";
+    const std::string nn = "vtk/network_" + std::to_string(frame) + ".vtp";
+    if (frame == 0)
+      std::filesystem::create_directories(out.path("vtk"));
+    double f_mean = 0;
+    const auto chains = measure::strong_network(sim.particles(), sim.pairs(), f_mean);
+    out.write(pn, measure::particles_vtp(sim.particles()));
+    out.write(nn, measure::force_network_vtp(chains));
+    pvd_particles << "<DataSet timestep=\"" << strain << "\" file=\"" << pn.substr(4) << "\"/>\n";
+    pvd_network << "<DataSet timestep=\"" << strain << "\" file=\"" << nn.substr(4) << "\"/>\n";
+    ++frame;
+    next += every;
   }
+  void write_collections(RunOutput& out) const
+  {
+    if (frame == 0)
+      return;
+    auto pvd = [](const std::string& body) {
+      return "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
+             "<Collection>\n" + body + "</Collection>\n</VTKFile>\n";
+    };
+    out.write("vtk/particles.pvd", pvd(pvd_particles.str()));
+    out.write("vtk/network.pvd", pvd(pvd_network.str()));
+  }
+};
+
+/// The wall stresses of one sample interval, the gap at its end, and the wall's travel over it.
+struct Interval
+{
+  measure::WallStress wall;
+  double gap = 0, travel = 0;
+};
+
+/// One sample interval: `per_sample` steps, the walls' forces averaged over them. While the
+/// start-up ramp runs (and until the wall is at U_w) the wall speed and the grains' linear
+/// profile follow it; with drag the fluid's linear profile (paper section 4.2) spans the current
+/// gap at the moving wall's current speed, u_f,z(x) = U (1 - x / h).
+Interval shear_interval(Simulation& sim, std::size_t ib, std::size_t it, const WallRamp& ramp,
+                        double U_w, const Cell& cell, double dt, long per_sample, bool drag_on)
+{
+  const RigidGroup& bot = sim.rigid_group(ib);
+  const RigidGroup& tp = sim.rigid_group(it);
+  RigidGroup acc_b, acc_t;  // sums of the wall forces over the sample interval
+  const bool ramping = ramp.active(sim.time()) || bot.velocity.z != U_w;
+  double travel = 0;  // m, the wall's travel over the sample interval (ramping)
+  for (long k = 0; k < per_sample; ++k)
+  {
+    if (ramping)
+    {
+      const double u = ramp.speed(sim.time());
+      raise_linear_profile(sim, ib, u, cell.x_top0 + tp.displacement.x);
+      travel += u * dt;
+    }
+    if (drag_on)
+      set_shear_profile(sim.mutable_settings().drag, bot.velocity.z, cell.x_top0 + tp.displacement.x);
+    sim.step();
+    acc_b.contact_force += bot.contact_force;
+    acc_b.lubrication_force += bot.lubrication_force;
+    acc_t.contact_force += tp.contact_force;
+    acc_t.lubrication_force += tp.lubrication_force;
+  }
+  const double inv = 1.0 / static_cast<double>(per_sample);
+  acc_b.contact_force *= inv;
+  acc_b.lubrication_force *= inv;
+  acc_t.contact_force *= inv;
+  acc_t.lubrication_force *= inv;
+  Interval r;
+  r.wall = measure::wall_stress(acc_b, acc_t, cell.area);
+  r.gap = cell.x_top0 + tp.displacement.x;
+  r.travel = ramping ? travel : U_w * per_sample * dt;
+  return r;
+}
+
+/// The shear stage's own checkpoint entries (docs/checkpoints.md): the series, the strain, the
+/// VTK frames, the wall time so far and the pre-compaction's outcome.
+void save_shear_state(SceneData& d, const Series& S, double strain, const VtkFrames& vtk,
+                      double elapsed, const Cell& cell, const Compaction& compaction)
+{
+  save_series(S, d);
+  d.set("strain", strain);
+  d.set_integer("vtk_frame", vtk.frame);
+  d.set("next_vtk", vtk.next);
+  d.texts["pvd_particles"] = vtk.pvd_particles.str();
+  d.texts["pvd_network"] = vtk.pvd_network.str();
+  d.set("elapsed", elapsed);
+  d.set("x_top0", cell.x_top0);
+  d.set("phi_initial", cell.phi_initial);
+  d.set("compaction_inertial_times", compaction.inertial_times);
+  d.set_integer("compaction_steps", compaction.steps);
+  d.set_integer("compaction_settled", compaction.settled ? 1 : 0);
+  d.set_integer("compaction_sheared", compaction.sheared ? 1 : 0);
+  d.texts["stage"] = "shear";
+}
+
+void restore_shear_state(const SceneData& R, Series& S, double& strain, VtkFrames& vtk)
+{
+  S = load_series(R);
+  strain = R.real("strain");
+  vtk.frame = static_cast<long>(R.integer("vtk_frame"));
+  vtk.next = R.real("next_vtk");
+  vtk.pvd_particles << R.text("pvd_particles");
+  vtk.pvd_network << R.text("pvd_network");
+}
+
+/// The log line of a convergence check: the window's means and standard errors.
+std::string check_line(const Series& S, double strain, const measure::SteadyWindow& window,
+                       const Measured& mu, const Measured& phi)
+{
+  std::ostringstream o;
+  o << std::setprecision(4) << "strain " << strain << ": mu " << mu.value << " +- " << mu.error
+    << ", phi " << phi.value << " +- " << phi.error << ", window from strain "
+    << S.strain[window.start] << (window.steady ? " steady" : " not steady") << " (z "
+    << window.max_z << ")";
+  return o.str();
+}
+
+/// The set-up's numbers in the result: controls, stiffness, the packing as it starts.
+void record_setup(ShearCellResult& res, const ShearCellSettings& cs, const CellControls& ctl,
+                  const Cell& cell, const Compaction& compaction)
+{
+  res.stiffness_number = ctl.kappa;
+  res.sigma = cs.sigma;
+  res.wall_velocity = ctl.U_w;
+  res.eta_f = ctl.eta_f;
+  res.youngs_modulus = ctl.E;
   res.n_particles = cs.n_particles;
   res.n_wall_particles = cell.n_wall;
   res.lateral_size = cell.L;
   res.initial_solid_fraction = cell.phi_initial;
   res.initial_max_overlap = cell.max_overlap;
   res.precompaction_steps = compaction.steps;
+}
 
-  Simulation sim(make_cell_settings(cs, m, E, eta_f, U_w, h_expected, cell.L, x_top_built));
-  sim.particles() = std::move(p);
-  sim.sort_spatially();
-  const auto [ib, it] = add_walls(sim, cs, cell, bottom_ids.size(), U_start, t_inertial);
-  // The start-up ramp runs on the shear's own clock (sim.time(), restored by a restart) over the
-  // gap it started from (x_top0, in the checkpoint): a restart needs no state of its own.
-  const WallRamp ramp(U_w, ramp_strain, cell.x_top0);
-
-  const double gamma_nominal = U_w / h_expected;
-  sim.mutable_settings().impact_speed =
-      std::max(2 * v_inertial, 2 * gamma_nominal * m.d_max);
-  const TimeStepEstimate est = sim.time_step_estimate();
-  sim.mutable_settings().dt = est.stable;
-  res.time_step = est.stable;
-  if (restart)
-    read_checkpoint(sim, ck->path());
-  else
-    sim.initialise();
-  if (sim.settings().lubrication.active())
-    res.lubrication_integration = lubrication_integration_name(sim.settings().lubrication.integration);
-  {
-    std::ostringstream o;
-    o << "shear cell: " << cs.n_particles << " grains + " << cell.n_wall << " wall grains, L = "
-      << cell.L << " m, h0 = " << cell.x_top0 << " m, U_w = " << U_w << " m/s, eta_f = " << eta_f
-      << " Pa s, E = " << E << " Pa (kappa " << res.stiffness_number << "), dt = " << est.stable
-      << " s (" << est.limited_by << ")"
-      << (sim.settings().lubrication.active() ? ", " + res.lubrication_integration + " lubrication"
-                                              : std::string())
-      << ", deposit phi " << cell.phi_deposit << ", start phi "
-      << cell.phi_initial;
-    if (ramp.duration > 0)
-      o << ", wall speed ramped from rest over " << ramp.duration << " s (travel "
-        << ramp_strain << " h0)";
-    if (cs.precompact)
-      o << " after a dry pre-compaction of " << compaction.inertial_times << " inertial times"
-        << (compaction.sheared ? " and a dry shear of " + std::to_string(cs.precompact_shear_strain) +
-                                     " strain"
-                               : std::string())
-        << " (" << compaction.steps << " steps" << (compaction.settled ? "" : ", not settled") << ")";
-    log(o.str());
-  }
-
-  // Sampling: every `per_sample` steps; wall forces averaged over every step in between.
-  const double h_scale = h_expected;
-  const long per_sample =
-      std::max(1L, static_cast<long>(std::lround(cs.sample_strain * h_scale / (U_w * est.stable))));
-  const long samples_per_check =
-      std::max(1L, static_cast<long>(std::lround(cs.check_strain / cs.sample_strain)));
-  const std::size_t min_steady_samples =
-      static_cast<std::size_t>(std::ceil(cs.min_steady_strain / cs.sample_strain));
-  const double excl = cs.bulk_exclusion * d;
-  Series S;
-  double strain = 0;
-  long vtk_frame = 0;
-  double next_vtk = cs.vtk_every_strain > 0 ? 0.0 : -1.0;
-  std::ostringstream pvd_p, pvd_n;
-  measure::SteadyWindow window;
-  const RigidGroup& bot = sim.rigid_group(ib);
-  const RigidGroup& tp = sim.rigid_group(it);
-  auto elapsed = [&] {
-    return elapsed_before +
-           std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  };
-  if (restart)
-  {
-    S = load_series(*R);
-    strain = R->real("strain");
-    vtk_frame = static_cast<long>(R->integer("vtk_frame"));
-    next_vtk = R->real("next_vtk");
-    pvd_p << R->text("pvd_particles");
-    pvd_n << R->text("pvd_network");
-    std::ostringstream o;
-    o << std::setprecision(6) << "restart from " << ck->path() << " at step "
-      << compaction.steps + sim.step_count() << ", strain " << strain << " (" << S.t.size()
-      << " samples)";
-    log(o.str());
-  }
-  const auto save = [&](SceneData& d) {
-    save_series(S, d);
-    d.set("strain", strain);
-    d.set_integer("vtk_frame", vtk_frame);
-    d.set("next_vtk", next_vtk);
-    d.texts["pvd_particles"] = pvd_p.str();
-    d.texts["pvd_network"] = pvd_n.str();
-    d.set("elapsed", elapsed());
-    d.set("x_top0", cell.x_top0);
-    d.set("phi_initial", cell.phi_initial);
-    d.set("compaction_inertial_times", compaction.inertial_times);
-    d.set_integer("compaction_steps", compaction.steps);
-    d.set_integer("compaction_settled", compaction.settled ? 1 : 0);
-    d.set_integer("compaction_sheared", compaction.sheared ? 1 : 0);
-    d.texts["stage"] = "shear";
-  };
-  const bool drag_on = sim.settings().drag.active();
-  for (;;)
-  {
-    RigidGroup acc_b, acc_t;  // sums of the wall forces over the sample interval
-    // (also after the ramp's clock ran out, until the wall is at U_w: no-op without a ramp)
-    const bool ramping = ramp.active(sim.time()) || bot.velocity.z != U_w;
-    double travel = 0;        // m, the wall's travel over the sample interval (ramping)
-    for (long k = 0; k < per_sample; ++k)
-    {
-      if (ramping)
-      {
-        const double u = ramp.speed(sim.time());
-        raise_linear_profile(sim, ib, u, cell.x_top0 + tp.displacement.x);
-        travel += u * est.stable;
-      }
-      if (drag_on)
-      {
-        // The fluid's linear profile (paper section 4.2) spans the current gap at the moving
-        // wall's current speed: u_f,z(x) = U (1 - x / h), h the servo wall's plane now.
-        set_shear_profile(sim.mutable_settings().drag, bot.velocity.z,
-                          cell.x_top0 + tp.displacement.x);
-      }
-      sim.step();
-      acc_b.contact_force += bot.contact_force;
-      acc_b.lubrication_force += bot.lubrication_force;
-      acc_t.contact_force += tp.contact_force;
-      acc_t.lubrication_force += tp.lubrication_force;
-    }
-    const double inv = 1.0 / static_cast<double>(per_sample);
-    acc_b.contact_force *= inv; acc_b.lubrication_force *= inv;
-    acc_t.contact_force *= inv; acc_t.lubrication_force *= inv;
-    const measure::WallStress w = measure::wall_stress(acc_b, acc_t, cell.area);
-    const double h = cell.x_top0 + tp.displacement.x;
-    strain += (ramping ? travel : U_w * per_sample * est.stable) / h;
-    const ParticleSet& P = sim.particles();
-    const double lo = excl, hi = h - excl;
-    const std::size_t n_bins = std::max<std::size_t>(4, static_cast<std::size_t>(2 * h / d));
-    measure::Profile prof = measure::slab_profile(P, 0.0, h, n_bins, cell.area);
-    const measure::LineFit fit = measure::velocity_gradient(P, lo, hi, 2);
-    const measure::Coordination co = measure::coordination(P, sim.contact_counts(), lo, hi, cell.area);
-    S.t.push_back(sim.time());
-    S.strain.push_back(strain);
-    S.h.push_back(h);
-    S.sigma.push_back(w.sigma);
-    S.tau.push_back(w.tau);
-    S.tau_c.push_back(w.tau_c);
-    S.tau_v.push_back(w.tau_v);
-    S.sigma_v.push_back(w.sigma_v);
-    S.sigma_top.push_back(w.sigma_top);
-    S.tau_top.push_back(w.tau_top);
-    S.tau_bottom.push_back(w.tau_bottom);
-    S.mu.push_back(w.sigma > 0 ? w.tau / w.sigma : 0.0);
-    S.phi.push_back(hi > lo ? measure::slab_solid_fraction(P, lo, hi, cell.area) : 0.0);
-    S.shear_rate.push_back(-fit.slope);  // u_z decreases from the moving bottom wall upwards
-    S.Z_c.push_back(co.Z_c);
-    S.phi_NR.push_back(co.phi_NR);
-    S.T_g.push_back(measure::granular_temperature(P, prof, lo, hi, rho));
-    {
-      const measure::StrongNetwork sn = measure::strong_network_measures(P, sim.pairs(), lo, hi);
-      S.strong_contacts.push_back(sn.contact_share);
-      S.strong_force.push_back(sn.force_share);
-      S.strong_cluster.push_back(sn.largest_cluster);
-    }
-    S.profiles.push_back(std::move(prof));
-
-    if (hooks.output && next_vtk >= 0 && strain >= next_vtk)
-    {
-      const std::string pn = "vtk/particles_" + std::to_string(vtk_frame) + ".vtp";
-      const std::string nn = "vtk/network_" + std::to_string(vtk_frame) + ".vtp";
-      if (vtk_frame == 0)
-        std::filesystem::create_directories(hooks.output->path("vtk"));
-      double f_mean = 0;
-      const auto chains = measure::strong_network(P, sim.pairs(), f_mean);
-      hooks.output->write(pn, measure::particles_vtp(P));
-      hooks.output->write(nn, measure::force_network_vtp(chains));
-      pvd_p << "<DataSet timestep=\"" << strain << "\" file=\"" << pn.substr(4) << "\"/>\n";
-      pvd_n << "<DataSet timestep=\"" << strain << "\" file=\"" << nn.substr(4) << "\"/>\n";
-      ++vtk_frame;
-      next_vtk += cs.vtk_every_strain;
-    }
-    if (hooks.progress)
-      hooks.progress(std::min(1.0, strain / cs.strain_budget), strain);
-
-    const bool budget_spent = strain >= cs.strain_budget;
-    const bool out_of_time = cs.max_wall_time > 0 && elapsed() > cs.max_wall_time;
-    if (static_cast<long>(S.t.size()) % samples_per_check == 0 || budget_spent || out_of_time)
-    {
-      window = steady_after_ramp(S, ramp, min_steady_samples);
-      const Measured mu = measured(S.mu, window.start), phi = measured(S.phi, window.start);
-      std::ostringstream o;
-      o << std::setprecision(4) << "strain " << strain << ": mu " << mu.value << " +- "
-        << mu.error << ", phi " << phi.value << " +- " << phi.error << ", window from strain "
-        << S.strain[window.start] << (window.steady ? " steady" : " not steady") << " (z "
-        << window.max_z << ")";
-      log(o.str());
-      if (window.steady && mu.error <= cs.tolerance_mu && phi.error <= cs.tolerance_phi)
-      {
-        res.converged = true;
-        res.stop_reason = "standard errors below tolerance";
-        break;
-      }
-      if (budget_spent || out_of_time)
-      {
-        res.stop_reason = budget_spent ? "strain budget spent" : "wall-time limit";
-        // Not finished: keep the state so the run can go on with a larger limit.
-        if (ck && hooks.checkpoint_on_limit)
-        {
-          SceneData d;
-          save(d);
-          ck->write(&sim, std::move(d), compaction.steps + sim.step_count());
-          res.continuable = true;
-          log("stopped unconverged (" + res.stop_reason + "): to go on, rerun with --set "
-              "checkpoint/restart=true and a larger shear_cell/" +
-              (budget_spent ? "strain_budget" : "max_wall_time"));
-        }
-        break;
-      }
-    }
-    // The step count runs over the whole run: pre-compaction steps, then those plus the shear's.
-    if (ck)
-      ck->poll(&sim, compaction.steps + sim.step_count(), save);
-  }
-
-  // Results over the steady window (the MSER window when the run stopped unsteady).
-  const std::size_t b = window.start;
+/// How the run went: steady or not, strains, the ramp's end, steps and the multiple-time-stepping
+/// intervals in use.
+void fill_run(ShearCellResult& res, const Series& S, const measure::SteadyWindow& window,
+              double strain, const WallRamp& ramp, const Simulation& sim)
+{
   res.steady = window.steady;
   res.total_strain = strain;
-  res.steady_start_strain = S.strain[b];
+  res.steady_start_strain = S.strain[window.start];
   if (ramp.duration > 0)
   {
     const std::size_t first = first_after_ramp(S, ramp);
@@ -931,6 +883,53 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
   res.steps = sim.step_count();
   res.far_lubrication_interval = sim.far_interval_in_use();
   res.far_geometry_interval = sim.far_geometry_interval_in_use();
+}
+
+std::string done_line(const ShearCellResult& res)
+{
+  std::ostringstream o;
+  o << std::setprecision(4) << "shear cell done (" << res.stop_reason << "): mu_eff "
+    << res.mu_eff.value << " +- " << res.mu_eff.error << ", phi_s " << res.phi_s.value << " +- "
+    << res.phi_s.error << ", I_c " << res.I_c.value << ", I_v " << res.I_v.value << ", "
+    << res.steps << " steps, " << res.wall_time << " s";
+  return o.str();
+}
+
+/// The checkpoint to continue from (none without a restart): of either stage, "precompacting"
+/// (inside the dry pre-compaction: the scene is rebuilt as in a fresh run and the pre-compaction
+/// continues from the file) or "shear" (after it: its outcome and the sheared state come from the
+/// file). Any other stage, or "precompacting" without a pre-compaction, is refused.
+const SceneData* usable_checkpoint(const Checkpointer* ck, bool precompact)
+{
+  const SceneData* R = ck && ck->restarting() ? &ck->restored() : nullptr;
+  const std::string stage = R && R->has_text("stage") ? R->text("stage") : "";
+  if (R && stage != "shear" && !(stage == "precompacting" && precompact))
+    throw InputError("checkpoint/restart: " + ck->path() +
+                     " is not a usable checkpoint (scene stage '" + stage + "')");
+  return R;
+}
+
+/// Sampling: a sample every `per_sample` steps (sample_strain of the expected gap at U_w), the
+/// wall forces averaged over every step in between; a convergence check every `per_check`
+/// samples; a steady window of at least `min_steady` samples.
+struct Sampling
+{
+  long per_sample = 1, per_check = 1;
+  std::size_t min_steady = 1;
+  Sampling(const ShearCellSettings& cs, double h_expected, double U_w, double dt)
+      : per_sample(std::max(1L, static_cast<long>(std::lround(cs.sample_strain * h_expected / (U_w * dt))))),
+        per_check(std::max(1L, static_cast<long>(std::lround(cs.check_strain / cs.sample_strain)))),
+        min_steady(static_cast<std::size_t>(std::ceil(cs.min_steady_strain / cs.sample_strain)))
+  {
+  }
+};
+
+/// The results over the steady window from sample b on: means and standard errors, the bulk
+/// I_c = gamma_dot d / sqrt(sigma / rho_p), I_v = eta_f gamma_dot / sigma, St = I_c^2 / I_v,
+/// Ge's G and A (paper Eq. 2.8), and the time-averaged profiles.
+void fill_measured(ShearCellResult& res, const Series& S, std::size_t b, double d, double rho,
+                   double eta_f, double U_w)
+{
   res.n_samples = S.t.size();
   res.n_steady_samples = S.t.size() - b;
   res.mu_eff = measured(S.mu, b);
@@ -999,36 +998,172 @@ ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
     res.profile_phi = ph;
     res.profile_uz = uz;
   }
-  res.wall_time = elapsed();
-  if (hooks.output)
+}
+
+/// time_series.csv and .h5 (with the result), profiles.csv and the VTK collections.
+void write_cell_outputs(RunOutput& out, const Series& S, const ShearCellResult& res, const VtkFrames& vtk)
+{
+  const std::vector<TableColumn> series = series_columns(S);
+  out.write("time_series.csv", columns_csv(series));
+  write_hdf5_table(out.path("time_series.h5"), "time_series", series,
+                   {{"source", "viscol shear-cell"}, {"result", res.to_json().dump()}});
+  std::ostringstream o;
+  o << std::setprecision(10) << "# units: x m (from the bottom wall plane), phi -, u_z m/s\nx,phi,u_z\n";
+  for (std::size_t j = 0; j < res.profile_x.size(); ++j)
+    o << res.profile_x[j] << ',' << res.profile_phi[j] << ',' << res.profile_uz[j] << '\n';
+  out.write("profiles.csv", o.str());
+  vtk.write_collections(out);
+}
+}  // namespace
+
+ShearCellResult run_shear_cell(const ShearCellSettings& cs, const Material& m,
+                               const ShearCellHooks& hooks)
+{
+  cs.validate();
+  m.validate();
+  const auto wall_start = std::chrono::steady_clock::now();
+  Checkpointer* ck = hooks.checkpoint;
+  const SceneData* R = usable_checkpoint(ck, cs.precompact);
+  const bool restart = R && R->text("stage") == "shear";
+  const double elapsed_before = R ? R->real("elapsed") : 0.0;
+  auto log = [&](const std::string& line) {
+    if (hooks.log)
+      hooks.log(line);
+  };
+  auto elapsed = [&] {
+    return elapsed_before +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  };
+  ShearCellResult res;
+  const double d = m.d_mean(), rho = m.rho_p, sigma = cs.sigma;
+  const double v_inertial = std::sqrt(sigma / rho);  // m/s
+  const double t_inertial = d / v_inertial;          // s
+  const double h_expected = expected_gap(cs, m);
+  // The start-up ramp (shear_cell/ramp_strain, or the rule of shear_cell/ramp_coefficient).
+  cs.validate_ramp(m);
+  const double ramp_strain = cs.ramp_strain_for(m);
+  res.ramp_strain = ramp_strain;
+  const CellControls ctl = cell_controls(cs, m, h_expected, t_inertial);
+  const double U_w = ctl.U_w, eta_f = ctl.eta_f, E = ctl.E;
+
+  ParticleSet p;
+  std::vector<std::size_t> bottom_ids, top_ids;
+  // The wall's speed when the shear starts: U_w over a linear profile, or 0 (grains at rest)
+  // with a start-up ramp (shear_cell/ramp_strain).
+  const double U_start = ramp_strain > 0 ? 0.0 : U_w;
+  Cell cell = build_cell(cs, m, U_start, p, bottom_ids, top_ids);
+  const double x_top_built = cell.x_top0;
+  Compaction compaction;
+  if (restart)
   {
-    const std::vector<TableColumn> series = series_columns(S);
-    hooks.output->write("time_series.csv", columns_csv(series));
-    write_hdf5_table(hooks.output->path("time_series.h5"), "time_series", series,
-                     {{"source", "viscol shear-cell"}, {"result", res.to_json().dump()}});
-    std::ostringstream o;
-    o << std::setprecision(10) << "# units: x m (from the bottom wall plane), phi -, u_z m/s\nx,phi,u_z\n";
-    for (std::size_t j = 0; j < res.profile_x.size(); ++j)
-      o << res.profile_x[j] << ',' << res.profile_phi[j] << ',' << res.profile_uz[j] << '\n';
-    hooks.output->write("profiles.csv", o.str());
-    if (vtk_frame > 0)
-    {
-      auto pvd = [](const std::string& body) {
-        return "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
-               "<Collection>\n" + body + "</Collection>\n</VTKFile>\n";
-      };
-      hooks.output->write("vtk/particles.pvd", pvd(pvd_p.str()));
-      hooks.output->write("vtk/network.pvd", pvd(pvd_n.str()));
-    }
+    // The pre-compaction is not redone: its outcome comes from the checkpoint (the particle
+    // state is read after the scene is assembled).
+    compaction = compaction_from_checkpoint(*R, cell);
   }
+  else if (cs.precompact)
   {
+    const double dry_shear = eta_f > 0 ? cs.precompact_shear_strain : 0.0;
+    CompactionCheckpoint io;
+    io.ck = ck;
+    io.stamp = [&](SceneData& d) { d.set("elapsed", elapsed()); };
+    io.log = log;
+    compaction = precompact(cs, m, E, cell, h_expected, p, bottom_ids.size(), t_inertial, U_w,
+                            dry_shear, io);
+    start_after_compaction(p, cell, compaction, U_start);
+  }
+  record_setup(res, cs, ctl, cell, compaction);
+
+  Simulation sim(make_cell_settings(cs, m, E, eta_f, U_w, h_expected, cell.L, x_top_built));
+  sim.particles() = std::move(p);
+  sim.sort_spatially();
+  const auto [ib, it] = add_walls(sim, cs, cell, bottom_ids.size(), U_start, t_inertial);
+  // The start-up ramp runs on the shear's own clock (sim.time(), restored by a restart) over the
+  // gap it started from (x_top0, in the checkpoint): a restart needs no state of its own.
+  const WallRamp ramp(U_w, ramp_strain, cell.x_top0);
+
+  const double gamma_nominal = U_w / h_expected;
+  sim.mutable_settings().impact_speed =
+      std::max(2 * v_inertial, 2 * gamma_nominal * m.d_max);
+  const TimeStepEstimate est = sim.time_step_estimate();
+  sim.mutable_settings().dt = est.stable;
+  res.time_step = est.stable;
+  if (restart)
+    read_checkpoint(sim, ck->path());
+  else
+    sim.initialise();
+  if (sim.settings().lubrication.active())
+    res.lubrication_integration = lubrication_integration_name(sim.settings().lubrication.integration);
+  log(start_line(cs, cell, U_w, eta_f, E, res, est, ramp, compaction));
+
+  const Sampling sampling(cs, h_expected, U_w, est.stable);
+  const double excl = cs.bulk_exclusion * d;
+  Series S;
+  double strain = 0;
+  VtkFrames vtk;
+  vtk.next = cs.vtk_every_strain > 0 ? 0.0 : -1.0;
+  measure::SteadyWindow window;
+  if (restart)
+  {
+    restore_shear_state(*R, S, strain, vtk);
     std::ostringstream o;
-    o << std::setprecision(4) << "shear cell done (" << res.stop_reason << "): mu_eff "
-      << res.mu_eff.value << " +- " << res.mu_eff.error << ", phi_s " << res.phi_s.value
-      << " +- " << res.phi_s.error << ", I_c " << res.I_c.value << ", I_v " << res.I_v.value
-      << ", " << res.steps << " steps, " << res.wall_time << " s";
+    o << std::setprecision(6) << "restart from " << ck->path() << " at step "
+      << compaction.steps + sim.step_count() << ", strain " << strain << " (" << S.t.size() << " samples)";
     log(o.str());
   }
+  const auto save = [&](SceneData& d) { save_shear_state(d, S, strain, vtk, elapsed(), cell, compaction); };
+  const bool drag_on = sim.settings().drag.active();
+  for (;;)
+  {
+    const Interval iv = shear_interval(sim, ib, it, ramp, U_w, cell, est.stable, sampling.per_sample, drag_on);
+    strain += iv.travel / iv.gap;
+    append_sample(S, sim, iv.wall, strain, iv.gap, excl, d, cell.area, rho);
+    if (hooks.output)
+      vtk.write_if_due(*hooks.output, sim, strain, cs.vtk_every_strain);
+    if (hooks.progress)
+      hooks.progress(std::min(1.0, strain / cs.strain_budget), strain);
+
+    const bool budget_spent = strain >= cs.strain_budget;
+    const bool out_of_time = cs.max_wall_time > 0 && elapsed() > cs.max_wall_time;
+    if (static_cast<long>(S.t.size()) % sampling.per_check == 0 || budget_spent || out_of_time)
+    {
+      window = steady_after_ramp(S, ramp, sampling.min_steady);
+      const Measured mu = measured(S.mu, window.start), phi = measured(S.phi, window.start);
+      log(check_line(S, strain, window, mu, phi));
+      if (window.steady && mu.error <= cs.tolerance_mu && phi.error <= cs.tolerance_phi)
+      {
+        res.converged = true;
+        res.stop_reason = "standard errors below tolerance";
+        break;
+      }
+      if (budget_spent || out_of_time)
+      {
+        res.stop_reason = budget_spent ? "strain budget spent" : "wall-time limit";
+        // Not finished: keep the state so the run can go on with a larger limit.
+        if (ck && hooks.checkpoint_on_limit)
+        {
+          SceneData d;
+          save(d);
+          ck->write(&sim, std::move(d), compaction.steps + sim.step_count());
+          res.continuable = true;
+          log("stopped unconverged (" + res.stop_reason + "): to go on, rerun with --set "
+              "checkpoint/restart=true and a larger shear_cell/" +
+              (budget_spent ? "strain_budget" : "max_wall_time"));
+        }
+        break;
+      }
+    }
+    // The step count runs over the whole run: pre-compaction steps, then those plus the shear's.
+    if (ck)
+      ck->poll(&sim, compaction.steps + sim.step_count(), save);
+  }
+
+  // Results over the steady window (the MSER window when the run stopped unsteady).
+  fill_run(res, S, window, strain, ramp, sim);
+  fill_measured(res, S, window.start, d, rho, eta_f, U_w);
+  res.wall_time = elapsed();
+  if (hooks.output)
+    write_cell_outputs(*hooks.output, S, res, vtk);
+  log(done_line(res));
   return res;
 }
 
