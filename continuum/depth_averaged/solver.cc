@@ -90,16 +90,27 @@ void Solver::resize_work()
   face_mass.assign(n + 1, 0.0);
   face_mom.assign(n + 1, 0.0);
   stuck.assign(n, 0);
+  fr_cell.assign(n, 0);
+  for (auto* v : {&fr_a, &fr_kc, &fr_kv, &fr_v})
+    v->assign(n, 0.0);
+  fr_ok.assign(n, 0);
   inv_width.resize(n);
   inv_spacing.assign(n + 1, 0.0);
+  inv_face_width.assign(n + 1, 0.0);
   for (std::size_t k = 0; k < n; ++k)
   {
     inv_width[k] = 1 / mesh.widths()[k];
     if (k > 0)
       inv_spacing[k] = 1 / (mesh.centres()[k] - mesh.centres()[k - 1]);
   }
-  fconst = FrictionConstants::of(prm.friction);
+  for (std::size_t f = 0; f <= n; ++f)
+  {
+    const std::size_t L = f > 0 ? f - 1 : 0, R = f < n ? f : n - 1;
+    inv_face_width[f] = 1 / std::min(mesh.widths()[L], mesh.widths()[R]);
+  }
+  fconst = FrictionConstants::of(prm.friction, G);
   mu_s = fconst.mu_s;
+  measured.valid = false;  // a new mesh or state: the next step measures it itself
   win_lo = 0;
   win_hi = -1;
   update_window();
@@ -107,15 +118,26 @@ void Solver::resize_work()
 
 void Solver::update_window()
 {
-  // Margin: a stage moves the front by at most half a cell (CFL <= 1/2), so a step wets at most
-  // two more cells; the reconstruction reads one neighbour beyond those.
-  constexpr int margin = 3;
+  if (measured.valid)
+  {
+    set_window(measured.first_wet, measured.last_wet);
+    return;
+  }
   const int n = mesh.n_cells();
   int a = 0, b = n - 1;
   while (a < n && depth[a] <= 0)
     ++a;
   while (b >= a && depth[b] <= 0)
     --b;
+  set_window(a, b);
+}
+
+void Solver::set_window(int a, int b)
+{
+  // Margin: a stage moves the front by at most half a cell (CFL <= 1/2), so a step wets at most
+  // two more cells; the reconstruction reads one neighbour beyond those.
+  constexpr int margin = 3;
+  const int n = mesh.n_cells();
   int lo = 0, hi = -1;
   if (a <= b)
   {
@@ -140,6 +162,8 @@ double Solver::mass() const
 
 double Solver::max_velocity(double min_depth) const
 {
+  if (measured.valid && min_depth <= sch.dry_depth)
+    return measured.max_u;  // the same cells, measured by the last step's final pass
   double u = 0;
   for (int k = win_lo; k <= win_hi; ++k)
     if (depth[k] > min_depth && depth[k] > sch.dry_depth)
@@ -147,14 +171,13 @@ double Solver::max_velocity(double min_depth) const
   return u;
 }
 
-double Solver::cfl_step() const
+double Solver::cfl_rate() const
 {
   // HLL signal speeds of the first-order face states: max(|u| + c) between wet cells, |u| + 2c
   // towards a dry neighbour (the dry-front speed). The stages check the speeds of the
   // reconstructed states and halve the step if the positivity limit is exceeded. Faces outside
   // the window lie between dry cells (speed 0).
   const int n = mesh.n_cells();
-  const double* dx = mesh.widths().data();
   const double* h = depth.data();
   const double* q = discharge.data();
   const double dry = sch.dry_depth;
@@ -173,9 +196,9 @@ double Solver::cfl_step() const
     if (dryL && dryR)
       continue;
     const double sp = std::max(speed(L, dryR), speed(R, dryL));
-    rate = std::max(rate, sp / std::min(dx[L], dx[R]));
+    rate = std::max(rate, sp * inv_face_width[f]);
   }
-  return rate > 0 ? sch.cfl / rate : sch.max_dt;
+  return rate;
 }
 
 double Solver::euler_stage(const double* h, const double* q, double dt, double* h_out,
@@ -189,6 +212,7 @@ double Solver::euler_stage(const double* h, const double* q, double dt, double* 
   const double* dx = mesh.widths().data();
   const double* idx = inv_width.data();
   const double* idc = inv_spacing.data();
+  const double* ifw = inv_face_width.data();
   const double dry = sch.dry_depth;
   const double wall_l = prm.left == Boundary::wall ? -1.0 : 1.0;
   const double wall_r = prm.right == Boundary::wall ? -1.0 : 1.0;
@@ -271,8 +295,7 @@ double Solver::euler_stage(const double* h, const double* q, double dt, double* 
     const Flux F = hll_flux(hL, uL, hR, uR, kG);
     fm[f] = F.mass;
     fq[f] = F.momentum;
-    const double inv_w = f == 0 ? idx[0] : f == n ? idx[n - 1] : std::max(idx[f - 1], idx[f]);
-    cfl_used = std::max(cfl_used, F.max_speed * inv_w);
+    cfl_used = std::max(cfl_used, F.max_speed * ifw[f]);
   }
   cfl_used *= dt;
   if (prm.left == Boundary::wall && lo == 0)
@@ -322,7 +345,8 @@ double Solver::euler_stage(const double* h, const double* q, double dt, double* 
 
 double Solver::step(double t_stop)
 {
-  double dt = std::min({cfl_step(), sch.max_dt, t_stop - t});
+  const double rate = measured.valid ? measured.rate : cfl_rate();
+  double dt = std::min({rate > 0 ? sch.cfl / rate : sch.max_dt, sch.max_dt, t_stop - t});
   constexpr int max_retries = 20;
   for (int attempt = 0; attempt <= max_retries; ++attempt)
   {
@@ -343,7 +367,17 @@ double Solver::step(double t_stop)
     const double dry = sch.dry_depth;
     const bool friction = prm.friction.mode != Friction::none;
     bool finite = true;
-    for (int k = win_lo; k <= win_hi; ++k)
+    const int lo = win_lo, hi = win_hi, n = mesh.n_cells();
+    const FrictionModel& fmod = prm.friction;
+    // Eq. 3.1a with Eq. 3.2: friction_update's pieces as passes over the moving cells (the
+    // same operations, so the same numbers; independent cells in short loops run faster than one
+    // cell's dependent chain after another). Other laws: friction_update per cell.
+    const bool passes = friction && fconst.inline_mu && fconst.inline_phi && fconst.G == G &&
+                        (fmod.mode == Friction::full || fmod.mode == Friction::mu_i);
+    const double c = dt * G;
+    int moving = 0;
+    int* fk = fr_cell.data();
+    for (int k = lo; k <= hi; ++k)
     {
       // Heun / SSP-RK2: the average of the start and the second stage.
       h[k] = 0.5 * (h[k] + h2[k]);
@@ -351,10 +385,84 @@ double Solver::step(double t_stop)
       // (else the average would only halve its momentum each step and never stop it).
       q[k] = h[k] > dry && q2[k] != 0 ? 0.5 * (q[k] + q2[k]) : 0.0;
       // Implicit basal friction over the step (first-order splitting after the SSP-RK2 update).
-      if (friction && q[k] != 0)
-        q[k] = h[k] * friction_update(q[k], h[k], dt, G, prm.friction, fconst);
-      finite = finite && std::isfinite(h[k]) && std::isfinite(q[k]);
+      if (!friction || q[k] == 0)
+        continue;
+      if (!passes)
+        q[k] = h[k] * friction_update(q[k], h[k], dt, G, fmod, fconst);
+      else if (std::abs(q[k]) <= c * mu_s * h[k])  // friction_update's stop test: exact rest
+        q[k] = 0;
+      else
+        fk[moving++] = k;
     }
+    if (moving > 0)
+    {
+      const bool viscous = fmod.mode != Friction::mu_i;
+      double* fa = fr_a.data();
+      double* fkc = fr_kc.data();
+      double* fkv = fr_kv.data();
+      double* fv = fr_v.data();
+      char* fok = fr_ok.data();
+      for (int j = 0; j < moving; ++j)
+      {
+        const int k = fk[j];
+        fa[j] = std::abs(q[k]) / h[k];
+        const InertialFactors kf = paper_closure(fa[j], h[k], fconst, viscous);
+        fkc[j] = kf.kc;
+        fkv[j] = kf.kv;
+      }
+      for (int j = 0; j < moving; ++j)
+      {
+        const OneStep s = paper_one_step(fa[j], c, fkc[j], fkv[j], fconst);
+        fv[j] = s.v;
+        fok[j] = s.accepted;
+      }
+      for (int j = 0; j < moving; ++j)
+      {
+        const int k = fk[j];
+        const double v =
+            fok[j] ? fv[j] : paper_newton_speed(fa[j], c, fkc[j], fkv[j], fconst, fv[j]);
+        q[k] = h[k] * (q[k] < 0 ? -v : v);
+      }
+    }
+    // The new state measured for the next step (cfl_rate(), max_velocity(), the wet range), face
+    // by face: face k between k-1 and k, then the last face. A cell's speed towards a face is
+    // |u| + c, or |u| + 2c towards a dry neighbour (as in cfl_rate).
+    const double* ifw = inv_face_width.data();
+    double rate_next = 0, max_u = 0;
+    int first_wet = n, last_wet = -1;
+    double u_prev = 0, c_prev = 0;  // the cell left of face k (lo - 1: dry, h = 0)
+    bool wet_prev = false;
+    for (int k = lo; k <= hi; ++k)
+    {
+      finite = finite && std::isfinite(h[k]) && std::isfinite(q[k]);
+      const double hk = h[k];
+      const bool wet = hk > 0;
+      const double uk = hk > dry ? std::abs(q[k] / hk) : 0.0;
+      const double ck = wet ? std::sqrt(kG * hk) : 0.0;
+      if (hk > dry)
+        max_u = std::max(max_u, uk);
+      if (wet)
+      {
+        first_wet = std::min(first_wet, k);
+        last_wet = k;
+      }
+      if (k == 0)  // the back face: the end cell against its mirror image
+      {
+        if (wet)
+          rate_next = std::max(rate_next, (uk + ck) * ifw[0]);
+      }
+      else if (wet || wet_prev)
+      {
+        const double sl = wet_prev ? u_prev + (wet ? 1.0 : 2.0) * c_prev : 0.0;
+        const double sr = wet ? uk + (wet_prev ? 1.0 : 2.0) * ck : 0.0;
+        rate_next = std::max(rate_next, std::max(sl, sr) * ifw[k]);
+      }
+      u_prev = uk;
+      c_prev = ck;
+      wet_prev = wet;
+    }
+    if (hi >= lo && wet_prev)  // the face after the window: a dry cell, or the channel end
+      rate_next = std::max(rate_next, (u_prev + (hi == n - 1 ? 1.0 : 2.0) * c_prev) * ifw[hi + 1]);
     if (!finite)
       for (int k = win_lo; k <= win_hi; ++k)
         if (!std::isfinite(h[k]) || !std::isfinite(q[k]))
@@ -367,6 +475,7 @@ double Solver::step(double t_stop)
     outflow_mass += 0.5 * (m1 + m2);
     t = dt >= t_stop - t ? t_stop : t + dt;
     ++steps;
+    measured = {true, rate_next, max_u, first_wet, last_wet};
     update_window();
     if (sch.adaptive && steps % sch.adapt_interval == 0)
       adapt();
@@ -447,7 +556,7 @@ void Solver::tally_range(rheology::RangeTally& tally, double dt, double min_spee
     const double h = depth[k];
     if (h <= sch.dry_depth || std::abs(discharge[k]) <= min_speed * h)
       continue;
-    const BasalState b = basal_inertial_numbers(h, discharge[k] / h, G, prm.friction);
+    const BasalState b = basal_inertial_numbers(h, discharge[k] / h, G, prm.friction, fconst);
     tally.add(b.Ic, b.Iv, h * dx[k] * dt);
   }
 }

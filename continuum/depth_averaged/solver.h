@@ -134,20 +134,38 @@ private:
   // work arrays (sized once per mesh change; no allocation in the step loop)
   std::vector<double> h1, q1, h2, q2, face_mass, face_mom, u_c, slope_h, slope_u;
   std::vector<char> stuck;
+  // the friction passes over the moving cells: cell index, |u*|, k_c, k_v, speed, accepted
+  std::vector<int> fr_cell;
+  std::vector<double> fr_a, fr_kc, fr_kv, fr_v;
+  std::vector<char> fr_ok;
   std::vector<double> inv_width, inv_spacing;  // 1/dx[k]; 1/(x[k] - x[k-1]) (k >= 1)
+  std::vector<double> inv_face_width;  // face f: 1/min(dx[f-1], dx[f]) (ends: the end cell's)
   /// Every cell outside [lo, hi] is dry (h = q = 0) at the start of the step and in both stages'
   /// work arrays: the loops run over this window only (the state is the same bit for bit).
   int win_lo = 0, win_hi = -1;
+  /// What the last step's final pass measured on the new state, so that the next step needs no
+  /// pass of its own (valid until the mesh or the state is replaced: adapt, restore): the CFL
+  /// rate max(speed / width) over the faces (cfl_rate), max |u| over cells deeper than the dry
+  /// depth, and the first and last wet cell.
+  struct StepMeasures
+  {
+    bool valid = false;
+    double rate = 0, max_u = 0;
+    int first_wet = 0, last_wet = -1;
+  } measured;
 
   void resize_work();
   /// The window of the current state: the wet cells plus a margin that the front cannot cross
   /// in one step (CFL <= 1/2 per stage), and the reconstruction's neighbours.
   void update_window();
+  /// The same from the wet range [a, b] (a > b: all dry).
+  void set_window(int a, int b);
   /// Forward Euler stage from (h, q) to (h_out, q_out) on the window; returns the largest CFL
   /// number it used (dt * speed / dx); negative when a depth turned negative (the caller retries).
   double euler_stage(const double* h, const double* q, double dt, double* h_out, double* q_out,
                      double& mass_lost);
-  double cfl_step() const;
+  /// max(HLL speed / width) over the faces of the current state (cfl / rate is the step).
+  double cfl_rate() const;
   void adapt();
 };
 
