@@ -202,16 +202,17 @@ double friction_update(double q_star, double h, double dt, double G, const Frict
   if (fc.inline_mu && fc.inline_phi)
   {
     // The solver runs the same three pieces in passes over the moving cells.
-    InertialFactors k;
+    PaperClosure k{a, 0, 0};
     if (G == fc.G)
-      k = paper_closure(a, h, fc, viscous);
+      k = paper_closure(q_star, h, fc, viscous);
     else
     {
-      k = closure_factors(h, a, G, fm, InlinePhi{fc.phi_p, fc.phi_m});
-      k.kv = viscous ? k.kv : 0.0;
+      const InertialFactors f = closure_factors(h, a, G, fm, InlinePhi{fc.phi_p, fc.phi_m});
+      k.kc = f.kc;
+      k.kv = viscous ? f.kv : 0.0;
     }
-    const OneStep s = paper_one_step(a, c, k.kc, k.kv, fc);
-    return sign * (s.accepted ? s.v : paper_newton_speed(a, c, k.kc, k.kv, fc, s.v));
+    const OneStep s = paper_one_step(k.a, c, k.kc, k.kv, fc);
+    return sign * (s.accepted ? s.v : paper_newton_speed(k.a, c, k.kc, k.kv, fc, s.v));
   }
   const InertialFactors k = closure_factors(h, a, G, fm, fc);
   const double kc = k.kc, kv = viscous ? k.kv : 0.0;

@@ -203,17 +203,22 @@ constexpr double phi_floor_fraction = 0.5;  // of phi_m
 /// paper_closure, paper_one_step, and paper_newton_speed where the one step is not accepted.
 /// Valid for the G of FrictionConstants::of(fm, G).
 ///
-/// k_c, k_v at |u*| = a: bagnold_factors at phi_m from the precomputed kc_h h^(-3/2), kv_h h^(-2),
-/// times (phi_m / phi)^(1/2) and phi_m / phi, phi from Eq. 3.2 at those inertial numbers (capped),
-/// bounded to [phi_floor_fraction phi_m, phi_m]. viscous = false: k_v = 0 (Friction::mu_i).
-inline InertialFactors paper_closure(double a, double h, const FrictionConstants& fc, bool viscous)
+/// |u*| = a = |q*| / h and k_c, k_v there: bagnold_factors at phi_m from the precomputed
+/// kc_h h^(-3/2), kv_h h^(-2), times (phi_m / phi)^(1/2) and phi_m / phi, phi from Eq. 3.2 at
+/// those inertial numbers (capped), bounded to [phi_floor_fraction phi_m, phi_m].
+/// viscous = false: k_v = 0 (Friction::mu_i).
+struct PaperClosure
 {
-  const double ih = 1 / h;
+  double a = 0, kc = 0, kv = 0;
+};
+inline PaperClosure paper_closure(double q, double h, const FrictionConstants& fc, bool viscous)
+{
+  const double ih = 1 / h, a = std::abs(q) * ih;
   const double kc0 = fc.kc_h * ih * std::sqrt(ih), kv0 = viscous ? fc.kv_h * ih * ih : 0.0;
   const double r = std::clamp(eq3_2_compaction(fc.phi_p, std::min(kc0 * a, inertial_number_cap),
                                                std::min(kv0 * a, inertial_number_cap)),
                               1.0, 1 / phi_floor_fraction);
-  return {kc0 * std::sqrt(r), kv0 * r};
+  return {a, fc.kc_h * ih * std::sqrt(ih * r), kv0 * r};
 }
 
 /// Relative error bound below which paper_one_step's iterate is taken as the root.

@@ -405,8 +405,8 @@ double Solver::step(double t_stop)
       for (int j = 0; j < moving; ++j)
       {
         const int k = fk[j];
-        fa[j] = std::abs(q[k]) / h[k];
-        const InertialFactors kf = paper_closure(fa[j], h[k], fconst, viscous);
+        const PaperClosure kf = paper_closure(q[k], h[k], fconst, viscous);
+        fa[j] = kf.a;
         fkc[j] = kf.kc;
         fkv[j] = kf.kv;
       }

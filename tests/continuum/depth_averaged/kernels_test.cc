@@ -91,8 +91,8 @@ TEST(FrictionKernels, OneStepUpdateEqualsTheNewtonIterationThroughTheRegistry)
           EXPECT_GT(v * sign, 0.0);
           EXPECT_LT(std::abs(v), u);
           worst = std::max(worst, std::abs(v - v_ref) / u);
-          const InertialFactors k = paper_closure(u, h, fast, true);
-          one_step += paper_one_step(u, dt * g, k.kc, k.kv, fast).accepted;
+          const PaperClosure k = paper_closure(q, h, fast, true);
+          one_step += paper_one_step(k.a, dt * g, k.kc, k.kv, fast).accepted;
         }
   std::printf("%d states (%d at rest): one-step update taken in %d, worst |u - u_ref| / |u*| "
               "%.1e\n",
