@@ -59,7 +59,9 @@ std::vector<std::string> size_sets(const std::string& size, const std::string& s
         // (the cap is not part of a point's key); a smoke run of the loop, not a calibration
         {"calibrate-round", {"shear_cell/max_wall_time=10", "calibrate/target_Ic_min=0.02"}}}},
       {"default",
-       {{"calibrate", {"shear_cell/max_wall_time=900"}},  // calibrate's default sweep; a safety cap (its viscous cells take ~7 min)
+       // calibrate's default sweep; a safety cap far above its viscous cells' cost (the strain
+       // budget ends them): a cap that binds makes the fitted points depend on the host's load
+       {{"calibrate", {"shear_cell/max_wall_time=2400"}},
         {"collapse-mu-i-2d",
          {"column/length=0.012", "column/height=0.012", "column/channel_length=0.05",
           // 24 cells per H0: the coarsest mesh whose deposit angle at this rest test agrees
