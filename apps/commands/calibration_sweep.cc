@@ -134,7 +134,7 @@ std::vector<SweepPoint> sweep_points(const Parameters& prm, const std::string& e
     if ((path.rfind("material/", 0) == 0 || path.rfind("dem/", 0) == 0 ||
          (path.rfind("shear_cell/", 0) == 0 && path != "shear_cell/max_wall_time" &&
           path != "shear_cell/vtk_every_strain")) &&
-        !as_before(path))
+        !as_before(path) && !is_run_time_only(path))
       common += path + "=" + prm.get(path) + ";";
   std::vector<SweepPoint> points;
   if (prm.get("sweep/mode") == "targets")
@@ -212,7 +212,15 @@ bool read_finished(const std::string& file, const std::string& key, Json& result
   try
   {
     Json j = Json::parse(in);
-    if (j.value("key", "") != key || !j.contains("result"))
+    // Keys written while run-time-only settings were part of them match without those entries.
+    std::string stored = j.value("key", "");
+    for (const std::string& path : run_time_only_parameters())
+      for (std::size_t at; (at = stored.find(path + "=")) != std::string::npos;)
+      {
+        const std::size_t end = stored.find(';', at);
+        stored.erase(at, end == std::string::npos ? std::string::npos : end - at + 1);
+      }
+    if (stored != key || !j.contains("result"))
       return false;
     result = j["result"];
     return true;

@@ -542,14 +542,24 @@ std::string Parameters::to_json() const
   return j.dump(2);
 }
 
+const std::vector<std::string>& run_time_only_parameters()
+{
+  static const std::vector<std::string> paths = {"dem/adaptive_threads"};
+  return paths;
+}
+
+bool is_run_time_only(const std::string& path)
+{
+  const auto& r = run_time_only_parameters();
+  return std::find(r.begin(), r.end(), path) != r.end();
+}
+
 std::string parameter_fingerprint(const Parameters& prm, const std::vector<std::string>& excluded)
 {
-  // Settings that change how fast a run goes, never its result.
-  static const std::vector<std::string> run_time_only = {"dem/adaptive_threads"};
   std::string f;
   for (const auto& path : prm.paths())
   {
-    bool skip = std::find(run_time_only.begin(), run_time_only.end(), path) != run_time_only.end();
+    bool skip = is_run_time_only(path);
     for (const auto& e : excluded)
       skip = skip || path.rfind(e, 0) == 0;
     if (!skip)

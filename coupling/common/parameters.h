@@ -93,6 +93,11 @@ private:
 /// "path=value\n" for every parameter except those under the `excluded` prefixes: what must
 /// match when a run continues from a checkpoint (DEM and continuum alike).
 std::string parameter_fingerprint(const Parameters& prm, const std::vector<std::string>& excluded);
+
+/// Settings that change how fast a run goes, never its result (e.g. dem/adaptive_threads): left
+/// out of every fingerprint and resume key.
+const std::vector<std::string>& run_time_only_parameters();
+bool is_run_time_only(const std::string& path);
 /// The first parameter (in the order of `here`) in which two fingerprints differ, as "key = 'A'
 /// there, 'B' here" or "parameter K differs" (absent on one side), printable; empty when they
 /// match. Keys under the `may_differ` prefixes are not compared (keys that only decide when a run

@@ -98,6 +98,8 @@ TEST(CalibrateSweep, TwoPointSweepKilledAfterFirstPointResumesWithTheSecondOnly)
   // sweeps finished before it existed keep their keys).
   EXPECT_EQ(read_json(first)["key"].get<std::string>().find("shear_cell/ramp_strain"),
             std::string::npos);
+  // Run-time-only settings (the thread governor) are not part of the key.
+  EXPECT_EQ(read_json(first)["key"].get<std::string>().find("dem/adaptive_threads"), std::string::npos);
 
   // Second run into the same folder: keeps the first point, runs the second, fits, writes.
   ASSERT_EQ(std::system((cmd + " > " + (dir / "log2").string() + " 2>&1").c_str()), 0)
@@ -135,6 +137,20 @@ TEST(CalibrateSweep, TwoPointSweepKilledAfterFirstPointResumesWithTheSecondOnly)
   const auto record = viscol::rheology::read_rheology_file((out / "rheology.json").string());
   EXPECT_GT(record.law.parameters().mu_1c, 0.1);
   EXPECT_LT(record.law.parameters().mu_1c, 0.6);
+
+  // A record whose key still holds a run-time-only setting (as builds wrote them that had it in
+  // the key) is kept: a third run runs nothing.
+  {
+    json r = read_json(second);
+    std::string key = r["key"].get<std::string>();
+    const std::size_t at = key.find(';') + 1;
+    key.insert(at, "dem/adaptive_threads=true;");
+    r["key"] = key;
+    std::ofstream(second) << r.dump(1) << "\n";
+  }
+  ASSERT_EQ(std::system((cmd + " > " + (dir / "log3").string() + " 2>&1").c_str()), 0)
+      << slurp(dir / "log3");
+  EXPECT_EQ(read_json(out / "summary.json")["results"]["sweep"]["n_kept"], 2) << slurp(dir / "log3");
   fs::remove_all(dir);
 }
 
