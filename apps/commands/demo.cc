@@ -516,6 +516,356 @@ std::string agreement_section(const std::string& compare_json)
         "pages).\n";
   return md.str();
 }
+/// One `viscol demo`: its stages in order, their records, and the report.
+class DemoRun
+{
+public:
+  explicit DemoRun(RunContext& ctx)
+      : ctx(ctx), size(ctx.prm.get("demo/size")), root(ctx.out.directory()),
+        restart(ctx.prm.get_bool("checkpoint/restart"))
+  {
+  }
+
+  void execute()
+  {
+    std::cout << "viscol demo (" << size << ") into " << root << "\n";
+    calibrate_sweep();
+    {
+      Iteration first;
+      continuum_round(first);
+      rounds.push_back(first);
+    }
+    calibration_loop();
+    for (const auto& [model, dir] : rounds.back().dirs)
+      collapse_dirs.push_back(dir);
+    if (run({"collapse-dem", "collapse", {"collapse/model=dem"}}))
+      collapse_dirs.push_back(root + "/collapse-dem");
+    fitted_law_runs();
+    if (!collapse_dirs.empty())
+    {
+      std::string list;
+      for (const auto& d : collapse_dirs)
+        list += (list.empty() ? "" : ",") + d;
+      if (run({"compare", "compare", {"compare/runs=" + list}}))
+        compare_md = read_text(root + "/compare/compare.md");
+    }
+    ctx.out.write("report.md", report());
+    write_summary(ctx.out, "demo", ctx.prm, results());
+    std::cout << "report: " << ctx.out.path("report.md") << "\n";
+  }
+
+private:
+  RunContext& ctx;
+  const std::string size, root;
+  const bool restart;
+  Json stages = Json::array();
+  std::vector<std::string> collapse_dirs;
+  std::string rheology;       // the law the continuum collapses run on (empty: none fitted)
+  std::string sweep_targets;  // later rounds list them with the cells added before
+  std::string calibrate_dir;  // the folder of the latest calibration
+  std::vector<Iteration> rounds;
+  std::string stop = "one round (demo/iterations = 1)";
+  std::vector<LawRun> law_runs;
+  std::string compare_md;
+
+  /// Runs one stage into its folder (kept, or continued from its checkpoint, when the demo
+  /// continues: checkpoint/restart) and records it; true when it finished.
+  bool run(const Stage& st)
+  {
+    auto sets = size_sets(size, st.id);
+    sets.insert(sets.end(), st.sets.begin(), st.sets.end());
+    const std::string dir = st.folder.empty() ? root + "/" + st.id : st.folder;
+    std::cout << "[" << st.id << "] viscol " << st.command << " ..." << std::flush;
+    if (restart && st.command != "compare")
+    {
+      const StageResume how = stage_resume(dir, st.command, sets);
+      if (how.kept)
+      {
+        std::cout << " kept (finished in an earlier run)\n";
+        ctx.out.log(st.id + ": kept from an earlier run");
+        stages.push_back(Json{{"stage", st.id}, {"command", st.command}, {"status", "done"},
+                              {"message", "kept: finished in an earlier run of this demo"},
+                              {"wall_time", how.wall_time}, {"folder", dir}});
+        return true;
+      }
+      if (how.from_checkpoint)
+        sets.push_back("checkpoint/restart=true");
+    }
+    const auto r = run_stage(st.command, sets, dir, ctx.out.command_line());
+    std::ostringstream seconds;  // formatted apart, so std::cout keeps its default format
+    seconds << std::fixed << std::setprecision(1) << r.wall_time;
+    std::cout << " " << r.status << " (" << seconds.str()
+              << " s)" << (r.message.empty() ? "" : ": " + r.message) << "\n";
+    ctx.out.log(st.id + ": " + r.status + " " + r.message);
+    stages.push_back(Json{{"stage", st.id},
+                          {"command", st.command},
+                          {"status", r.status},
+                          {"message", r.message},
+                          {"wall_time", r.wall_time},
+                          {"folder", dir}});
+    return r.status == "done";
+  }
+
+  /// Round 0's calibration: the sweep into calibrate/ and its targets (the later rounds' list).
+  void calibrate_sweep()
+  {
+    calibrate_dir = root + "/calibrate";
+    if (run({"calibrate", "calibrate", {}}) && std::filesystem::exists(calibrate_dir + "/rheology.json"))
+    {
+      rheology = calibrate_dir + "/rheology.json";
+      const Json cal = read_json_file(calibrate_dir + "/summary.json");
+      if (cal.is_object() && cal.contains("parameters") && cal["parameters"].contains("sweep"))
+        sweep_targets = cal["parameters"]["sweep"].value("targets", "");
+    }
+  }
+
+  /// Both continuum collapses on the current law: into <root>/collapse-<model> in round 0, into
+  /// rounds/<k>/collapse-<model> in round k.
+  void continuum_round(Iteration& it)
+  {
+    namespace fs = std::filesystem;
+    for (const std::string model : {"depth-averaged", "mu-i-2d"})
+    {
+      Stage st{"collapse-" + model, "collapse", {"collapse/model=" + model}};
+      if (it.index > 0)
+      {
+        st.id += "-round" + std::to_string(it.index);
+        st.folder = root + "/rounds/" + std::to_string(it.index) + "/collapse-" + model;
+        fs::create_directories(root + "/rounds/" + std::to_string(it.index));
+        // the size's sets of the collapse (run() adds those of st.id, and a round's has none)
+        const auto sizes = size_sets(size, "collapse-" + model);
+        st.sets.insert(st.sets.begin(), sizes.begin(), sizes.end());
+      }
+      if (!rheology.empty())
+        st.sets.push_back("collapse/rheology=" + rheology);
+      const std::string dir = st.folder.empty() ? root + "/" + st.id : st.folder;
+      if (run(st))
+      {
+        it.dirs[model] = dir;
+        it.flow[model] = flow_state(dir);
+      }
+    }
+    it.rheology = rheology;
+  }
+
+  /// Why the loop stops before round k (empty: it goes on): nothing to target, both collapses
+  /// inside the box (and, from round 2, runout and angle settled within demo/convergence).
+  std::string stop_before(int k) const
+  {
+    const double tolerance = ctx.prm.get_double("demo/convergence");
+    const Iteration& last = rounds.back();
+    bool inside = true, settled = k > 1, readable = !rheology.empty();
+    for (const char* model : {"depth-averaged", "mu-i-2d"})
+    {
+      const auto f = last.flow.find(model);
+      if (f == last.flow.end() || !f->second.read)
+      {
+        readable = false;
+        continue;
+      }
+      inside = inside && f->second.outside <= f->second.allowed;
+      if (k > 1)
+      {
+        const FlowState& before = rounds[rounds.size() - 2].flow.at(model);
+        const auto changed = [&](double a, double b) { return std::abs(a - b) > tolerance * std::abs(b); };
+        settled = settled && !changed(f->second.runout, before.runout) &&
+                  !changed(f->second.angle, before.angle);
+      }
+    }
+    if (!readable || sweep_targets.empty())
+      return "a continuum collapse or the calibration did not finish, so no flow to target";
+    if (inside && (settled || k == 1))
+      return k == 1 ? "both collapses flow inside the calibrated box after the sweep"
+                    : "both collapses inside the box and runout, angle settled";
+    return "";
+  }
+
+  /// Copies the finished points of one calibration folder into another (the sweep keeps them).
+  static void carry_points(const std::string& from, const std::string& to)
+  {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!fs::is_directory(from + "/points"))
+      return;
+    for (const auto& e : fs::directory_iterator(from + "/points", ec))
+    {
+      const fs::path result = e.path() / "result.json";
+      const fs::path target = fs::path(to) / "points" / e.path().filename() / "result.json";
+      if (fs::exists(result) && !fs::exists(target))
+      {
+        fs::create_directories(target.parent_path());
+        fs::copy_file(result, target, ec);
+      }
+    }
+  }
+
+  /// What a round's calibration added: its targets, their count, the flow they cover, the
+  /// summed wall time of the cells it ran.
+  static void read_round(const std::string& round_dir, Iteration& it)
+  {
+    const Json cal = read_json_file(round_dir + "/summary.json");
+    if (cal.is_object() && cal["results"].contains("targets_from_runs"))
+    {
+      const Json& t = cal["results"]["targets_from_runs"];
+      it.targets = t.value("chosen", "");
+      it.cells_added = t.contains("targets") ? static_cast<int>(t["targets"].size()) : 0;
+      const auto frac = [&](const char* key) {
+        return t.contains(key) && t[key].is_number() ? t[key].get<double>() : NAN;
+      };
+      it.uncovered_before = frac("fraction_uncovered_before");
+      it.uncovered_after = frac("fraction_uncovered_after");
+    }
+    if (cal.is_object() && cal["results"].contains("sweep"))
+      for (const auto& p : cal["results"]["sweep"]["points"])
+        if (p.value("status", "") == "run" && p.contains("wall_time_s") && p["wall_time_s"].is_number())
+          it.cells_wall_s += p["wall_time_s"].get<double>();
+  }
+
+  /// Rounds 1..: each calibrates into calibrate-round<k>/, starting from the finished points of
+  /// the round before, with the cells the target rule chooses from the last collapses' flow, and
+  /// runs both collapses again; until stop_before, the cell budget or the rounds end it.
+  void calibration_loop()
+  {
+    // quick: one extra round of at most two cells (a smoke run of the loop)
+    const bool quick = size == "quick";
+    const int max_rounds = std::min(static_cast<int>(ctx.prm.get_integer("demo/iterations")), quick ? 2 : 10);
+    const long cell_budget = std::min(ctx.prm.get_integer("demo/cell_budget"), quick ? 2L : 100L);
+    const long per_round = std::min(ctx.prm.get_integer("demo/cells_per_round"), quick ? 2L : 100L);
+    long cells_left = cell_budget;
+    for (int k = 1; k < max_rounds; ++k)
+    {
+      const std::string why = stop_before(k);
+      if (!why.empty())
+      {
+        stop = why;
+        break;
+      }
+      if (cells_left <= 0)
+      {
+        stop = "cell budget spent (demo/cell_budget = " + std::to_string(cell_budget) + ")";
+        break;
+      }
+      const Iteration& last = rounds.back();
+      Iteration it;
+      it.index = k;
+      const long budget = std::min(cells_left, per_round);
+      std::vector<std::string> sets{"calibrate/target_runs=" + last.dirs.at("depth-averaged") + "," +
+                                        last.dirs.at("mu-i-2d"),
+                                    "calibrate/target_budget=" + std::to_string(budget),
+                                    "sweep/targets=" + sweep_targets};
+      const auto loop_sets = size_sets(size, "calibrate-round");
+      sets.insert(sets.end(), loop_sets.begin(), loop_sets.end());
+      const auto calibrate_sets = size_sets(size, "calibrate");
+      sets.insert(sets.begin(), calibrate_sets.begin(), calibrate_sets.end());
+      const std::string round_dir = root + "/calibrate-round" + std::to_string(k);
+      carry_points(calibrate_dir, round_dir);
+      if (!run({"calibrate-round" + std::to_string(k), "calibrate", sets}) ||
+          !std::filesystem::exists(round_dir + "/rheology.json"))
+      {
+        stop = "the calibration of round " + std::to_string(k) + " did not finish";
+        break;
+      }
+      calibrate_dir = round_dir;
+      read_round(round_dir, it);
+      cells_left -= it.cells_added;
+      if (!it.targets.empty())
+        sweep_targets += ", " + it.targets;
+      if (it.cells_added == 0)
+      {
+        stop = "the target rule found no flow worth a new cell";
+        break;
+      }
+      rheology = round_dir + "/rheology.json";
+      continuum_round(it);
+      rounds.push_back(it);
+      if (k + 1 == max_rounds)
+        stop = "rounds spent (demo/iterations = " + std::to_string(max_rounds) + ")";
+    }
+  }
+
+  /// The same depth-averaged collapse with every other fitted friction law (cheap: 0.1-0.3 s each).
+  void fitted_law_runs()
+  {
+    if (rheology.empty())
+      return;
+    if (std::find(collapse_dirs.begin(), collapse_dirs.end(), root + "/collapse-depth-averaged") !=
+        collapse_dirs.end())
+      law_runs.push_back({"chosen", root + "/collapse-depth-averaged", ""});
+    const auto laws = fitted_friction_laws(rheology);
+    std::cout << "[laws] depth-averaged collapse with " << laws.size() << " fitted laws ..." << std::flush;
+    for (const std::string& law : laws)
+    {
+      auto sets = size_sets(size, "collapse-depth-averaged");
+      sets.insert(sets.end(), {"collapse/model=depth-averaged", "collapse/rheology=" + rheology,
+                               "collapse/rheology_law=" + law, "depth_averaged/vtu=false",
+                               "collapse/ensemble_size=0"});  // the chosen law's run has the band
+      const std::string dir = root + "/laws/" + law;
+      std::filesystem::create_directories(root + "/laws");
+      const StageResult r = run_stage("collapse", sets, dir, ctx.out.command_line());
+      law_runs.push_back({law, dir, r.status == "done" ? "" : r.message});
+    }
+    std::cout << " done\n";
+  }
+
+  /// report.md: what ran, what did not, the comparison and its plots.
+  std::string report() const
+  {
+    std::ostringstream md;
+    md << "# viscol demo report\n\nviscol " << git_revision() << ", " << utc_timestamp()
+       << ", size `" << size << "`.\n\n## Stages\n\n| stage | status | wall time [s] | note |\n"
+       << "|---|---|---|---|\n";
+    for (const auto& s : stages)
+      md << "| " << s["stage"].get<std::string>() << " | " << s["status"].get<std::string>()
+         << " | " << std::fixed << std::setprecision(1) << s["wall_time"].get<double>() << " | "
+         << s["message"].get<std::string>() << " |\n";
+    md << "\nSizes (`" << size << "`): " << size_note(size) << "\n";
+    md << calibration_section(calibrate_dir, rheology);
+    md << "\nRheology used by the continuum collapses: "
+       << (rheology.empty() ? "the paper's Eq. 3.1a/3.2 fit (the calibration did not finish)"
+                            : "`" + rheology + "`")
+       << ".\n";
+    md << iteration_section(rounds, stop);
+    md << range_section(rounds.back().dirs);
+    if (!compare_md.empty())
+    {
+      md << "\n## Collapse comparison\n\n" << compare_md.substr(compare_md.find('|'));
+      for (const char* png : {"deposit_profiles.png", "front.png", "cost_vs_error.png"})
+        if (std::filesystem::exists(root + "/compare/" + png))
+          md << "\n![" << png << "](compare/" << png << ")\n";
+      md << agreement_section(root + "/compare/compare.json");
+    }
+    else
+      md << "\nNo collapse finished, so there is nothing to compare yet.\n";
+    md << law_section(root, law_runs);
+    return md.str();
+  }
+
+  /// summary.json's results: the stages, the law, and the loop's rounds.
+  Json results() const
+  {
+    Json results;
+    results["size"] = size;
+    results["stages"] = stages;
+    results["rheology"] = rheology;
+    Json loop = Json::array();
+    for (const auto& it : rounds)
+    {
+      Json row{{"round", it.index}, {"targets_added", it.targets}, {"cells_added", it.cells_added},
+               {"cells_wall_time_s", it.cells_wall_s}, {"rheology", it.rheology}};
+      if (std::isfinite(it.uncovered_before))
+        row["flow_uncovered_before"] = it.uncovered_before, row["flow_uncovered_after"] = it.uncovered_after;
+      for (const auto& [model, f] : it.flow)
+        row["collapses"][model] = Json{{"folder", it.dirs.at(model)},
+                                       {"fraction_outside", f.outside},
+                                       {"allowed_fraction", f.allowed},
+                                       {"runout_m", f.runout},
+                                       {"repose_angle_deg", f.angle}};
+      loop.push_back(row);
+    }
+    results["calibration_loop"] = Json{{"rounds", loop}, {"stopped", stop}};
+    return results;
+  }
+};
 }  // namespace
 
 Command demo_command()
@@ -547,295 +897,7 @@ Command demo_command()
   };
   c.shortcuts = {{"--quick", "demo/size", "quick", "reduced-size chain"},
                  {"--full", "demo/size", "full", "converged sizes"}};
-  c.run = [](RunContext& ctx) {
-    const std::string size = ctx.prm.get("demo/size");
-    const std::string root = ctx.out.directory();
-    std::cout << "viscol demo (" << size << ") into " << root << "\n";
-    Json stages = Json::array();
-    std::vector<std::string> collapse_dirs;
-    std::string rheology;
-
-    const bool restart = ctx.prm.get_bool("checkpoint/restart");
-    const auto run = [&](const Stage& st) {
-      auto sets = size_sets(size, st.id);
-      sets.insert(sets.end(), st.sets.begin(), st.sets.end());
-      const std::string dir = st.folder.empty() ? root + "/" + st.id : st.folder;
-      std::cout << "[" << st.id << "] viscol " << st.command << " ..." << std::flush;
-      if (restart && st.command != "compare")
-      {
-        const StageResume how = stage_resume(dir, st.command, sets);
-        if (how.kept)
-        {
-          std::cout << " kept (finished in an earlier run)\n";
-          ctx.out.log(st.id + ": kept from an earlier run");
-          stages.push_back(Json{{"stage", st.id}, {"command", st.command}, {"status", "done"},
-                                {"message", "kept: finished in an earlier run of this demo"},
-                                {"wall_time", how.wall_time}, {"folder", dir}});
-          return true;
-        }
-        if (how.from_checkpoint)
-          sets.push_back("checkpoint/restart=true");
-      }
-      const auto r = run_stage(st.command, sets, dir, ctx.out.command_line());
-      std::ostringstream seconds;  // formatted apart, so std::cout keeps its default format
-      seconds << std::fixed << std::setprecision(1) << r.wall_time;
-      std::cout << " " << r.status << " (" << seconds.str()
-                << " s)" << (r.message.empty() ? "" : ": " + r.message) << "\n";
-      ctx.out.log(st.id + ": " + r.status + " " + r.message);
-      stages.push_back(Json{{"stage", st.id},
-                            {"command", st.command},
-                            {"status", r.status},
-                            {"message", r.message},
-                            {"wall_time", r.wall_time},
-                            {"folder", dir}});
-      return r.status == "done";
-    };
-
-    namespace fs = std::filesystem;
-    // Round 0: the sweep into calibrate/, then both continuum collapses on its law. Round k
-    // calibrates into calibrate-round<k>/, which starts with the finished points of the round
-    // before (their result.json: the sweep keeps them) and runs only the cells it adds.
-    std::string sweep_targets;  // later rounds list them with the cells added before
-    std::string calibrate_dir = root + "/calibrate";
-    if (run({"calibrate", "calibrate", {}}) && fs::exists(calibrate_dir + "/rheology.json"))
-    {
-      rheology = calibrate_dir + "/rheology.json";
-      const Json cal = read_json_file(calibrate_dir + "/summary.json");
-      if (cal.is_object() && cal.contains("parameters") && cal["parameters"].contains("sweep"))
-        sweep_targets = cal["parameters"]["sweep"].value("targets", "");
-    }
-    const auto carry_points = [&](const std::string& from, const std::string& to) {
-      std::error_code ec;
-      if (!fs::is_directory(from + "/points"))
-        return;
-      for (const auto& e : fs::directory_iterator(from + "/points", ec))
-      {
-        const fs::path result = e.path() / "result.json";
-        const fs::path target = fs::path(to) / "points" / e.path().filename() / "result.json";
-        if (fs::exists(result) && !fs::exists(target))
-        {
-          fs::create_directories(target.parent_path());
-          fs::copy_file(result, target, ec);
-        }
-      }
-    };
-    std::vector<Iteration> rounds;
-    std::string stop = "one round (demo/iterations = 1)";
-    const auto continuum_round = [&](Iteration& it) {
-      for (const std::string model : {"depth-averaged", "mu-i-2d"})
-      {
-        Stage st{"collapse-" + model, "collapse", {"collapse/model=" + model}};
-        if (it.index > 0)
-        {
-          st.id += "-round" + std::to_string(it.index);
-          st.folder = root + "/rounds/" + std::to_string(it.index) + "/collapse-" + model;
-          fs::create_directories(root + "/rounds/" + std::to_string(it.index));
-        }
-        if (it.index > 0)
-        {
-          // the size's sets of the collapse (run() adds those of st.id, and a round's has none)
-          const auto sizes = size_sets(size, "collapse-" + model);
-          st.sets.insert(st.sets.begin(), sizes.begin(), sizes.end());
-        }
-        if (!rheology.empty())
-          st.sets.push_back("collapse/rheology=" + rheology);
-        const std::string dir = st.folder.empty() ? root + "/" + st.id : st.folder;
-        if (run(st))
-        {
-          it.dirs[model] = dir;
-          it.flow[model] = flow_state(dir);
-        }
-      }
-      it.rheology = rheology;
-    };
-    {
-      Iteration first;
-      continuum_round(first);
-      rounds.push_back(first);
-    }
-    // quick: one extra round of at most two cells (a smoke run of the loop)
-    const bool quick = size == "quick";
-    const int max_rounds = std::min(static_cast<int>(ctx.prm.get_integer("demo/iterations")), quick ? 2 : 10);
-    const long cell_budget = std::min(ctx.prm.get_integer("demo/cell_budget"), quick ? 2L : 100L);
-    const long per_round = std::min(ctx.prm.get_integer("demo/cells_per_round"), quick ? 2L : 100L);
-    const double tolerance = ctx.prm.get_double("demo/convergence");
-    long cells_left = cell_budget;
-    for (int k = 1; k < max_rounds; ++k)
-    {
-      const Iteration& last = rounds.back();
-      bool inside = true, settled = k > 1, readable = !rheology.empty();
-      for (const char* model : {"depth-averaged", "mu-i-2d"})
-      {
-        const auto f = last.flow.find(model);
-        if (f == last.flow.end() || !f->second.read)
-        {
-          readable = false;
-          continue;
-        }
-        inside = inside && f->second.outside <= f->second.allowed;
-        if (k > 1)
-        {
-          const FlowState& before = rounds[rounds.size() - 2].flow.at(model);
-          const auto changed = [&](double a, double b) { return std::abs(a - b) > tolerance * std::abs(b); };
-          settled = settled && !changed(f->second.runout, before.runout) &&
-                    !changed(f->second.angle, before.angle);
-        }
-      }
-      if (!readable || sweep_targets.empty())
-      {
-        stop = "a continuum collapse or the calibration did not finish, so no flow to target";
-        break;
-      }
-      if (inside && (settled || k == 1))
-      {
-        stop = inside && k == 1 ? "both collapses flow inside the calibrated box after the sweep"
-                                : "both collapses inside the box and runout, angle settled";
-        break;
-      }
-      if (cells_left <= 0)
-      {
-        stop = "cell budget spent (demo/cell_budget = " + std::to_string(cell_budget) + ")";
-        break;
-      }
-      Iteration it;
-      it.index = k;
-      const long budget = std::min(cells_left, per_round);
-      std::vector<std::string> sets{"calibrate/target_runs=" + last.dirs.at("depth-averaged") + "," +
-                                        last.dirs.at("mu-i-2d"),
-                                    "calibrate/target_budget=" + std::to_string(budget),
-                                    "sweep/targets=" + sweep_targets};
-      const auto loop_sets = size_sets(size, "calibrate-round");
-      sets.insert(sets.end(), loop_sets.begin(), loop_sets.end());
-      const auto calibrate_sets = size_sets(size, "calibrate");
-      sets.insert(sets.begin(), calibrate_sets.begin(), calibrate_sets.end());
-      const std::string round_dir = root + "/calibrate-round" + std::to_string(k);
-      carry_points(calibrate_dir, round_dir);
-      if (!run({"calibrate-round" + std::to_string(k), "calibrate", sets}) ||
-          !fs::exists(round_dir + "/rheology.json"))
-      {
-        stop = "the calibration of round " + std::to_string(k) + " did not finish";
-        break;
-      }
-      calibrate_dir = round_dir;
-      const Json cal = read_json_file(round_dir + "/summary.json");
-      if (cal.is_object() && cal["results"].contains("targets_from_runs"))
-      {
-        const Json& t = cal["results"]["targets_from_runs"];
-        it.targets = t.value("chosen", "");
-        it.cells_added = t.contains("targets") ? static_cast<int>(t["targets"].size()) : 0;
-        const auto frac = [&](const char* key) {
-          return t.contains(key) && t[key].is_number() ? t[key].get<double>() : NAN;
-        };
-        it.uncovered_before = frac("fraction_uncovered_before");
-        it.uncovered_after = frac("fraction_uncovered_after");
-      }
-      if (cal.is_object() && cal["results"].contains("sweep"))
-        for (const auto& p : cal["results"]["sweep"]["points"])
-          if (p.value("status", "") == "run" && p.contains("wall_time_s") && p["wall_time_s"].is_number())
-            it.cells_wall_s += p["wall_time_s"].get<double>();
-      cells_left -= it.cells_added;
-      if (!it.targets.empty())
-        sweep_targets += ", " + it.targets;
-      if (it.cells_added == 0)
-      {
-        stop = "the target rule found no flow worth a new cell";
-        break;
-      }
-      rheology = round_dir + "/rheology.json";
-      continuum_round(it);
-      rounds.push_back(it);
-      if (k + 1 == max_rounds)
-        stop = "rounds spent (demo/iterations = " + std::to_string(max_rounds) + ")";
-    }
-    for (const auto& [model, dir] : rounds.back().dirs)
-      collapse_dirs.push_back(dir);
-    if (run({"collapse-dem", "collapse", {"collapse/model=dem"}}))
-      collapse_dirs.push_back(root + "/collapse-dem");
-    // The same depth-averaged collapse with every other fitted friction law (cheap: 0.1-0.3 s each).
-    std::vector<LawRun> law_runs;
-    if (!rheology.empty())
-    {
-      if (std::find(collapse_dirs.begin(), collapse_dirs.end(), root + "/collapse-depth-averaged") !=
-          collapse_dirs.end())
-        law_runs.push_back({"chosen", root + "/collapse-depth-averaged", ""});
-      const auto laws = fitted_friction_laws(rheology);
-      std::cout << "[laws] depth-averaged collapse with " << laws.size() << " fitted laws ..." << std::flush;
-      for (const std::string& law : laws)
-      {
-        auto sets = size_sets(size, "collapse-depth-averaged");
-        sets.insert(sets.end(), {"collapse/model=depth-averaged", "collapse/rheology=" + rheology,
-                                 "collapse/rheology_law=" + law, "depth_averaged/vtu=false",
-                                 "collapse/ensemble_size=0"});  // the chosen law's run has the band
-        const std::string dir = root + "/laws/" + law;
-        std::filesystem::create_directories(root + "/laws");
-        const StageResult r = run_stage("collapse", sets, dir, ctx.out.command_line());
-        law_runs.push_back({law, dir, r.status == "done" ? "" : r.message});
-      }
-      std::cout << " done\n";
-    }
-    std::string compare_md;
-    if (!collapse_dirs.empty())
-    {
-      std::string list;
-      for (const auto& d : collapse_dirs)
-        list += (list.empty() ? "" : ",") + d;
-      if (run({"compare", "compare", {"compare/runs=" + list}}))
-        compare_md = read_text(root + "/compare/compare.md");
-    }
-
-    // report.md: what ran, what did not, the comparison and its plots.
-    std::ostringstream md;
-    md << "# viscol demo report\n\nviscol " << git_revision() << ", " << utc_timestamp()
-       << ", size `" << size << "`.\n\n## Stages\n\n| stage | status | wall time [s] | note |\n"
-       << "|---|---|---|---|\n";
-    for (const auto& s : stages)
-      md << "| " << s["stage"].get<std::string>() << " | " << s["status"].get<std::string>()
-         << " | " << std::fixed << std::setprecision(1) << s["wall_time"].get<double>() << " | "
-         << s["message"].get<std::string>() << " |\n";
-    md << "\nSizes (`" << size << "`): " << size_note(size) << "\n";
-    md << calibration_section(calibrate_dir, rheology);
-    md << "\nRheology used by the continuum collapses: "
-       << (rheology.empty() ? "the paper's Eq. 3.1a/3.2 fit (the calibration did not finish)"
-                            : "`" + rheology + "`")
-       << ".\n";
-    md << iteration_section(rounds, stop);
-    md << range_section(rounds.back().dirs);
-    if (!compare_md.empty())
-    {
-      md << "\n## Collapse comparison\n\n" << compare_md.substr(compare_md.find('|'));
-      for (const char* png : {"deposit_profiles.png", "front.png", "cost_vs_error.png"})
-        if (std::filesystem::exists(root + "/compare/" + png))
-          md << "\n![" << png << "](compare/" << png << ")\n";
-      md << agreement_section(root + "/compare/compare.json");
-    }
-    else
-      md << "\nNo collapse finished, so there is nothing to compare yet.\n";
-    md << law_section(root, law_runs);
-    ctx.out.write("report.md", md.str());
-
-    Json results;
-    results["size"] = size;
-    results["stages"] = stages;
-    results["rheology"] = rheology;
-    Json loop = Json::array();
-    for (const auto& it : rounds)
-    {
-      Json row{{"round", it.index}, {"targets_added", it.targets}, {"cells_added", it.cells_added},
-               {"cells_wall_time_s", it.cells_wall_s}, {"rheology", it.rheology}};
-      if (std::isfinite(it.uncovered_before))
-        row["flow_uncovered_before"] = it.uncovered_before, row["flow_uncovered_after"] = it.uncovered_after;
-      for (const auto& [model, f] : it.flow)
-        row["collapses"][model] = Json{{"folder", it.dirs.at(model)},
-                                       {"fraction_outside", f.outside},
-                                       {"allowed_fraction", f.allowed},
-                                       {"runout_m", f.runout},
-                                       {"repose_angle_deg", f.angle}};
-      loop.push_back(row);
-    }
-    results["calibration_loop"] = Json{{"rounds", loop}, {"stopped", stop}};
-    write_summary(ctx.out, "demo", ctx.prm, results);
-    std::cout << "report: " << ctx.out.path("report.md") << "\n";
-  };
+  c.run = [](RunContext& ctx) { DemoRun(ctx).execute(); };
   return c;
 }
 }  // namespace viscol::app
