@@ -8,6 +8,8 @@ viscol_target_defaults(viscol_dem)
 # sqrt/log without errno: the compiler may then share and vectorise them (results unchanged for
 # valid arguments; a NaN is still caught by the blow-up checks).
 target_compile_options(viscol_dem PRIVATE -fno-math-errno)
-# The batched dry pair kernel fuses multiply-adds explicitly (std::fma) where the per-row kernel's
-# are fused, and nowhere else, so that both round alike (dem/dry_pair_batch.h).
-set_source_files_properties(dry_pair_batch.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The batched dry and lubricated near pair kernels fuse multiply-adds explicitly (std::fma) where
+# the per-row kernel's are fused, and nowhere else, so that both round alike
+# (dem/dry_pair_batch.h, dem/lubricated_pair_batch.h).
+set_source_files_properties(dry_pair_batch.cc lubricated_pair_batch.cc PROPERTIES COMPILE_OPTIONS
+                            -ffp-contract=off)

@@ -202,7 +202,10 @@ void Simulation::set_contact_model(const ContactModel& c)
   s.contact = c;
   hm = HertzMindlinCoefficients::from(s.contact);
   if (ready)
+  {
+    store_near_history();  // regathered from the list below
     update_pair_constants();
+  }
 }
 
 void Simulation::set_time_step(double dt)
@@ -246,6 +249,7 @@ void Simulation::rebuild()
       for (std::size_t i = 0; i < n; ++i)
         c[i] = s.domain.wrap(k, c[i]);
     }
+  store_near_history();  // the merge below carries the list's histories
   list.build(p, s.domain, range, s.skin);
   // The batched dry kernel gathers with signed 32-bit indices (dry_pair_batch.h).
   constexpr std::size_t index_limit = std::size_t(1) << 31;

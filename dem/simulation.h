@@ -123,6 +123,7 @@ public:
   };
   State state()
   {
+    store_near_history();  // the list's histories current (a checkpoint writes them)
     return {t, n_steps, list, ref_x, wall_hist, wall_ref, far_held, far_wait,
             sweep_entry, sweep_count, sweep_factor};
   }
@@ -148,6 +149,10 @@ public:
   /// Runs the partitions on `threads` threads from the next step on, governor off (tests: the
   /// trajectory does not depend on it); 0 gives the choice back to the governor.
   void set_active_threads(int threads);
+  /// Explicit lubrication: the near pairs by the per-row kernel (true) instead of the batched
+  /// one (lubricated_pair_batch.h, the default). Both give the same forces to the bit; tests
+  /// compare them.
+  void set_per_row_lubricated_kernel(bool per_row) { lubricated_per_row = per_row; }
 
 private:
   template <bool Lubricated, bool Indexed, bool Tangential>
@@ -166,6 +171,7 @@ private:
   void allocate_buffers();
   void check_time_step() const;
   void update_pair_constants();
+  void store_near_history();
   [[noreturn]] void blow_up(const std::string& what, std::size_t i) const;
 
   SimulationSettings s;
@@ -199,6 +205,11 @@ private:
   std::vector<std::uint8_t> near_image;
   std::vector<double> near_kn, near_eta_n;
   std::vector<LubricationPairConstants> near_lub;
+  // The near entries' tangential histories in near order (gathered from the list's at every
+  // rebuild, written back before the next and by state()): the near kernels read and write them
+  // every step, and in list order they would be one cache line per near pair and component.
+  std::vector<double> near_hx, near_hy, near_hz;
+  bool lubricated_per_row = false;  // set_per_row_lubricated_kernel
   std::vector<double> sweep_force;  // 3 n, exact lubrication: impulse / dt of the last sweep
   // Exact lubrication, held between refreshes (lubrication_sweep): per row the pairs in reach
   // at the refresh packed at the front of the row's slots, each with its list entry and its

@@ -4,6 +4,7 @@
 #include "dem/simulation.h"
 
 #include "dem/dry_pair_batch.h"
+#include "dem/lubricated_pair_batch.h"
 
 #include <omp.h>
 
@@ -159,14 +160,16 @@ void Simulation::pair_forces()
   const LubricationPairConstants* pl = Indexed ? near_lub.data() : pair_lub.data();
   const LubricationPairConstants* pl_all = pair_lub.data();  // by entry (far pairs)
   const std::uint32_t* off = Indexed ? near_offset.data() : list.offset.data();
-  const std::uint32_t* idx = near_entry.data();
   const std::uint32_t* far_off = far_offset.data();
   const std::uint32_t* far_idx = far_entry.data();
   const std::uint32_t* nb = list.neighbour.data();
   const std::uint8_t* img = list.image.data();
   const std::uint32_t* rnb = Indexed ? near_neighbour.data() : nb;  // by row slot k
   const std::uint8_t* rimg = Indexed ? near_image.data() : img;
-  double* hx = list.hx.data(); double* hy = list.hy.data(); double* hz = list.hz.data();
+  // Histories by row slot: the list's (dry), the near entries' packed copy (Indexed).
+  double* hx = Indexed ? near_hx.data() : list.hx.data();
+  double* hy = Indexed ? near_hy.data() : list.hy.data();
+  double* hz = Indexed ? near_hz.data() : list.hz.data();
   const Vec3* shift = list.shift.data();
   const Lubrication lub = s.lubrication;
   const HertzMindlinCoefficients hmc = hm;
@@ -217,6 +220,19 @@ void Simulation::pair_forces()
                               hx, hy, hz, hmc, dt, frac};
     const DryPairOutput dry_out{Fx, Fy, Fz, Tx, Ty, Tz, &flag.ratio, &flag.i};
     std::conditional_t<dry_batched, DryPairBatch, char> dry{};  // nothing for the others
+    // The lubricated near entries: batched across rows too (lubricated_pair_batch.h), unless the
+    // per-row kernel is asked for (tests). The far loop below stays per row. The largest near c/m
+    // of the batch (near_rate, its row) joins the far rows' flag.lub_rate after the last row.
+    const bool near_batched = Lubricated && !lubricated_per_row;
+    double near_rate = 0;
+    std::size_t near_rate_i = 0;
+    const LubricatedPairInput near_in{x,  y,   z,   vx,    vy, vz, wx, wy,  wz,   rad,
+                                      im, ii,  pk,  pe,    pl, off, rnb, rimg, shift,
+                                      hx, hy,  hz,  hmc,   dt, frac, gap_min, gap_max,
+                                      tangential_G_f};
+    const LubricatedPairOutput near_out{Fx, Fy, Fz, Tx, Ty, Tz, Lx, Ly, Lz, SN, far,
+                                        &flag.ratio, &flag.i, &near_rate, &near_rate_i};
+    std::conditional_t<Lubricated, LubricatedPairBatch<Tangential>, char> near{};
 
     const auto [row_begin, row_end] = static_partition(n, n_threads, tid);
     for (std::size_t i = row_begin; i < row_end; ++i)
@@ -226,6 +242,9 @@ void Simulation::pair_forces()
         dry.add_row(dry_in, static_cast<std::uint32_t>(i), dry_out);
         continue;
       }
+      if constexpr (Lubricated)
+        if (near_batched)
+          near.add_row(near_in, static_cast<std::uint32_t>(i), near_out);
       const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
       const double vxi = vx[i], vyi = vy[i], vzi = vz[i], wxi = wx[i], wyi = wy[i], wzi = wz[i];
       const double imi = im[i], iii = ii[i];
@@ -235,17 +254,16 @@ void Simulation::pair_forces()
       // branch and clears the history of the others, the second evaluates the interacting ones
       // in list order. A third of the dry list is not in contact, and which is as good as random
       // from one entry to the next: a branch on it mispredicted and flushed the work of the
-      // following pairs (docs/dem.md).
+      // following pairs (docs/dem.md). Row slot k indexes the pair data and the history.
       constexpr std::uint32_t chunk = 32;
-      std::uint32_t live_e[chunk], live_k[chunk];
+      std::uint32_t live_k[chunk];
       double live_d[4 * chunk];
-      for (std::uint32_t c0 = off[i]; c0 < off[i + 1]; c0 += chunk)
+      for (std::uint32_t c0 = off[i]; c0 < (near_batched ? off[i] : off[i + 1]); c0 += chunk)
       {
         const std::uint32_t c1 = std::min(off[i + 1], c0 + chunk);
         std::uint32_t m = 0;
         for (std::uint32_t k = c0; k < c1; ++k)
         {
-          const std::uint32_t e = Indexed ? idx[k] : k;
           const std::uint32_t j = rnb[k];
           const Vec3& sh = shift[rimg[k]];
           const double dx = xi - x[j] + sh.x, dy = yi - y[j] + sh.y, dz = zi - z[j] + sh.z;
@@ -253,23 +271,20 @@ void Simulation::pair_forces()
           const double rj = rad[j];
           const double reach = Lubricated ? ri + rj + gap_max : ri + rj;
           const bool inside = r2 < reach * reach;
-          live_e[m] = e;
-          if constexpr (Indexed)
-            live_k[m] = k;
+          live_k[m] = k;
           live_d[4 * m] = dx;
           live_d[4 * m + 1] = dy;
           live_d[4 * m + 2] = dz;
           live_d[4 * m + 3] = r2;
           m += inside ? 1 : 0;
           const double keep = inside ? 1.0 : 0.0;  // no history outlives its pair's reach
-          hx[e] *= keep;
-          hy[e] *= keep;
-          hz[e] *= keep;
+          hx[k] *= keep;
+          hy[k] *= keep;
+          hz[k] *= keep;
         }
         for (std::uint32_t q = 0; q < m; ++q)
         {
-          const std::uint32_t e = live_e[q];
-          const std::uint32_t k = Indexed ? live_k[q] : e;
+          const std::uint32_t k = live_k[q];
           const std::uint32_t j = rnb[k];
           const double dx = live_d[4 * q], dy = live_d[4 * q + 1], dz = live_d[4 * q + 2],
                        r2 = live_d[4 * q + 3];
@@ -279,7 +294,7 @@ void Simulation::pair_forces()
                        {wxi, wyi, wzi}, {wx[j], wy[j], wz[j]}, pk[k], pe[k],
                        Lubricated ? pl + k : nullptr};
           PairOutput o;
-          pair_interaction<Lubricated, Tangential>(in, hmc, lub, dt, hx[e], hy[e], hz[e], o);
+          pair_interaction<Lubricated, Tangential>(in, hmc, lub, dt, hx[k], hy[k], hz[k], o);
           if (o.overlap > frac * std::min(ri, rj) && o.overlap > flag.ratio * std::min(ri, rj))
           {
             flag.ratio = o.overlap / std::min(ri, rj);
@@ -395,7 +410,8 @@ void Simulation::pair_forces()
         GLx[i] += glx; GLy[i] += gly; GLz[i] += glz;
         GTx[i] += gtx; GTy[i] += gty; GTz[i] += gtz;
         SF[i] += sfi;
-        SN[i] += sni;
+        if (!near_batched)  // else in the batch's row sums
+          SN[i] += sni;
         if (rate_row > flag.lub_rate)
         {
           flag.lub_rate = rate_row;
@@ -408,6 +424,8 @@ void Simulation::pair_forces()
         }
         flag.gap_rate = std::max(flag.gap_rate, gap_row);
       }
+      if (near_batched)  // the batch closes the row
+        continue;
       Fx[i] += fxi; Fy[i] += fyi; Fz[i] += fzi;
       Tx[i] += txi; Ty[i] += tyi; Tz[i] += tzi;
       if constexpr (Lubricated)
@@ -417,6 +435,20 @@ void Simulation::pair_forces()
     }
     if constexpr (dry_batched)
       dry.finish(dry_in, dry_out);
+    if constexpr (Lubricated)
+      if (near_batched)
+      {
+        near.finish(near_in, near_out);
+        // The per-row kernel meets row r's near pairs, then its far pairs, row after row, and
+        // keeps the first largest c/m: the larger of the two maxima, on a tie the earlier row
+        // (the near pairs first within one row).
+        if (near_rate > flag.lub_rate ||
+            (near_rate == flag.lub_rate && near_rate > 0 && near_rate_i <= flag.lub_i))
+        {
+          flag.lub_rate = near_rate;
+          flag.lub_i = near_rate_i;
+        }
+      }
     overlap_flags[tid] = flag;
   }
 }
@@ -777,8 +809,30 @@ void Simulation::update_pair_constants()
     near_eta_n[k] = pair_eta_n[e];
     near_lub[k] = pair_lub[e];
   }
+  near_hx.resize(n_near);
+  near_hy.resize(n_near);
+  near_hz.resize(n_near);
+  for (std::size_t k = 0; k < n_near; ++k)
+  {
+    const std::uint32_t e = near_entry[k];
+    near_hx[k] = list.hx[e];
+    near_hy[k] = list.hy[e];
+    near_hz[k] = list.hz[e];
+  }
   far_geo.resize(geo_hold ? 7 * far_entry.size() : 0);
   geo_wait = 0;  // the far slots changed
+}
+
+void Simulation::store_near_history()
+{
+  // Far entries never touch before the next rebuild: their histories stay zero in the list.
+  for (std::size_t k = 0; k < near_hx.size(); ++k)
+  {
+    const std::uint32_t e = near_entry[k];
+    list.hx[e] = near_hx[k];
+    list.hy[e] = near_hy[k];
+    list.hz[e] = near_hz[k];
+  }
 }
 
 template void Simulation::pair_forces<false, false, false>();
@@ -816,6 +870,10 @@ std::vector<PairRecord> Simulation::pairs() const
 {
   std::vector<PairRecord> out;
   const double reach_extra = s.lubrication.active() ? s.lubrication.gap_max : 0;
+  // The histories of the near entries are their packed copies (near_hx), by entry here.
+  std::vector<std::int64_t> slot(near_hx.empty() ? 0 : list.n_entries(), -1);
+  for (std::size_t k = 0; k < near_hx.size(); ++k)
+    slot[near_entry[k]] = static_cast<std::int64_t>(k);
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::uint32_t e = list.offset[i]; e < list.offset[i + 1]; ++e)
     {
@@ -830,7 +888,10 @@ std::vector<PairRecord> Simulation::pairs() const
                    s.lubrication.active() ? &pair_lub[e] : nullptr};
       // The history is advanced by one step inside the kernel; use a copy rolled back by v_t dt
       // being negligible for output. Forces are those of a kernel call on the stored history.
-      double hx = list.hx[e], hy = list.hy[e], hz = list.hz[e];
+      const bool packed = !slot.empty() && slot[e] >= 0;
+      double hx = packed ? near_hx[slot[e]] : list.hx[e];
+      double hy = packed ? near_hy[slot[e]] : list.hy[e];
+      double hz = packed ? near_hz[slot[e]] : list.hz[e];
       PairOutput o;
       if (s.lubrication.active() && s.lubrication.tangential)
         pair_interaction<true, true>(in, hm, s.lubrication, 0.0, hx, hy, hz, o);

@@ -232,6 +232,56 @@ inline LubricationPairConstants LubricationPairConstants::from(const Lubrication
   return c;
 }
 
+/// Twins of log_branch_free and lubrication_coefficients_cached for `omp simd` loops compiled
+/// without contraction (-ffp-contract=off: the lubricated near-pair batch,
+/// dem/lubricated_pair_batch.cc): the same formulas in the same order, the products that GCC
+/// fuses with a sum where the references are inlined into the per-row pair loop written as
+/// std::fma and the others as plain products, so that both round alike (the Horner steps of the
+/// atanh series, e ln 2 + 2 s series, 1 + v_over/gap^2), and the branches as selects. Tested
+/// against the references on random gaps (Lubrication.BranchFreeTwinsMatchTheReference).
+[[gnu::always_inline]] inline double log_branch_free_fused(double x)
+{
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  std::int64_t e = static_cast<std::int64_t>((bits >> 52) & 0x7ff) - 1023;
+  bits = (bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL;
+  double m;
+  std::memcpy(&m, &bits, sizeof m);
+  const bool high = m > 1.4142135623730951;
+  m = high ? 0.5 * m : m;
+  e = high ? e + 1 : e;
+  const double s = (m - 1.0) / (m + 1.0), s2 = s * s;
+  double series = std::fma(s2, 1.0 / 17, 1.0 / 15);
+  series = std::fma(s2, series, 1.0 / 13);
+  series = std::fma(s2, series, 1.0 / 11);
+  series = std::fma(s2, series, 1.0 / 9);
+  series = std::fma(s2, series, 1.0 / 7);
+  series = std::fma(s2, series, 1.0 / 5);
+  series = std::fma(s2, series, 1.0 / 3);
+  series = std::fma(s2, series, 1.0);
+  constexpr double ln2 = 0.69314718055994530942;
+  return std::fma(static_cast<double>(e), ln2, (2.0 * s) * series);
+}
+
+[[gnu::always_inline]] inline LubricationCoefficients lubrication_coefficients_select(
+    const LubricationPairConstants& k, double gap_min, double surface_gap, bool tangential,
+    bool tangential_G_f)
+{
+  const double gap = surface_gap < gap_min ? gap_min : surface_gap;
+  const double inv_gap = 1.0 / gap;
+  const double G = 1.0 - 1.0 / std::sqrt(std::fma(inv_gap, k.v_over * inv_gap, 1.0));
+  const double G2 = k.v_over > 0 ? G * G : 1.0;
+  LubricationCoefficients c;
+  c.normal = (k.normal0 * G2) * inv_gap;
+  if (tangential)
+  {
+    const double log_ratio = k.log_R_t - log_branch_free_fused(gap);
+    const double t = k.tangential0 * (log_ratio < 0.0 ? 0.0 : log_ratio);
+    c.tangential = tangential_G_f ? t * G2 : t;
+  }
+  return c;
+}
+
 /// Exact integration of one pair's lubrication damping over a step dt (frozen geometry and frozen
 /// other forces: an exponential integrator per pair, applied pair after pair as in Shardlow's
 /// splitting for dissipative particle dynamics, SIAM J. Sci. Comput. 24 (2003) 1267; the same
