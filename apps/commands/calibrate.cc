@@ -14,6 +14,7 @@
 #include "coupling/rheology/range_monitor.h"
 
 #include <algorithm>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -111,6 +112,123 @@ RunTargets targets_from_runs(const Parameters& prm, const std::string& points_fo
     text << (text.tellp() > 0 ? ", " : "") << c.I_c << ":" << c.I_v;
   t.text = text.str();
   return t;
+}
+/// results/targets_from_runs: the choice (targets, fractions), the runs, the budget, the text.
+Json targets_record(const RunTargets& t, const Parameters& prm)
+{
+  Json j = t.choice.to_json();
+  j["runs"] = t.runs;
+  j["budget"] = prm.get_integer("calibrate/target_budget");
+  j["chosen"] = t.text;
+  return j;
+}
+
+std::string targets_line(const RunTargets& t, const Json& record)
+{
+  std::ostringstream line;
+  line << std::setprecision(3) << "calibrate: " << t.choice.targets.size()
+       << " target(s) from the flow of " << t.runs.size() << " run(s): "
+       << (t.text.empty() ? "none needed" : t.text) << "; flow not covered by a cell: "
+       << 100 * record["fraction_uncovered_before"].get<double>() << " % before, "
+       << 100 * record["fraction_uncovered_after"].get<double>() << " % after";
+  return line.str();
+}
+
+/// The points the laws are fitted to: all but the unsteady ones (with sweep/require_steady) and
+/// those whose walls miss the imposed sigma by more than sweep/max_normal_stress_error (not a
+/// homogeneous steady shear); each left out is listed with its controls and reason.
+struct FitSelection
+{
+  std::vector<calibration::CalibrationPoint> fitted;
+  Json not_fitted = Json::array();
+};
+FitSelection select_fitted(const std::vector<calibration::CalibrationPoint>& points,
+                           const Parameters& prm, const std::function<void(const std::string&)>& say)
+{
+  FitSelection sel;
+  const bool require_steady = prm.get_bool("sweep/require_steady");
+  const double max_sigma_error = prm.get_double("sweep/max_normal_stress_error");
+  std::size_t n_unsteady = 0;
+  for (const auto& p : points)
+  {
+    const Json controls = {{"sigma", p.sigma}, {"U_w", p.U_w}, {"eta_f", p.eta_f}};
+    if (require_steady && p.steady == 0)
+    {
+      ++n_unsteady;
+      sel.not_fitted.push_back({{"controls", controls}, {"reason", "not steady"}});
+      continue;
+    }
+    const double e = calibration::normal_stress_error(p);
+    if (e > max_sigma_error)
+    {
+      std::ostringstream o;
+      o << std::setprecision(4) << "calibrate: the point at sigma " << p.sigma << " Pa, U_w "
+        << p.U_w << " m/s, eta_f " << p.eta_f << " Pa s (I_c " << p.I_c.value << ", phi_s "
+        << p.phi_s.value << ") is not fitted: its walls carry " << p.sigma_wall.value
+        << " Pa, " << 100 * e << " % from sigma (sweep/max_normal_stress_error = "
+        << max_sigma_error << "): not a homogeneous steady shear";
+      say(o.str());
+      sel.not_fitted.push_back({{"controls", controls},
+                                {"reason", "normal stress error"},
+                                {"normal_stress_error", e}});
+      continue;
+    }
+    sel.fitted.push_back(p);
+  }
+  if (n_unsteady > 0)
+    say("calibrate: " + std::to_string(n_unsteady) +
+        " point(s) did not reach a steady state and are not fitted "
+        "(sweep/require_steady; see points.csv, column steady)");
+  return sel;
+}
+
+calibration::FitAllOptions fit_options(const Parameters& prm)
+{
+  using calibration::FitAllOptions;
+  FitAllOptions options;
+  options.held = held_parameters(prm);
+  options.chosen_mu = prm.get("calibrate/law") == "eq3_1b" ? calibration::LawId::eq3_1b_mu
+                                                           : calibration::LawId::eq3_1a_mu;
+  const std::string inertial = prm.get("calibrate/inertial_part");
+  options.inertial_part = inertial == "joint"     ? FitAllOptions::InertialPart::joint
+                          : inertial == "dry_fit" ? FitAllOptions::InertialPart::dry_fit
+                                                  : FitAllOptions::InertialPart::automatic;
+  return options;
+}
+/// Fits every law to `fitted` (fit_report.json), writes rheology.json (its source names the
+/// points, the held parameters and the revision) and the figures, and records them in `results`.
+void fit_and_write(RunContext& ctx, const std::vector<calibration::CalibrationPoint>& fitted,
+                   std::string source, Json& results)
+{
+  using namespace calibration;
+  const FitAllOptions options = fit_options(ctx.prm);
+  const FitReport report = fit_all(fitted, options);
+  ctx.out.write("fit_report.json", report.json.dump(2) + "\n");
+  std::string held_text;
+  for (const auto& h : options.held)
+    held_text += (held_text.empty() ? "" : ", ") + h;
+  if (!held_text.empty())
+    source += "; " + held_text + " held at the paper's values";
+  const auto rheology = rheology_json_from_report(report, source + " (viscol " + git_revision() + ")");
+  ctx.out.write("rheology.json", rheology.dump(2) + "\n");
+
+  results["held_parameters"] = options.held;
+  results["rheology"] = rheology;
+  results["rheology_file"] = ctx.out.path("rheology.json");
+  Json laws = Json::object();
+  for (const auto& [name, law] : report.json["laws"].items())
+    laws[name] = Json{{"status", law.value("status", "")}, {"rmse", law.value("rmse", 0.0)}};
+  results["laws"] = laws;
+  if (ctx.prm.get_bool("calibrate/plots"))
+  {
+    const auto plots = make_calibration_plots(
+        ctx.out.path("points.csv"), ctx.out.path("fit_report.json"), ctx.out.directory(), {},
+        ctx.prm.get_bool("calibrate/plot_paper_laws"));
+    results["plots"] = Json{{"ok", plots.ok}, {"files", plots.files}, {"message", plots.message}};
+  }
+  const auto& p = rheology["parameters"];
+  std::cout << "rheology.json: " << rheology["law"].get<std::string>() << "  mu_1c=" << p["mu_1c"]
+            << " mu_2c=" << p["mu_2c"] << " I_c0=" << p["I_c0"] << " phi_m=" << p["phi_m"] << "\n";
 }
 }  // namespace
 
@@ -213,18 +331,10 @@ Command calibrate_command()
     {
       const RunTargets t = targets_from_runs(ctx.prm, ctx.out.path("points"));
       extra_targets = t.text;
-      from_runs = t.choice.to_json();
-      from_runs["runs"] = t.runs;
-      from_runs["budget"] = ctx.prm.get_integer("calibrate/target_budget");
-      from_runs["chosen"] = t.text;
-      std::ostringstream line;
-      line << std::setprecision(3) << "calibrate: " << t.choice.targets.size()
-           << " target(s) from the flow of " << t.runs.size() << " run(s): "
-           << (t.text.empty() ? "none needed" : t.text) << "; flow not covered by a cell: "
-           << 100 * from_runs["fraction_uncovered_before"].get<double>() << " % before, "
-           << 100 * from_runs["fraction_uncovered_after"].get<double>() << " % after";
-      std::cout << line.str() << "\n";
-      ctx.out.log(line.str());
+      from_runs = targets_record(t, ctx.prm);
+      const std::string line = targets_line(t, from_runs);
+      std::cout << line << "\n";
+      ctx.out.log(line);
     }
     if (source_mode == "sweep" || source_mode == "both")
     {
@@ -237,47 +347,15 @@ Command calibrate_command()
       sweep_summary = sweep.summary;
     }
     source = "fitted by viscol calibrate to " + source;
-    // The whole table is kept; unsteady points (when asked) and points whose walls do not
-    // carry the imposed normal stress are left out of the fits.
-    std::vector<CalibrationPoint> fitted;
-    const bool require_steady = ctx.prm.get_bool("sweep/require_steady");
-    const double max_sigma_error = ctx.prm.get_double("sweep/max_normal_stress_error");
-    std::size_t n_unsteady = 0;
-    Json not_fitted = Json::array();
     const auto say = [&](const std::string& line) {
       std::cout << line << "\n";
       ctx.out.log(line);
     };
-    for (const auto& p : points)
-    {
-      const Json controls = {{"sigma", p.sigma}, {"U_w", p.U_w}, {"eta_f", p.eta_f}};
-      if (require_steady && p.steady == 0)
-      {
-        ++n_unsteady;
-        not_fitted.push_back({{"controls", controls}, {"reason", "not steady"}});
-        continue;
-      }
-      const double e = normal_stress_error(p);
-      if (e > max_sigma_error)
-      {
-        std::ostringstream o;
-        o << std::setprecision(4) << "calibrate: the point at sigma " << p.sigma << " Pa, U_w "
-          << p.U_w << " m/s, eta_f " << p.eta_f << " Pa s (I_c " << p.I_c.value << ", phi_s "
-          << p.phi_s.value << ") is not fitted: its walls carry " << p.sigma_wall.value
-          << " Pa, " << 100 * e << " % from sigma (sweep/max_normal_stress_error = "
-          << max_sigma_error << "): not a homogeneous steady shear";
-        say(o.str());
-        not_fitted.push_back({{"controls", controls},
-                              {"reason", "normal stress error"},
-                              {"normal_stress_error", e}});
-        continue;
-      }
-      fitted.push_back(p);
-    }
-    if (n_unsteady > 0)
-      say("calibrate: " + std::to_string(n_unsteady) +
-          " point(s) did not reach a steady state and are not fitted "
-          "(sweep/require_steady; see points.csv, column steady)");
+    // The whole table is kept; unsteady points (when asked) and points whose walls do not
+    // carry the imposed normal stress are left out of the fits.
+    const FitSelection sel = select_fitted(points, ctx.prm, say);
+    const std::vector<CalibrationPoint>& fitted = sel.fitted;
+    const Json& not_fitted = sel.not_fitted;
     write_points_hdf5(ctx.out.path("points.h5"), points, source);
     const bool fit = ctx.prm.get_bool("calibrate/fit");
     std::cout << "calibrate: " << points.size() << " points, " << fitted.size()
@@ -299,40 +377,7 @@ Command calibrate_command()
       return;
     }
 
-    FitAllOptions options;
-    options.held = held_parameters(ctx.prm);
-    options.chosen_mu = ctx.prm.get("calibrate/law") == "eq3_1b" ? LawId::eq3_1b_mu : LawId::eq3_1a_mu;
-    const std::string inertial = ctx.prm.get("calibrate/inertial_part");
-    options.inertial_part = inertial == "joint"     ? FitAllOptions::InertialPart::joint
-                            : inertial == "dry_fit" ? FitAllOptions::InertialPart::dry_fit
-                                                    : FitAllOptions::InertialPart::automatic;
-    const FitReport report = fit_all(fitted, options);
-    ctx.out.write("fit_report.json", report.json.dump(2) + "\n");
-    std::string held_text;
-    for (const auto& h : options.held)
-      held_text += (held_text.empty() ? "" : ", ") + h;
-    if (!held_text.empty())
-      source += "; " + held_text + " held at the paper's values";
-    const auto rheology = rheology_json_from_report(report, source + " (viscol " + git_revision() + ")");
-    ctx.out.write("rheology.json", rheology.dump(2) + "\n");
-
-    results["held_parameters"] = options.held;
-    results["rheology"] = rheology;
-    results["rheology_file"] = ctx.out.path("rheology.json");
-    Json laws = Json::object();
-    for (const auto& [name, law] : report.json["laws"].items())
-      laws[name] = Json{{"status", law.value("status", "")}, {"rmse", law.value("rmse", 0.0)}};
-    results["laws"] = laws;
-    if (ctx.prm.get_bool("calibrate/plots"))
-    {
-      const auto plots = make_calibration_plots(
-          ctx.out.path("points.csv"), ctx.out.path("fit_report.json"), ctx.out.directory(), {},
-          ctx.prm.get_bool("calibrate/plot_paper_laws"));
-      results["plots"] = Json{{"ok", plots.ok}, {"files", plots.files}, {"message", plots.message}};
-    }
-    const auto& p = rheology["parameters"];
-    std::cout << "rheology.json: " << rheology["law"].get<std::string>() << "  mu_1c=" << p["mu_1c"]
-              << " mu_2c=" << p["mu_2c"] << " I_c0=" << p["I_c0"] << " phi_m=" << p["phi_m"] << "\n";
+    fit_and_write(ctx, fitted, source, results);
     write_summary(ctx.out, "calibrate", ctx.prm, results);
   };
   return c;

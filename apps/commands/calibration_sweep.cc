@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -381,10 +382,101 @@ Json point_record(const SweepPoint& p, const Json& result)
               {"created", utc_timestamp()}, {"result", result}};
 }
 
+namespace
+{
+/// The point indices of a "i j k " list.
+std::vector<std::size_t> index_list(const std::string& text)
+{
+  std::vector<std::size_t> v;
+  std::stringstream ss(text);
+  for (std::size_t i; ss >> i;)
+    v.push_back(i);
+  return v;
+}
+
+/// Runs one point's shear cell into FOLDER/<label> (continuing from its checkpoint where one is
+/// left; a point without one starts afresh), writes its result.json record, removes the
+/// checkpoint, and returns the cell's result.
+Json run_point(const SweepPoint& p, const std::string& folder, const std::string& command_line,
+               const dem::CheckpointSettings& cks, const std::function<void(const std::string&)>& say)
+{
+  RunOutput out(folder + "/" + p.label, command_line);
+  dem::ShearCellHooks hooks;
+  hooks.output = &out;
+  hooks.log = [&out](const std::string& line) { out.log(line); };
+  dem::Checkpointer checkpoint(cks, out.path("checkpoint.h5"), p.key,
+                               "continue with --set checkpoint/restart=true", false);
+  checkpoint.log = hooks.log;
+  hooks.checkpoint = &checkpoint;
+  if (checkpoint.restarting())
+    say("sweep: " + p.label + " continues from " + checkpoint.path());
+  const dem::ShearCellResult r = dem::run_shear_cell(p.cell, p.material, hooks);
+  const Json record = point_record(p, r.to_json());
+  out.write("result.json", record.dump(1) + "\n");
+  std::error_code ec;
+  std::filesystem::remove(checkpoint.path(), ec);
+  return record["result"];
+}
+
+/// "<wall> s): mu_eff ..., phi_s ..., I_c ..., I_v ..." of a finished point's result.
+std::string done_summary(const Json& result)
+{
+  const Json& m = result["measured"];
+  const Json& run = result["run"];
+  const auto v = [&](const char* k, const char* f) { return m[k].value(f, 0.0); };
+  std::ostringstream o;
+  o << std::setprecision(4) << run.value("wall_time", 0.0) << " s): mu_eff " << v("mu_eff", "value")
+    << " +- " << v("mu_eff", "error") << ", phi_s " << v("phi_s", "value") << " +- "
+    << v("phi_s", "error") << ", I_c " << v("I_c", "value") << ", I_v " << v("I_v", "value")
+    << (run.value("steady", false) ? "" : "  NOT STEADY (" + run.value("stop_reason", "") + ")");
+  return o.str();
+}
+
+/// The summary's entry of a finished point.
+Json point_entry(const std::string& label, bool kept, const Json& run, const std::string& folder)
+{
+  return Json{{"label", label},
+              {"status", kept ? "kept" : "run"},
+              {"steady", run.value("steady", false)},
+              {"converged", run.value("converged", false)},
+              {"stop_reason", run.value("stop_reason", "")},
+              {"total_strain", run.value("total_strain", 0.0)},
+              {"steps", run.value("steps", 0L)},
+              {"wall_time_s", run.value("wall_time", 0.0)},
+              {"folder", folder + "/" + label}};
+}
+
+/// One rank's results (JSON lines: index with result or failure), filed on rank 0: a result
+/// lacking its result.json here is written, so that a resume on rank 0's disk keeps it.
+void file_gathered(const std::string& chunk, const std::vector<SweepPoint>& points,
+                   const std::string& folder, std::vector<Json>& results,
+                   std::map<std::size_t, std::string>& failed)
+{
+  std::stringstream ss(chunk);
+  for (std::string line; std::getline(ss, line);)
+  {
+    const Json j = Json::parse(line);
+    const std::size_t i = j["index"].get<std::size_t>();
+    if (j.contains("failure"))
+    {
+      failed[i] = j["failure"].get<std::string>();
+      continue;
+    }
+    results[i] = j["result"];
+    Json dummy;
+    const std::string file = folder + "/" + points[i].label + "/result.json";
+    if (!read_finished(file, points[i].key, dummy))
+    {
+      std::filesystem::create_directories(folder + "/" + points[i].label);
+      write_file_atomically(file, point_record(points[i], results[i]).dump(1) + "\n");
+    }
+  }
+}
+}  // namespace
+
 SweepOutcome run_calibration_sweep(RunContext& ctx, const std::string& extra_targets)
 {
   const std::vector<SweepPoint> points = sweep_points(ctx.prm, extra_targets);
-  const bool resume = ctx.prm.get_bool("sweep/resume");
   SweepMpi mpi;
   const std::string folder = ctx.out.path("points");
   std::filesystem::create_directories(folder);
@@ -397,18 +489,13 @@ SweepOutcome run_calibration_sweep(RunContext& ctx, const std::string& extra_tar
   if (mpi.rank == 0)
     for (std::size_t i = 0; i < points.size(); ++i)
     {
-      if (resume && read_finished(result_file(i), points[i].key, results[i]))
+      if (ctx.prm.get_bool("sweep/resume") && read_finished(result_file(i), points[i].key, results[i]))
         kept[i] = true;
       else
         todo_list += std::to_string(i) + " ";
     }
-  todo_list = mpi.broadcast(todo_list);
-  std::vector<std::size_t> todo, mine;
-  {
-    std::stringstream ss(todo_list);
-    for (std::size_t i; ss >> i;)
-      todo.push_back(i);
-  }
+  const std::vector<std::size_t> todo = index_list(mpi.broadcast(todo_list));
+  std::vector<std::size_t> mine;  // round robin over the ranks
   for (std::size_t k = 0; k < todo.size(); ++k)
     if (static_cast<int>(k % mpi.size) == mpi.rank)
       mine.push_back(todo[k]);
@@ -422,13 +509,10 @@ SweepOutcome run_calibration_sweep(RunContext& ctx, const std::string& extra_tar
   };
   if (mpi.rank == 0)
   {
-    std::ostringstream o;
-    o << "sweep: " << points.size() << " points (" << points.size() - todo.size()
-      << " kept from an earlier run, " << todo.size() << " to run";
-    if (mpi.size > 1)
-      o << " over " << mpi.size << " ranks";
-    o << ")";
-    say(o.str());
+    say("sweep: " + std::to_string(points.size()) + " points (" +
+        std::to_string(points.size() - todo.size()) + " kept from an earlier run, " +
+        std::to_string(todo.size()) + " to run" +
+        (mpi.size > 1 ? " over " + std::to_string(mpi.size) + " ranks" : std::string()) + ")");
     for (std::size_t i = 0; i < points.size(); ++i)
       if (kept[i])
         say("sweep: " + points[i].label + " kept (" + result_file(i) + ")");
@@ -453,29 +537,11 @@ SweepOutcome run_calibration_sweep(RunContext& ctx, const std::string& extra_tar
       const SweepPoint& p = points[i];
       try
       {
-        RunOutput out(folder + "/" + p.label, ctx.out.command_line());
-        dem::ShearCellHooks hooks;
-        hooks.output = &out;
-        hooks.log = [&out](const std::string& line) { out.log(line); };
-        // A point without a checkpoint starts afresh on restart (it had not started).
-        dem::Checkpointer checkpoint(cks, out.path("checkpoint.h5"), p.key,
-                                     "continue with --set checkpoint/restart=true", false);
-        checkpoint.log = hooks.log;
-        hooks.checkpoint = &checkpoint;
-        if (checkpoint.restarting())
-          say("sweep: " + p.label + " continues from " + checkpoint.path());
-        const dem::ShearCellResult r = dem::run_shear_cell(p.cell, p.material, hooks);
-        const Json record = point_record(p, r.to_json());
-        out.write("result.json", record.dump(1) + "\n");
-        std::error_code ec;
-        std::filesystem::remove(checkpoint.path(), ec);
-        results[i] = record["result"];
+        results[i] = run_point(p, folder, ctx.out.command_line(), cks, say);
         std::ostringstream o;
         o << std::setprecision(4) << "sweep: " << p.label << " done (" << ++finished << "/"
-          << mine.size() << (mpi.size > 1 ? " on this rank" : "") << ", " << r.wall_time
-          << " s): mu_eff " << r.mu_eff.value << " +- " << r.mu_eff.error << ", phi_s "
-          << r.phi_s.value << " +- " << r.phi_s.error << ", I_c " << r.I_c.value << ", I_v "
-          << r.I_v.value << (r.steady ? "" : "  NOT STEADY (" + r.stop_reason + ")");
+          << mine.size() << (mpi.size > 1 ? " on this rank" : "") << ", "
+          << done_summary(results[i]);
         say(o.str());
       }
       catch (const Interrupted& e)
@@ -526,26 +592,7 @@ SweepOutcome run_calibration_sweep(RunContext& ctx, const std::string& extra_tar
   if (!outcome.root)
     return outcome;
   for (const std::string& chunk : gathered)
-  {
-    std::stringstream ss(chunk);
-    for (std::string line; std::getline(ss, line);)
-    {
-      const Json j = Json::parse(line);
-      const std::size_t i = j["index"].get<std::size_t>();
-      if (j.contains("failure"))
-      {
-        failed[i] = j["failure"].get<std::string>();
-        continue;
-      }
-      results[i] = j["result"];
-      Json dummy;
-      if (!read_finished(result_file(i), points[i].key, dummy))
-      {
-        std::filesystem::create_directories(folder + "/" + points[i].label);
-        write_file_atomically(result_file(i), point_record(points[i], results[i]).dump(1) + "\n");
-      }
-    }
-  }
+    file_gathered(chunk, points, folder, results, failed);
   // A failed point (blow-up, bad controls) is reported and left out; the others are fitted.
   // It leaves no result.json, so a rerun into the same folder tries it again.
   if (failed.size() == points.size())
@@ -564,16 +611,7 @@ SweepOutcome run_calibration_sweep(RunContext& ctx, const std::string& extra_tar
     }
     outcome.labels.push_back(points[i].label);
     outcome.points.push_back(point_from_shear_cell_json(results[i]));
-    const Json& run = results[i]["run"];
-    list.push_back(Json{{"label", points[i].label},
-                        {"status", kept[i] ? "kept" : "run"},
-                        {"steady", run.value("steady", false)},
-                        {"converged", run.value("converged", false)},
-                        {"stop_reason", run.value("stop_reason", "")},
-                        {"total_strain", run.value("total_strain", 0.0)},
-                        {"steps", run.value("steps", 0L)},
-                        {"wall_time_s", run.value("wall_time", 0.0)},
-                        {"folder", folder + "/" + points[i].label}});
+    list.push_back(point_entry(points[i].label, kept[i], results[i]["run"], folder));
   }
   outcome.summary = Json{{"points", list},
                          {"n_points", points.size()},
