@@ -134,10 +134,14 @@ inline LubricationCoefficients lubrication_coefficients(const Lubrication& l, do
   return c;
 }
 
-/// Natural logarithm of a positive normal double without branches or library calls, so that a
-/// loop calling it vectorises: x = 2^e m, m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh(s),
-/// s = (m - 1)/(m + 1), |s| <= 0.1716, series to s^17 (truncation < 2e-16 absolute).
-inline double log_branch_free(double x)
+/// x = 2^e m with m in [sqrt(1/2), sqrt(2)), by exact bit operations and selects (a positive
+/// normal x), for the branch-free logarithms below.
+struct MantissaExponent
+{
+  double m;
+  std::int64_t e;
+};
+[[gnu::always_inline]] inline MantissaExponent split_for_log(double x)
 {
   std::uint64_t bits;
   std::memcpy(&bits, &x, sizeof bits);
@@ -146,8 +150,15 @@ inline double log_branch_free(double x)
   double m;
   std::memcpy(&m, &bits, sizeof m);
   const bool high = m > 1.4142135623730951;
-  m = high ? 0.5 * m : m;
-  e = high ? e + 1 : e;
+  return {high ? 0.5 * m : m, high ? e + 1 : e};
+}
+
+/// Natural logarithm of a positive normal double without branches or library calls, so that a
+/// loop calling it vectorises: x = 2^e m, m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh(s),
+/// s = (m - 1)/(m + 1), |s| <= 0.1716, series to s^17 (truncation < 2e-16 absolute).
+inline double log_branch_free(double x)
+{
+  const auto [m, e] = split_for_log(x);
   const double s = (m - 1.0) / (m + 1.0), s2 = s * s;
   const double series =
       1.0 + s2 * (1.0 / 3 + s2 * (1.0 / 5 + s2 * (1.0 / 7 + s2 * (1.0 / 9 + s2 * (1.0 / 11 +
@@ -241,15 +252,7 @@ inline LubricationPairConstants LubricationPairConstants::from(const Lubrication
 /// against the references on random gaps (Lubrication.BranchFreeTwinsMatchTheReference).
 [[gnu::always_inline]] inline double log_branch_free_fused(double x)
 {
-  std::uint64_t bits;
-  std::memcpy(&bits, &x, sizeof bits);
-  std::int64_t e = static_cast<std::int64_t>((bits >> 52) & 0x7ff) - 1023;
-  bits = (bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL;
-  double m;
-  std::memcpy(&m, &bits, sizeof m);
-  const bool high = m > 1.4142135623730951;
-  m = high ? 0.5 * m : m;
-  e = high ? e + 1 : e;
+  const auto [m, e] = split_for_log(x);
   const double s = (m - 1.0) / (m + 1.0), s2 = s * s;
   double series = std::fma(s2, 1.0 / 17, 1.0 / 15);
   series = std::fma(s2, series, 1.0 / 13);
